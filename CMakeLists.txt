@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(skillsynth VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(SKILLSYNTH_WERROR "Treat warnings as errors (CI builds)" OFF)
+option(SKILLSYNTH_BUILD_TESTS "Build the tests" ON)
+option(SKILLSYNTH_BUILD_PERF "Build the Google Benchmark programs in tests/perf" ON)
+set(SKILLSYNTH_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SkillsynthWarnings)
+include(SkillsynthTesting)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CycloneDDS REQUIRED)
+
+if(SKILLSYNTH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(proto)
+add_subdirectory(hal)
+add_subdirectory(drivers)
+add_subdirectory(rt)
+add_subdirectory(host)
+if(SKILLSYNTH_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

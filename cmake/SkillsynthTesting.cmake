@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# skillsynth_add_gtest(<name> LABEL <label> SOURCES <src...> LIBS <lib...> [TIMEOUT <s>])
+# One GoogleTest executable; each TEST becomes a ctest entry carrying the label
+# (unit, bench, integration, rtvm), so `ctest -L unit` selects a tier.
+function(skillsynth_add_gtest name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    message(FATAL_ERROR "skillsynth_add_gtest(${name}): LABEL is required")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  skillsynth_target(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+               ENVIRONMENT "SKILLSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR};SKILLSYNTH_BINARY_DIR=${PROJECT_BINARY_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

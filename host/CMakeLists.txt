@@ -1,0 +1,7 @@
+# Host side: one library per area, one program (`skillsynth`) in cli/.
+foreach(area common calib kinematics traj learn teleop dds)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# DDS types (IDL -> C by idlc). Filled by the DDS issue.

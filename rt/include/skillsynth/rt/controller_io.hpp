@@ -1,0 +1,95 @@
+#pragma once
+// What crosses between the RT thread and the non-RT comms thread, and the
+// lock-free channels that carry it. The comms thread (DDS) is the only other
+// party; the RT thread never sees a DDS type.
+
+#include <atomic>
+#include <cstdint>
+
+#include "skillsynth/hal/joint_types.hpp"
+#include "skillsynth/rt/safety_state.hpp"
+#include "skillsynth/rt/spsc_ring.hpp"
+#include "skillsynth/rt/triple_buffer.hpp"
+
+namespace skillsynth::rt {
+
+enum class SetpointMode : std::uint8_t {
+  kPosition = 0,  ///< track position (+ velocity, feed-forward)
+  kHold = 1,      ///< hold the measured position (operator hold from the stream)
+};
+
+/// One validated setpoint, per actuator. `stamp_ns` is the source's
+/// CLOCK_MONOTONIC time; only differences between stamps are used by the RT
+/// side, so the host's clock need not be synchronised.
+struct Setpoint {
+  std::uint64_t sequence = 0;
+  std::int64_t stamp_ns = 0;
+  SetpointMode mode = SetpointMode::kPosition;
+  std::uint32_t joint_count = 0;
+  hal::JointVector position_rad{};
+  hal::JointVector velocity_rad_s{};
+  hal::JointVector feedforward_a{};
+};
+
+/// Operator commands, comms -> RT.
+enum class CommandKind : std::uint8_t {
+  kEnable = 0,
+  kDisable = 1,
+  kHold = 2,
+  kEstop = 3,
+  kReset = 4,
+};
+
+struct Command {
+  CommandKind kind = CommandKind::kDisable;
+  std::uint64_t sequence = 0;
+};
+
+/// One cycle's state, RT -> comms (decimated by the comms thread).
+struct StateSample {
+  std::uint64_t cycle = 0;
+  std::int64_t stamp_ns = 0;  ///< CLOCK_MONOTONIC at the cycle's read
+  std::uint32_t joint_count = 0;
+  SafetyState state = SafetyState::kInit;
+  hal::JointVector position_rad{};
+  hal::JointVector velocity_rad_s{};
+  hal::JointVector current_a{};        ///< measured motor current
+  hal::JointVector command_a{};        ///< commanded current (after saturation)
+  hal::JointVector reference_rad{};    ///< interpolated reference in force
+  std::uint64_t setpoint_sequence = 0; ///< sequence of the setpoint in force
+  std::int64_t setpoint_stamp_ns = 0;  ///< its source stamp
+  std::int64_t setpoint_applied_ns = 0;  ///< CLOCK_MONOTONIC when the RT side first applied it
+};
+
+/// Latency summary, microseconds.
+struct LatencySummary {
+  double p50_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+};
+
+/// Latest status, RT -> comms.
+struct StatusSnapshot {
+  std::uint64_t cycles = 0;
+  SafetyState state = SafetyState::kInit;
+  FaultCode fault = FaultCode::kNone;
+  std::uint32_t fault_joint = 0;        ///< actuator index the fault concerns
+  std::uint64_t overruns = 0;
+  std::uint64_t last_command_sequence = 0;  ///< acknowledgement of commands
+  std::int64_t setpoint_age_ns = -1;        ///< -1: no stream yet
+  std::uint64_t setpoints_applied = 0;
+  std::uint64_t state_samples_dropped = 0;  ///< the state ring was full
+  LatencySummary wakeup;
+  LatencySummary compute;
+};
+
+/// The channels between one RT loop and its comms thread. Each has exactly one
+/// writer thread and one reader thread, named in the member's comment.
+struct ControllerChannels {
+  TripleBuffer<Setpoint> setpoints;        ///< comms writes, RT reads
+  SpscRing<Command, 16> commands;          ///< comms pushes, RT pops
+  SpscRing<StateSample, 1024> states;      ///< RT pushes, comms pops
+  TripleBuffer<StatusSnapshot> status;     ///< RT writes, comms reads
+};
+
+}  // namespace skillsynth::rt

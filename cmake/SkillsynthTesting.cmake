@@ -20,3 +20,18 @@ function(skillsynth_add_gtest name)
                ENVIRONMENT "SKILLSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR};SKILLSYNTH_BINARY_DIR=${PROJECT_BINARY_DIR}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# skillsynth_add_benchmark(<name> SOURCES <src...> LIBS <lib...>)
+# A Google Benchmark program under tests/perf. ctest runs it once, briefly,
+# under the label `perf` so it cannot rot; the figures come from running it by
+# hand (see README), never from an assertion.
+function(skillsynth_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  skillsynth_target(${name})
+  add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.001
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name}.smoke PROPERTIES LABELS perf TIMEOUT 300)
+endfunction()

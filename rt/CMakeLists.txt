@@ -1,4 +1,13 @@
-# skillsynth_rt_core: mailboxes, interpolation, PD, supervisor, loop.
+# skillsynth_rt_core: mailboxes, interpolation, PD, supervisor, the per-cycle controller.
 add_library(skillsynth_rt_core INTERFACE)
 target_include_directories(skillsynth_rt_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_rt_core INTERFACE skillsynth_hal Threads::Threads)
+
+# loop/: RT set-up, cyclic executive, latency statistics (skillsynth_rt_loop).
+# comms/: the non-RT DDS comms thread (skillsynth_rt_comms).
+# app/: the skillsynth-rt program.
+foreach(part loop comms app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,72 @@
+#include "skillsynth/host/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+namespace skillsynth::host {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int err) {
+  throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, std::string_view content) {
+  // The temporary file sits beside the target so rename(2) is atomic.
+  const std::filesystem::path target{path};
+  const std::filesystem::path dir =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path{"."};
+  std::string pattern = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) {
+    fail(path, "cannot create a temporary file in " + dir.string(), errno);
+  }
+  const std::string tmp{name.data()};
+  const char* data = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) {
+        continue;
+      }
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      fail(path, "cannot write", err);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  // mkstemp creates the file 0600: keep the mode of the file being replaced, or
+  // use rw-r--r-- for a new one (reading the umask would change it, racing
+  // other threads).
+  struct stat old {};
+  const mode_t mode = ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644;
+  (void)::fchmod(fd, mode);
+  const int sync_err = ::fsync(fd) == 0 ? 0 : errno;
+  const int close_err = ::close(fd) == 0 ? 0 : errno;
+  if (sync_err != 0 || close_err != 0) {
+    ::unlink(tmp.c_str());
+    fail(path, "cannot write", sync_err != 0 ? sync_err : close_err);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(path, "cannot rename the temporary file", err);
+  }
+}
+
+}  // namespace skillsynth::host

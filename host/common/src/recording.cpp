@@ -196,6 +196,7 @@ Recording parseRecording(std::istream& in, const std::string& name) {
       throw InputError(locate(name, line_no, msg.str()));
     }
     rec.t_s.push_back(t);
+    rec.sample_lines.push_back(line_no);
     for (std::size_t k = 1; k < fields.size(); ++k) {
       flat.push_back(parseNumber(fields[k], name, line_no, rec.columns[k - 1]));
     }

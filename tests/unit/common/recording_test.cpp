@@ -51,6 +51,7 @@ TEST(Recording, ParsesCommentsHeaderAndRows) {
   EXPECT_EQ(rec.values(0, 0), 1.5);
   EXPECT_EQ(rec.values(1, 0), -2.0);
   EXPECT_EQ(rec.values(1, 1), 1e-3);
+  EXPECT_EQ(rec.sample_lines, (std::vector<std::size_t>{4, 7}));
 }
 
 TEST(Recording, ConvertsUnitsPerColumn) {

@@ -36,6 +36,10 @@ struct Recording {
   std::vector<double> t_s;
   /// Samples x joints, each column in its own unit (see `columns`).
   Eigen::MatrixXd values;
+  /// File line (1-based) of each sample, for messages about a sample found
+  /// after reading (a gap in time, an unreachable target); empty when the
+  /// recording was not read from a file. The writer ignores it.
+  std::vector<std::size_t> sample_lines;
 
   [[nodiscard]] std::size_t sampleCount() const { return t_s.size(); }
   [[nodiscard]] std::size_t jointCount() const { return columns.size(); }

@@ -1,7 +1,10 @@
 # skillsynth_rt_core: mailboxes, interpolation, PD, supervisor, the per-cycle controller.
-add_library(skillsynth_rt_core INTERFACE)
-target_include_directories(skillsynth_rt_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skillsynth_rt_core INTERFACE skillsynth_hal Threads::Threads)
+add_library(skillsynth_rt_core STATIC
+  src/setpoint_validator.cpp
+)
+target_include_directories(skillsynth_rt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skillsynth_rt_core PUBLIC skillsynth_hal Threads::Threads)
+skillsynth_target(skillsynth_rt_core)
 
 # loop/: RT set-up, cyclic executive, latency statistics (skillsynth_rt_loop).
 # comms/: the non-RT DDS comms thread (skillsynth_rt_comms).

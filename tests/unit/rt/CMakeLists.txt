@@ -1,0 +1,3 @@
+skillsynth_add_gtest(rt_setpoint_validator_test LABEL unit
+  SOURCES setpoint_validator_test.cpp
+  LIBS skillsynth_rt_core)

@@ -1,0 +1,11 @@
+# skillsynth_host_dds: participant, topic, reader and writer wrappers and the
+# controller client (commands with acknowledgement) for the host tools.
+add_library(skillsynth_host_dds STATIC
+  src/controller_client.cpp
+  src/domain.cpp
+  src/endpoints.cpp
+  src/status_text.cpp
+)
+target_include_directories(skillsynth_host_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skillsynth_host_dds PUBLIC skillsynth_proto skillsynth_hal nlohmann_json::nlohmann_json)
+skillsynth_target(skillsynth_host_dds)

@@ -1,0 +1,102 @@
+#include "skillsynth/host/dds/status_text.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "skillsynth/host/dds/controller_client.hpp"
+
+namespace skillsynth::host::dds {
+
+namespace {
+
+std::string text(const char* s) {
+  return {s, ::strnlen(s, sizeof(skillsynth_proto_TextCode))};
+}
+
+nlohmann::json latency(const skillsynth_proto_LatencySummary& l) {
+  return {{"p50_us", l.p50_us}, {"p99_us", l.p99_us}, {"max_us", l.max_us}};
+}
+
+}  // namespace
+
+std::vector<std::string> jointNamesOf(const Status& status) {
+  std::vector<std::string> names;
+  const std::uint32_t n = status.joint_count < skillsynth_proto_MAX_JOINTS
+                              ? status.joint_count
+                              : skillsynth_proto_MAX_JOINTS;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    names.push_back(text(status.joint_names[i]));
+  }
+  return names;
+}
+
+std::string statusToText(const Status& s) {
+  std::ostringstream o;
+  o << "robot " << robotIdOf(s.robot_id) << ": " << text(s.safety_state_text);
+  if (s.fault_code != 0) {
+    o << "  fault " << text(s.fault_text) << " (joint " << s.fault_joint << ")";
+  }
+  o << "\n  cycles " << s.cycles << "  period " << static_cast<double>(s.period_ns) * 1e-6
+    << " ms  overruns " << s.overruns << "  joints " << s.joint_count << "\n";
+  o << "  setpoints received " << s.setpoints_received << "  applied " << s.setpoints_applied
+    << "  rejected " << s.setpoints_rejected << " (non-finite " << s.rejected_non_finite
+    << ", joint count " << s.rejected_joint_count << ", limit " << s.rejected_limit << ", sequence "
+    << s.rejected_sequence << ", other " << s.rejected_other << ")";
+  if (s.last_rejection[0] != '\0') {
+    o << " last " << text(s.last_rejection);
+  }
+  o << "\n  setpoint age ";
+  if (s.setpoint_age_ns < 0) {
+    o << "- (no stream)";
+  } else {
+    o << static_cast<double>(s.setpoint_age_ns) * 1e-6 << " ms";
+  }
+  o << "  deadline misses " << s.setpoint_deadline_missed << "\n";
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "  wake-up p50/p99/max %.1f/%.1f/%.1f us  compute %.1f/%.1f/%.1f us\n",
+                s.wakeup.p50_us, s.wakeup.p99_us, s.wakeup.max_us, s.compute.p50_us,
+                s.compute.p99_us, s.compute.max_us);
+  o << buf;
+  o << "  last command " << s.last_command_sequence << "  commands rejected " << s.commands_rejected
+    << "  state samples dropped " << s.state_samples_dropped << "\n";
+  return o.str();
+}
+
+nlohmann::json statusToJson(const Status& s) {
+  nlohmann::json j;
+  j["robot"] = robotIdOf(s.robot_id);
+  j["publication"] = s.publication;
+  j["stamp_ns"] = s.stamp_ns;
+  j["period_s"] = static_cast<double>(s.period_ns) * 1e-9;
+  j["cycles"] = s.cycles;
+  j["state"] = text(s.safety_state_text);
+  j["state_code"] = s.safety_state;
+  j["fault"] = text(s.fault_text);
+  j["fault_code"] = s.fault_code;
+  j["fault_joint"] = s.fault_joint;
+  j["overruns"] = s.overruns;
+  j["setpoint_age_s"] = s.setpoint_age_ns < 0
+                            ? nlohmann::json(nullptr)
+                            : nlohmann::json(static_cast<double>(s.setpoint_age_ns) * 1e-9);
+  j["setpoints_received"] = s.setpoints_received;
+  j["setpoints_applied"] = s.setpoints_applied;
+  j["setpoints_rejected"] = s.setpoints_rejected;
+  j["rejected"] = {{"non_finite", s.rejected_non_finite},
+                   {"joint_count", s.rejected_joint_count},
+                   {"limit", s.rejected_limit},
+                   {"sequence", s.rejected_sequence},
+                   {"other", s.rejected_other}};
+  j["last_rejection"] = text(s.last_rejection);
+  j["setpoint_deadline_missed"] = s.setpoint_deadline_missed;
+  j["last_command_sequence"] = s.last_command_sequence;
+  j["commands_rejected"] = s.commands_rejected;
+  j["state_samples_dropped"] = s.state_samples_dropped;
+  j["wakeup"] = latency(s.wakeup);
+  j["compute"] = latency(s.compute);
+  j["joints"] = jointNamesOf(s);
+  return j;
+}
+
+}  // namespace skillsynth::host::dds

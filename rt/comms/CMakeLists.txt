@@ -1,0 +1,8 @@
+# skillsynth_rt_comms: the non-RT DDS comms thread of skillsynth-rt.
+add_library(skillsynth_rt_comms STATIC
+  src/dds_comms.cpp
+  src/wire.cpp
+)
+target_include_directories(skillsynth_rt_comms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skillsynth_rt_comms PUBLIC skillsynth_rt_core PRIVATE skillsynth_proto Threads::Threads)
+skillsynth_target(skillsynth_rt_comms)

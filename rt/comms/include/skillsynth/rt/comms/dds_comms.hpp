@@ -1,0 +1,68 @@
+#pragma once
+// The DDS comms thread of skillsynth-rt: the non-RT party of a
+// ControllerChannels that speaks Cyclone DDS (proto/). It waits on a waitset
+// for setpoints and commands, validates every setpoint (rt::validateSetpoint)
+// before it reaches the setpoint mailbox, forwards commands to the command
+// ring, drains the RT thread's state ring into JointState samples (every
+// `state_decimation`-th cycle) and publishes ControllerStatus at
+// `status_rate_hz` and on every change (state, fault, command acknowledgement,
+// rejected setpoint). The RT thread never sees a DDS call or type.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "skillsynth/hal/robot_config.hpp"
+#include "skillsynth/rt/comms_endpoint.hpp"
+#include "skillsynth/rt/controller_io.hpp"
+
+namespace skillsynth::rt {
+
+struct DdsCommsOptions {
+  std::uint32_t domain_id = 0;              ///< DDS domain (CYCLONEDDS_URI selects interfaces)
+  unsigned state_decimation = 1;            ///< publish every N-th state sample (>= 1)
+  double status_rate_hz = 10.0;             ///< periodic status rate (plus on every change)
+  std::int64_t poll_period_ns = 1'000'000;  ///< longest wait between state-ring drains
+};
+
+/// Counters of the comms thread (also published in ControllerStatus). Any
+/// thread may read them.
+struct DdsCommsCounters {
+  std::uint64_t setpoints_received = 0;
+  std::uint64_t setpoints_accepted = 0;
+  std::uint64_t setpoints_rejected = 0;
+  std::uint64_t commands_received = 0;
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t states_published = 0;
+  std::uint64_t statuses_published = 0;
+};
+
+class DdsComms final : public CommsEndpoint {
+ public:
+  /// Keeps references to `channels` (must outlive this object); copies what it
+  /// needs of `config` (name = the robot id on the wire, actuator names and
+  /// limits). Non-RT; throws std::invalid_argument for a bad config/options.
+  DdsComms(ControllerChannels& channels, const hal::RobotConfig& config,
+           const DdsCommsOptions& options);
+  ~DdsComms() override;
+  DdsComms(const DdsComms&) = delete;
+  DdsComms& operator=(const DdsComms&) = delete;
+
+  /// Creates the DDS participant, topics, readers and writers and starts the
+  /// comms thread (SCHED_OTHER). Call it before the calling thread becomes
+  /// real-time: Cyclone's own threads inherit its scheduling. Throws
+  /// std::runtime_error naming the failed DDS call.
+  void start() override;
+  /// Stops and joins the thread, deletes the DDS entities. Idempotent.
+  void stop() noexcept override;
+
+  /// Snapshot of the counters; any thread.
+  [[nodiscard]] DdsCommsCounters counters() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace skillsynth::rt

@@ -1,0 +1,175 @@
+#pragma once
+// The cyclic executive: runs one Controller against one HardwareInterface on
+// absolute deadlines and moves data through the ControllerChannels. It owns
+// every buffer the loop touches (frames, samples, latency histograms, tracking
+// statistics), so nothing is allocated once it is constructed.
+//
+// Each cycle, on the RT thread:
+//   wait for the deadline (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME))
+//   pop commands -> Controller::applyCommand
+//   newest setpoint (triple buffer) -> Controller::offerSetpoint
+//   hal.readFromRt -> Controller::cycle -> hal.writeFromRt
+//   push the StateSample (a full ring drops it, counted)
+//   record wake-up latency (wake - deadline) and compute time (end - wake)
+//   every N cycles: write the StatusSnapshot with the latency summary
+//   next deadline += period; if it has already passed, the cycle overran:
+//   counted, the missed periods skipped, and the next cycle tells the
+//   controller (consecutive overruns become a FAULT there).
+//
+// Free-running mode (tests, benchmarks, --free-run): no sleep; the control
+// time is simulated, now = t0 + k * period (k counts skipped periods too).
+// Compute time is still measured on CLOCK_MONOTONIC, and a cycle whose work
+// takes longer than a period counts as an overrun as it would on the clock.
+// No wake-up latency is recorded in this mode.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+
+#include "skillsynth/hal/hardware_interface.hpp"
+#include "skillsynth/rt/controller.hpp"
+#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/latency_histogram.hpp"
+#include "skillsynth/rt/rt_setup.hpp"
+#include "skillsynth/rt/tracking_error.hpp"
+
+namespace skillsynth::rt {
+
+enum class ClockMode : std::uint8_t {
+  kRealTime = 0,  ///< sleep to absolute CLOCK_MONOTONIC deadlines
+  kFreeRun = 1,   ///< no sleep; simulated time advances one period per cycle
+};
+
+/// Optional calls into the owner, made on the RT thread. Plain function
+/// pointers (no std::function: nothing to allocate); each must be noexcept,
+/// non-blocking and allocation-free like the cycle itself.
+struct LoopHooks {
+  void* context = nullptr;
+  /// Before each cycle's work, with the cycle index and the control time.
+  void (*before_cycle)(void* context, std::uint64_t cycle, std::int64_t now_ns) noexcept = nullptr;
+  /// Once, on the RT thread, right before the first cycle (after set-up).
+  void (*loop_begin)(void* context) noexcept = nullptr;
+  /// Once, on the RT thread, after the last cycle.
+  void (*loop_end)(void* context) noexcept = nullptr;
+};
+
+struct ExecutiveOptions {
+  ClockMode mode = ClockMode::kRealTime;
+  std::int64_t period_ns = 2'000'000;      ///< loop period (config period_ns)
+  std::uint64_t max_cycles = 0;            ///< stop after this many cycles; 0 = until requestStop()
+  std::uint32_t status_every_cycles = 10;  ///< StatusSnapshot decimation (>= 1)
+  /// Free-run only: simulated time of cycle 0, ns; negative = CLOCK_MONOTONIC at loop start.
+  std::int64_t free_run_start_ns = -1;
+  RtSetupOptions rt;            ///< the RT thread's steps (stack prefault, priority, CPU)
+  bool rt_thread_setup = true;  ///< false: run the thread with default scheduling, no prefault
+};
+
+/// Counters of one run. Read after join() (or from the RT thread).
+struct ExecutiveStats {
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;         ///< cycles that found their deadline already past
+  std::uint64_t skipped_periods = 0;  ///< periods skipped after overruns
+  std::uint64_t state_samples_dropped = 0;
+  std::uint64_t hal_read_errors = 0;
+  std::uint64_t hal_write_errors = 0;
+  std::uint64_t commands_applied = 0;
+  std::uint64_t setpoints_offered = 0;
+  /// Minor page faults of the RT thread between loop start and end
+  /// (getrusage(RUSAGE_THREAD)); -1 when not measured (runOnCallingThread).
+  std::int64_t rt_thread_minor_faults = -1;
+  std::int64_t rt_thread_major_faults = -1;
+  std::int64_t first_cycle_ns = 0;  ///< control time of cycle 0
+  std::int64_t last_cycle_ns = 0;   ///< control time of the last cycle
+};
+
+class CyclicExecutive {
+ public:
+  /// Non-RT. References must outlive the executive. Throws
+  /// std::invalid_argument on a non-positive period.
+  CyclicExecutive(Controller& controller, hal::HardwareInterface& hal, ControllerChannels& channels,
+                  const ExecutiveOptions& options);
+  ~CyclicExecutive();
+  CyclicExecutive(const CyclicExecutive&) = delete;
+  CyclicExecutive& operator=(const CyclicExecutive&) = delete;
+
+  /// Non-RT, before start(). Replaces the hooks.
+  void setHooks(const LoopHooks& hooks) noexcept { hooks_ = hooks; }
+
+  /// Creates the RT thread, which prefaults its stack and sets its priority
+  /// and affinity, then reports. If a step was refused and `allow_refused` is
+  /// false the thread exits without running a cycle; otherwise the loop starts.
+  /// Returns the thread's set-up report. Non-RT; call once.
+  RtSetupReport start(bool allow_refused);
+
+  /// Any thread. Asks the loop to end after the current cycle.
+  void requestStop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  /// Non-RT. Waits until the loop has ended (max_cycles reached or stopped) or
+  /// `timeout` passed; true when it has ended.
+  bool waitForEnd(std::chrono::nanoseconds timeout);
+
+  /// Non-RT. requestStop() and join the RT thread. Idempotent.
+  void stop() noexcept;
+
+  /// True between a successful start() and the end of the loop.
+  [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }
+
+  /// Free-run mode only, never while started: runs `cycles` cycles on the
+  /// calling thread (hooks included), continuing the simulated time of any
+  /// earlier call. For tests and benchmarks that step the loop themselves.
+  void runOnCallingThread(std::uint64_t cycles) noexcept;
+
+  // Results: read after the loop has ended, or between runOnCallingThread calls.
+  [[nodiscard]] const ExecutiveStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const LatencyHistogram& wakeupLatency() const noexcept { return wakeup_; }
+  [[nodiscard]] const LatencyHistogram& computeTime() const noexcept { return compute_; }
+  [[nodiscard]] const TrackingError& trackingError() const noexcept { return tracking_; }
+  /// The last cycle's state sample and outputs.
+  [[nodiscard]] const StateSample& lastState() const noexcept { return state_; }
+  [[nodiscard]] const hal::OutputFrame& lastOutputs() const noexcept { return outputs_; }
+  [[nodiscard]] const ExecutiveOptions& options() const noexcept { return options_; }
+
+ private:
+  void threadMain() noexcept;
+  void beginLoop() noexcept;
+  void runCycle() noexcept;
+
+  Controller& controller_;
+  hal::HardwareInterface& hal_;
+  ControllerChannels& channels_;
+  ExecutiveOptions options_;
+  LoopHooks hooks_{};
+
+  // Loop state: touched only by the thread running the loop.
+  hal::SensorFrame sensors_{};
+  hal::OutputFrame outputs_{};
+  StateSample state_{};
+  Setpoint setpoint_{};
+  Command command_{};
+  StatusSnapshot status_{};
+  LatencyHistogram wakeup_{};
+  LatencyHistogram compute_{};
+  TrackingError tracking_{};
+  ExecutiveStats stats_{};
+  std::int64_t next_deadline_ns_ = 0;  // CLOCK_MONOTONIC (real time) or simulated (free run)
+  bool loop_begun_ = false;
+  bool pending_overrun_ = false;
+  bool pending_write_error_ = false;
+
+  // Start-up handshake and end of loop (start-up / shutdown only, never per cycle).
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool setup_done_ = false;
+  bool decided_ = false;
+  bool go_ = false;
+  bool ended_ = false;
+  RtSetupReport thread_report_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> running_{false};
+};
+
+}  // namespace skillsynth::rt

@@ -1,0 +1,52 @@
+#pragma once
+// Faults of the bench plant, set from any non-RT thread while the loop runs and
+// read by the RT thread: plain atomics, no locks, nothing allocated.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "skillsynth/hal/joint_types.hpp"
+
+namespace skillsynth::hal::mock {
+
+/// Pending and active faults per actuator. Setters may be called from any
+/// thread; the `...FromRt` queries from the one thread that runs the loop.
+/// Indices at or beyond kMaxJoints are ignored.
+class FaultInjector {
+ public:
+  FaultInjector() noexcept;
+
+  /// The encoder counter freezes at its last reported value.
+  void injectStuckEncoder(std::size_t actuator) noexcept;
+  /// Adds `counts` to the counter once; the offset persists (a lost-count
+  /// glitch). Repeated calls accumulate.
+  void injectEncoderJump(std::size_t actuator, std::int64_t counts) noexcept;
+  /// The current A/D code is pinned to the converter's top code.
+  void injectAdcSaturation(std::size_t actuator) noexcept;
+  /// The amplifier ignores its output: open circuit, no current, no torque.
+  void injectDeadActuator(std::size_t actuator) noexcept;
+  /// The next read busy-waits `delay_ns` of CLOCK_MONOTONIC before sampling.
+  void injectLateCycle(std::int64_t delay_ns) noexcept;
+  /// Back to a healthy plant. The encoder offset goes too, so a jumped counter
+  /// reads the true angle again (the decoder sees a jump back).
+  void clearFaults() noexcept;
+
+  [[nodiscard]] bool encoderStuckFromRt(std::size_t actuator) const noexcept;
+  [[nodiscard]] std::int64_t encoderOffsetCountsFromRt(std::size_t actuator) const noexcept;
+  [[nodiscard]] bool adcSaturatedFromRt(std::size_t actuator) const noexcept;
+  [[nodiscard]] bool actuatorDeadFromRt(std::size_t actuator) const noexcept;
+  /// Returns the pending late-cycle delay and clears it (one cycle only).
+  [[nodiscard]] std::int64_t takeLateCycleNsFromRt() noexcept;
+  /// Pending late-cycle delay without taking it, ns (0 = none).
+  [[nodiscard]] std::int64_t pendingLateCycleNs() const noexcept;
+
+ private:
+  PerJoint<std::atomic<bool>> stuck_encoder_;
+  PerJoint<std::atomic<std::int64_t>> encoder_offset_counts_;
+  PerJoint<std::atomic<bool>> adc_saturated_;
+  PerJoint<std::atomic<bool>> dead_actuator_;
+  std::atomic<std::int64_t> late_cycle_ns_{0};
+};
+
+}  // namespace skillsynth::hal::mock

@@ -1,0 +1,89 @@
+#include "skillsynth/rt/rt_setup.hpp"
+
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <thread>
+
+namespace skillsynth::rt {
+namespace {
+
+// These steps need privileges the test may or may not have; each test checks
+// that the result is either a success that really took effect or a refusal
+// that names the call and the errno text.
+
+TEST(RtSetup, StackPrefaultTouchesTheRequestedBytes) {
+  RtStepResult r;
+  std::thread t([&] { r = prefaultStack(256 * 1024); });
+  t.join();
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.step, RtStep::kStackPrefault);
+  EXPECT_EQ(r.detail, "256 KiB touched");
+  EXPECT_TRUE(prefaultStack(0).skipped);
+}
+
+TEST(RtSetup, SchedFifoEitherTakesEffectOrSaysWhy) {
+  RtStepResult r;
+  int policy = -1;
+  int priority = -1;
+  std::thread t([&] {
+    r = setSchedFifo(10);
+    sched_param p{};
+    pthread_getschedparam(pthread_self(), &policy, &p);
+    priority = p.sched_priority;
+  });
+  t.join();
+  if (r.ok) {
+    EXPECT_EQ(policy, SCHED_FIFO);
+    EXPECT_EQ(priority, 10);
+  } else {
+    EXPECT_EQ(r.error, EPERM);
+    EXPECT_NE(r.detail.find("SCHED_FIFO"), std::string::npos) << r.detail;
+  }
+}
+
+TEST(RtSetup, InvalidPriorityIsRefusedWithTheErrnoText) {
+  RtStepResult r;
+  std::thread t([&] { r = setSchedFifo(1000); });
+  t.join();
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, EINVAL);
+  EXPECT_NE(r.detail.find("Invalid argument"), std::string::npos) << r.detail;
+}
+
+TEST(RtSetup, AffinitySkippedWithoutCpuAndPinsWithOne) {
+  EXPECT_TRUE(setCpuAffinity(-1).skipped);
+  RtStepResult r;
+  int cpu = -1;
+  std::thread t([&] {
+    r = setCpuAffinity(0);
+    cpu = sched_getcpu();
+  });
+  t.join();
+  ASSERT_TRUE(r.ok) << r.detail;
+  EXPECT_EQ(cpu, 0);
+}
+
+TEST(RtSetup, KernelCheckNamesWhatItFound) {
+  const RtStepResult r = checkRtKernel();
+  EXPECT_EQ(r.step, RtStep::kRtKernel);
+  EXPECT_FALSE(r.detail.empty());
+  if (!r.ok) {
+    EXPECT_NE(r.detail.find("not a PREEMPT_RT kernel"), std::string::npos) << r.detail;
+  }
+}
+
+TEST(RtSetup, ReportListsOnlyRefusedSteps) {
+  RtSetupReport report;
+  report.steps.push_back(RtStepResult{RtStep::kLockMemory, true, false, 0, "ok"});
+  EXPECT_TRUE(report.allOk());
+  report.steps.push_back(
+      RtStepResult{RtStep::kSchedFifo, false, false, EPERM, "pthread_setschedparam: denied"});
+  EXPECT_FALSE(report.allOk());
+  EXPECT_EQ(report.describeFailures(), "sched_fifo: pthread_setschedparam: denied\n");
+}
+
+}  // namespace
+}  // namespace skillsynth::rt

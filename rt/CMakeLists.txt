@@ -1,5 +1,9 @@
 # skillsynth_rt_core: mailboxes, interpolation, PD, supervisor, the per-cycle controller.
 add_library(skillsynth_rt_core STATIC
+  src/controller.cpp
+  src/fault_monitor.cpp
+  src/safety_supervisor.cpp
+  src/setpoint_interpolator.cpp
   src/setpoint_validator.cpp
 )
 target_include_directories(skillsynth_rt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,3 +1,9 @@
 skillsynth_add_gtest(rt_setpoint_validator_test LABEL unit
   SOURCES setpoint_validator_test.cpp
   LIBS skillsynth_rt_core)
+
+# The controller's small pieces, each on its own.
+skillsynth_add_gtest(rt_control_pieces_test LABEL unit
+  SOURCES velocity_filter_test.cpp pd_controller_test.cpp setpoint_interpolator_test.cpp
+          enable_ramp_test.cpp safety_supervisor_test.cpp fault_monitor_test.cpp
+  LIBS skillsynth_rt_core)

@@ -1,0 +1,342 @@
+// The per-cycle composition: decode -> faults -> supervisor -> reference -> PD
+// -> encode. Each step is one of the small pieces; this file only wires them.
+
+#include "skillsynth/rt/controller.hpp"
+
+#include <cmath>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skillsynth/hal/conversions.hpp"
+#include "skillsynth/rt/enable_ramp.hpp"
+#include "skillsynth/rt/fault_monitor.hpp"
+#include "skillsynth/rt/joint_reference.hpp"
+#include "skillsynth/rt/pd_controller.hpp"
+#include "skillsynth/rt/safety_supervisor.hpp"
+#include "skillsynth/rt/setpoint_interpolator.hpp"
+#include "skillsynth/rt/velocity_filter.hpp"
+
+namespace skillsynth::rt {
+namespace {
+
+std::int64_t secondsToNs(double s) {
+  return static_cast<std::int64_t>(std::llround(s * 1e9));
+}
+
+void checkConfig(const hal::RobotConfig& config) {
+  const std::string who = "robot '" + config.name + "': ";
+  if (config.actuators.size() > hal::kMaxJoints) {
+    throw std::invalid_argument(who + std::to_string(config.actuators.size()) +
+                                " actuators, at most " + std::to_string(hal::kMaxJoints));
+  }
+  if (config.period_ns <= 0) {
+    throw std::invalid_argument(who + "period_ns must be positive");
+  }
+  if (!(config.velocity_filter_hz > 0.0)) {
+    throw std::invalid_argument(who + "velocity_filter_hz must be positive");
+  }
+}
+
+}  // namespace
+
+struct Controller::Impl {
+  Impl(const hal::RobotConfig& config, const ControllerOptions& options)
+      : joint_count(static_cast<std::uint32_t>(config.actuators.size())),
+        setpoint_timeout_ns(secondsToNs(config.safety.setpoint_timeout_s)),
+        interpolator(options.interpolation, joint_count, setpoint_timeout_ns),
+        ramp(config.safety.enable_ramp_s),
+        monitor(config) {
+    const double period_s = static_cast<double>(config.period_ns) * 1e-9;
+    decoders.reserve(joint_count);
+    for (std::uint32_t i = 0; i < joint_count; ++i) {
+      const hal::ActuatorConfig& a = config.actuators[i];
+      decoders.emplace_back(a.encoder);
+      adc[i] = a.adc;
+      output[i] = a.output;
+      filters[i] = VelocityFilter(config.velocity_filter_hz, period_s);
+      const PdGains gains{a.gains.kp_a_per_rad, a.gains.kd_a_s_per_rad};
+      const double hold_kd = config.safety.hold_damping_a_s_per_rad > 0.0
+                                 ? config.safety.hold_damping_a_s_per_rad
+                                 : a.gains.kd_a_s_per_rad;
+      tracking[i] = PdController(gains, a.limits.current_max_a);
+      holding[i] = PdController(PdGains{a.gains.kp_a_per_rad, hold_kd}, a.limits.current_max_a);
+    }
+  }
+
+  void decode(const hal::SensorFrame& sensors) noexcept;
+  void checkFaults(bool frame_ok, bool overrun_fault, std::int64_t now_ns) noexcept;
+  void takeSetpoint(std::int64_t now_ns) noexcept;
+  void superviseStream(std::int64_t now_ns) noexcept;
+  void computeCommand(std::int64_t now_ns) noexcept;
+
+  // Fixed after construction.
+  std::uint32_t joint_count;
+  std::int64_t setpoint_timeout_ns;
+  std::vector<hal::EncoderDecoder> decoders;  // sized once, never grows
+  hal::PerJoint<hal::AdcConfig> adc{};
+  hal::PerJoint<hal::OutputConfig> output{};
+  hal::PerJoint<VelocityFilter> filters{};
+  hal::PerJoint<PdController> tracking{};
+  hal::PerJoint<PdController> holding{};
+
+  // The pieces with state.
+  SetpointInterpolator interpolator;
+  EnableRamp ramp;
+  FaultMonitor monitor;
+  SafetySupervisor supervisor;
+
+  // Measurements of the last cycle.
+  bool sensors_valid = false;
+  hal::PerJoint<std::uint32_t> last_counts{};
+  hal::PerJoint<JointMeasurement> measured{};
+  hal::JointVector current_a{};
+
+  // Setpoint stream.
+  bool offer_pending = false;    // offered since the last cycle
+  bool pending_is_hold = false;  // ... and it was an operator hold
+  Setpoint pending_meta{};       // sequence and stamp of the pending offer
+  bool has_offer = false;        // any setpoint ever offered
+  std::int64_t offered_ns = 0;   // RT time of the newest offer
+  std::uint64_t in_force_sequence = 0;
+  std::int64_t in_force_stamp_ns = 0;
+  std::int64_t in_force_applied_ns = 0;
+  std::uint64_t setpoints_applied = 0;
+
+  // Supervisor bookkeeping.
+  std::uint64_t seen_enable_epoch = 0;
+  std::uint64_t seen_hold_epoch = 0;
+  bool stream_active = false;  // since the last enable, a fresh stream is running
+  hal::JointVector enable_start_rad{};
+  hal::JointVector hold_rad{};
+
+  // This cycle's result.
+  hal::PerJoint<JointReference> stream_ref{};
+  hal::PerJoint<JointReference> reference{};
+  hal::JointVector command_a{};
+
+  StatusSnapshot status{};
+};
+
+void Controller::Impl::decode(const hal::SensorFrame& sensors) noexcept {
+  const bool first = !sensors_valid;
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    const std::uint32_t counts = sensors.encoder_counts[i];
+    JointMeasurement& m = measured[i];
+    m.command_a = command_a[i];  // what the motor got during the cycle that ended
+    m.adc_saturated = hal::isAdcSaturated(adc[i], sensors.adc_codes[i]);
+    current_a[i] = hal::currentFromAdcCode(adc[i], sensors.adc_codes[i]);
+    if (first) {
+      decoders[i].reset(counts);
+      m.position_rad = decoders[i].positionRad();
+      filters[i].reset(m.position_rad);
+      m.velocity_rad_s = 0.0;
+      m.step_rad = 0.0;
+      m.counts_changed = true;
+    } else {
+      const double q_rad = decoders[i].update(counts);
+      m.step_rad = q_rad - m.position_rad;
+      m.position_rad = q_rad;
+      m.velocity_rad_s = filters[i].update(q_rad);
+      m.counts_changed = counts != last_counts[i];
+    }
+    last_counts[i] = counts;
+  }
+  sensors_valid = true;
+}
+
+void Controller::Impl::checkFaults(bool frame_ok, bool overrun_fault,
+                                   std::int64_t now_ns) noexcept {
+  const SafetyState s = supervisor.state();
+  if (s == SafetyState::kInit || s == SafetyState::kFault || s == SafetyState::kEstop) {
+    monitor.resetTimers();
+    return;
+  }
+  if (!frame_ok) {
+    supervisor.raiseFault(FaultCode::kHalError, 0);
+    return;
+  }
+  if (overrun_fault) {
+    supervisor.raiseFault(FaultCode::kOverruns, 0);
+    return;
+  }
+  const bool armed = supervisor.outputsActive();
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    const FaultCode code = monitor.checkJoint(i, measured[i], armed, now_ns);
+    if (code != FaultCode::kNone) {
+      supervisor.raiseFault(code, i);
+      return;
+    }
+  }
+}
+
+void Controller::Impl::takeSetpoint(std::int64_t now_ns) noexcept {
+  if (!offer_pending) {
+    return;
+  }
+  offer_pending = false;
+  ++setpoints_applied;
+  in_force_sequence = pending_meta.sequence;
+  in_force_stamp_ns = pending_meta.stamp_ns;
+  in_force_applied_ns = now_ns;
+  if (supervisor.state() == SafetyState::kEnabled) {
+    stream_active = true;
+  }
+  if (pending_is_hold) {
+    supervisor.requestHold();  // operator hold from the stream
+  }
+}
+
+void Controller::Impl::superviseStream(std::int64_t now_ns) noexcept {
+  const std::int64_t age_ns = has_offer ? now_ns - offered_ns : -1;
+  if (supervisor.enableEpoch() != seen_enable_epoch) {
+    // A new enable: start from the measured position; a stream counts as
+    // running only if its newest setpoint is still fresh.
+    seen_enable_epoch = supervisor.enableEpoch();
+    for (std::uint32_t i = 0; i < joint_count; ++i) {
+      enable_start_rad[i] = measured[i].position_rad;
+    }
+    stream_active = has_offer && age_ns <= setpoint_timeout_ns;
+    ramp.stop();
+  }
+  if (supervisor.state() == SafetyState::kEnabled && stream_active &&
+      age_ns > setpoint_timeout_ns) {
+    supervisor.requestHold();  // watchdog
+  }
+  if (supervisor.holdEpoch() != seen_hold_epoch) {
+    seen_hold_epoch = supervisor.holdEpoch();
+    for (std::uint32_t i = 0; i < joint_count; ++i) {
+      hold_rad[i] = measured[i].position_rad;
+    }
+  }
+  status.setpoint_age_ns = age_ns;
+}
+
+void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
+  const bool have_stream =
+      interpolator.sample(now_ns, std::span<JointReference>(stream_ref.data(), joint_count));
+  switch (supervisor.state()) {
+    case SafetyState::kEnabled:
+      if (stream_active && have_stream) {
+        if (!ramp.started()) {
+          ramp.start(now_ns);
+        }
+        const EnableRamp::Blend blend = ramp.at(now_ns);
+        for (std::uint32_t i = 0; i < joint_count; ++i) {
+          reference[i] = EnableRamp::blend(blend, enable_start_rad[i], stream_ref[i]);
+        }
+      } else {
+        for (std::uint32_t i = 0; i < joint_count; ++i) {
+          reference[i] = {enable_start_rad[i], 0.0, 0.0};
+        }
+      }
+      for (std::uint32_t i = 0; i < joint_count; ++i) {
+        command_a[i] = tracking[i].currentA(reference[i], measured[i].position_rad,
+                                            measured[i].velocity_rad_s);
+      }
+      break;
+    case SafetyState::kHold:
+      for (std::uint32_t i = 0; i < joint_count; ++i) {
+        reference[i] = {hold_rad[i], 0.0, 0.0};
+        command_a[i] =
+            holding[i].currentA(reference[i], measured[i].position_rad, measured[i].velocity_rad_s);
+      }
+      break;
+    case SafetyState::kInit:
+    case SafetyState::kDisabled:
+    case SafetyState::kFault:
+    case SafetyState::kEstop:
+      for (std::uint32_t i = 0; i < joint_count; ++i) {
+        reference[i] = {measured[i].position_rad, 0.0, 0.0};
+        command_a[i] = 0.0;
+      }
+      break;
+  }
+}
+
+Controller::Controller(const hal::RobotConfig& config, const ControllerOptions& options)
+    : impl_((checkConfig(config), std::make_unique<Impl>(config, options))) {}
+
+Controller::~Controller() = default;
+
+void Controller::applyCommand(const Command& command) noexcept {
+  impl_->supervisor.applyCommand(command.kind);
+  if (command.kind == CommandKind::kReset) {
+    impl_->monitor.resetTimers();
+  }
+  impl_->status.last_command_sequence = command.sequence;
+  impl_->status.state = impl_->supervisor.state();
+  impl_->status.fault = impl_->supervisor.fault();
+  impl_->status.fault_joint = impl_->supervisor.faultJoint();
+}
+
+void Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept {
+  Impl& d = *impl_;
+  d.has_offer = true;
+  d.offered_ns = now_ns;
+  d.offer_pending = true;
+  d.pending_is_hold = setpoint.mode == SetpointMode::kHold;
+  d.pending_meta.sequence = setpoint.sequence;
+  d.pending_meta.stamp_ns = setpoint.stamp_ns;
+  if (!d.pending_is_hold) {
+    d.interpolator.push(setpoint, now_ns);
+  }
+}
+
+void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_status, bool overrun,
+                       std::int64_t now_ns, hal::OutputFrame& outputs,
+                       StateSample& state) noexcept {
+  Impl& d = *impl_;
+  ++d.status.cycles;
+  if (overrun) {
+    ++d.status.overruns;
+  }
+  const bool overrun_fault = d.monitor.overrunFault(overrun);
+  const bool frame_ok =
+      hal_status == hal::HalStatus::kOk && sensors.actuator_count == d.joint_count;
+  if (frame_ok) {
+    d.decode(sensors);
+    d.supervisor.sensorsValid();
+  }
+  d.checkFaults(frame_ok, overrun_fault, now_ns);
+  d.takeSetpoint(now_ns);
+  d.superviseStream(now_ns);
+  d.computeCommand(now_ns);
+
+  const bool active = d.supervisor.outputsActive();
+  outputs.actuator_count = d.joint_count;
+  for (std::uint32_t i = 0; i < d.joint_count; ++i) {
+    outputs.output[i] = active ? hal::outputFromCurrent(d.output[i], d.command_a[i]) : 0.0;
+  }
+
+  state.cycle = d.status.cycles;
+  state.stamp_ns = now_ns;
+  state.joint_count = d.joint_count;
+  state.state = d.supervisor.state();
+  for (std::uint32_t i = 0; i < d.joint_count; ++i) {
+    state.position_rad[i] = d.measured[i].position_rad;
+    state.velocity_rad_s[i] = d.measured[i].velocity_rad_s;
+    state.current_a[i] = d.current_a[i];
+    state.command_a[i] = d.command_a[i];
+    state.reference_rad[i] = d.reference[i].position_rad;
+  }
+  state.setpoint_sequence = d.in_force_sequence;
+  state.setpoint_stamp_ns = d.in_force_stamp_ns;
+  state.setpoint_applied_ns = d.in_force_applied_ns;
+
+  d.status.state = d.supervisor.state();
+  d.status.fault = d.supervisor.fault();
+  d.status.fault_joint = d.supervisor.faultJoint();
+  d.status.setpoints_applied = d.setpoints_applied;
+}
+
+const StatusSnapshot& Controller::status() const noexcept {
+  return impl_->status;
+}
+
+std::size_t Controller::actuatorCount() const noexcept {
+  return impl_->joint_count;
+}
+
+}  // namespace skillsynth::rt

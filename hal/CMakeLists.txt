@@ -1,8 +1,13 @@
 # skillsynth_hal: joint types, conversions, robot configuration.
 add_library(skillsynth_hal STATIC
+  src/config_error.cpp
   src/conversions.cpp
+  src/robot_config_loader.cpp
+  src/yaml_fields.cpp
 )
 target_include_directories(skillsynth_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# yaml-cpp is an implementation detail of the loader: no public header includes it.
+target_link_libraries(skillsynth_hal PRIVATE yaml-cpp)
 skillsynth_target(skillsynth_hal)
 
 # mock/: the bench plant with fault injection (skillsynth_hal_mock).

@@ -1,3 +1,7 @@
 skillsynth_add_gtest(hal_conversions_test LABEL unit
   SOURCES conversions_test.cpp
   LIBS skillsynth_hal)
+
+skillsynth_add_gtest(hal_config_test LABEL unit
+  SOURCES config_test.cpp
+  LIBS skillsynth_hal)

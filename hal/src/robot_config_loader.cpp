@@ -1,0 +1,677 @@
+#include "skillsynth/hal/robot_config_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "skillsynth/hal/conversions.hpp"
+#include "skillsynth/hal/joint_types.hpp"
+#include "yaml_fields.hpp"
+
+namespace skillsynth::hal {
+namespace {
+
+using detail::Field;
+using detail::joinPath;
+using detail::MapView;
+using detail::YamlContext;
+
+constexpr std::int64_t kAnyInt = std::numeric_limits<std::int64_t>::max();
+constexpr std::int64_t kMaxPeriodNs = 100'000'000;  // 100 ms: slower is not a control loop
+constexpr std::int64_t kMaxCpu = 1023;              // CPU_SETSIZE - 1
+
+// One key of a section: whether it must be given, and how it is read and
+// range-checked into the struct. The tables below are the schema.
+template <typename S>
+struct FieldSpec {
+  std::string_view key;
+  bool required;
+  void (*read)(const YamlContext&, const Field&, S&);
+};
+
+template <typename S, std::size_t N>
+std::vector<std::string_view> keysOf(const std::array<FieldSpec<S>, N>& specs) {
+  std::vector<std::string_view> keys;
+  keys.reserve(N);
+  for (const auto& spec : specs) {
+    keys.push_back(spec.key);
+  }
+  return keys;
+}
+
+// --- actuator sections -------------------------------------------------------
+
+const std::array<FieldSpec<EncoderConfig>, 5> kEncoderFields{{
+    {"counts_per_rev", true,
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) {
+       s.counts_per_rev = c.positive(f);
+     }},
+    {"gear_ratio", true,
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) { s.gear_ratio = c.nonZero(f); }},
+    {"sign", true,
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) {
+       const std::int64_t v = c.integer(f, -kAnyInt, kAnyInt);
+       if (v != 1 && v != -1) {
+         c.fail(f, "must be -1 or +1, got " + std::to_string(v));
+       }
+       s.sign = static_cast<int>(v);
+     }},
+    {"offset_rad", false,
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) { s.offset_rad = c.number(f); }},
+    {"counter_bits", true,
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) {
+       const std::int64_t v = c.integer(f, -kAnyInt, kAnyInt);
+       if (v != 16 && v != 24 && v != 32) {
+         c.fail(f, "must be 16, 24 or 32, got " + std::to_string(v));
+       }
+       s.counter_bits = static_cast<unsigned>(v);
+     }},
+}};
+
+const std::array<FieldSpec<AdcConfig>, 5> kAdcFields{{
+    {"bits", true,
+     [](const YamlContext& c, const Field& f, AdcConfig& s) {
+       s.bits = static_cast<unsigned>(c.integer(f, 8, 24));
+     }},
+    {"volts_min", true,
+     [](const YamlContext& c, const Field& f, AdcConfig& s) { s.volts_min = c.number(f); }},
+    {"volts_max", true,
+     [](const YamlContext& c, const Field& f, AdcConfig& s) { s.volts_max = c.number(f); }},
+    {"amps_per_volt", true,
+     [](const YamlContext& c, const Field& f, AdcConfig& s) { s.amps_per_volt = c.positive(f); }},
+    {"offset_a", false,
+     [](const YamlContext& c, const Field& f, AdcConfig& s) { s.offset_a = c.number(f); }},
+}};
+
+const std::array<FieldSpec<OutputConfig>, 3> kOutputFields{{
+    // > 0: the direction of a joint is the encoder's `sign`, never the output's.
+    {"units_per_amp", true,
+     [](const YamlContext& c, const Field& f, OutputConfig& s) {
+       s.units_per_amp = c.positive(f);
+     }},
+    {"min", true,
+     [](const YamlContext& c, const Field& f, OutputConfig& s) { s.min = c.number(f); }},
+    {"max", true,
+     [](const YamlContext& c, const Field& f, OutputConfig& s) { s.max = c.number(f); }},
+}};
+
+const std::array<FieldSpec<LimitsConfig>, 4> kLimitsFields{{
+    {"position_min_rad", true,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.position_min_rad = c.number(f);
+     }},
+    {"position_max_rad", true,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.position_max_rad = c.number(f);
+     }},
+    {"velocity_max_rad_s", true,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.velocity_max_rad_s = c.positive(f);
+     }},
+    {"current_max_a", true,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.current_max_a = c.positive(f);
+     }},
+}};
+
+const std::array<FieldSpec<PdGainsConfig>, 2> kGainsFields{{
+    {"kp_a_per_rad", true,
+     [](const YamlContext& c, const Field& f, PdGainsConfig& s) {
+       s.kp_a_per_rad = c.nonNegative(f);
+     }},
+    {"kd_a_s_per_rad", true,
+     [](const YamlContext& c, const Field& f, PdGainsConfig& s) {
+       s.kd_a_s_per_rad = c.nonNegative(f);
+     }},
+}};
+
+const std::array<FieldSpec<PlantConfig>, 9> kPlantFields{{
+    {"torque_constant_nm_per_a", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.torque_constant_nm_per_a = c.positive(f);
+     }},
+    {"back_emf_v_s_per_rad", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.back_emf_v_s_per_rad = c.positive(f);
+     }},
+    {"winding_resistance_ohm", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.winding_resistance_ohm = c.positive(f);
+     }},
+    {"rotor_inertia_kg_m2", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.rotor_inertia_kg_m2 = c.positive(f);
+     }},
+    {"link_inertia_kg_m2", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.link_inertia_kg_m2 = c.positive(f);
+     }},
+    {"viscous_nm_s_per_rad", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.viscous_nm_s_per_rad = c.nonNegative(f);
+     }},
+    {"coulomb_nm", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) { s.coulomb_nm = c.nonNegative(f); }},
+    {"amplifier_gain_v_per_v", true,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.amplifier_gain_v_per_v = c.positive(f);
+     }},
+    {"adc_noise_a", false,
+     [](const YamlContext& c, const Field& f, PlantConfig& s) {
+       s.adc_noise_a = c.nonNegative(f);
+     }},
+}};
+
+// --- robot-wide sections ---------------------------------------------------------
+
+const std::array<FieldSpec<SafetyConfig>, 8> kSafetyFields{{
+    {"setpoint_timeout_s", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.setpoint_timeout_s = c.positive(f);
+     }},
+    {"overrun_fault_limit", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.overrun_fault_limit = static_cast<unsigned>(c.integer(f, 1, 1'000'000));
+     }},
+    {"encoder_jump_rad", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.encoder_jump_rad = c.positive(f);
+     }},
+    {"stuck_encoder_time_s", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.stuck_encoder_time_s = c.positive(f);
+     }},
+    {"stuck_encoder_current_a", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.stuck_encoder_current_a = c.nonNegative(f);
+     }},
+    {"position_margin_rad", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.position_margin_rad = c.nonNegative(f);
+     }},
+    {"enable_ramp_s", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.enable_ramp_s = c.nonNegative(f);
+     }},
+    {"hold_damping_a_s_per_rad", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.hold_damping_a_s_per_rad = c.nonNegative(f);
+     }},
+}};
+
+// Scalar top-level keys; the structured ones are read by hand below.
+const std::array<FieldSpec<RobotConfig>, 6> kRobotScalarFields{{
+    {"name", true,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) { s.name = c.identifier(f); }},
+    {"period_ns", true,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) {
+       s.period_ns = c.integer(f, 1, kMaxPeriodNs);
+     }},
+    {"rt_priority", true,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) {
+       s.rt_priority = static_cast<int>(c.integer(f, 1, 99));
+     }},
+    {"cpu", false,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) {
+       s.cpu = static_cast<int>(c.integer(f, -1, kMaxCpu));
+     }},
+    {"velocity_filter_hz", false,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) {
+       s.velocity_filter_hz = c.positive(f);
+     }},
+    {"max_overshoot_rad", false,
+     [](const YamlContext& c, const Field& f, RobotConfig& s) {
+       s.max_overshoot_rad = c.nonNegative(f);
+     }},
+}};
+
+const std::vector<std::string_view> kActuatorSections{"encoder", "adc",   "output",
+                                                      "limits",  "gains", "plant"};
+
+std::vector<std::string_view> actuatorKeys() {
+  std::vector<std::string_view> keys{"name"};
+  keys.insert(keys.end(), kActuatorSections.begin(), kActuatorSections.end());
+  return keys;
+}
+
+const std::vector<std::string_view> kCouplingKeys{"joint", "actuator", "ratio",
+                                                  "link_inertia_kg_m2"};
+
+// A section looked up in the actuator first, then in actuator_defaults.
+class Layered {
+ public:
+  Layered(const YamlContext& ctx, std::optional<MapView> own, std::optional<MapView> defaults,
+          int missing_line, std::string own_path, bool has_defaults_section)
+      : ctx_(&ctx),
+        own_(std::move(own)),
+        defaults_(std::move(defaults)),
+        missing_line_(missing_line),
+        own_path_(std::move(own_path)),
+        has_defaults_section_(has_defaults_section) {}
+
+  [[nodiscard]] std::optional<Field> find(std::string_view key) const {
+    if (own_) {
+      if (auto f = own_->find(key)) {
+        return f;
+      }
+    }
+    if (defaults_) {
+      return defaults_->find(key);
+    }
+    return std::nullopt;
+  }
+
+  /// The field that was used for `key` (for cross-field checks); fails if absent.
+  [[nodiscard]] Field at(std::string_view key) const {
+    std::optional<Field> f = find(key);
+    if (!f) {
+      failMissing(key);
+    }
+    return *f;
+  }
+
+  [[noreturn]] void failMissing(std::string_view key) const {
+    ctx_->fail(
+        missing_line_, joinPath(own_path_, key),
+        has_defaults_section_ ? "missing (give it here or in actuator_defaults)" : "missing");
+  }
+
+ private:
+  const YamlContext* ctx_;
+  std::optional<MapView> own_;
+  std::optional<MapView> defaults_;
+  int missing_line_;
+  std::string own_path_;
+  bool has_defaults_section_;
+};
+
+template <typename S, std::size_t N>
+S readSection(const YamlContext& ctx, const std::array<FieldSpec<S>, N>& specs,
+              const Layered& layers, S out = S{}) {
+  for (const auto& spec : specs) {
+    if (const std::optional<Field> f = layers.find(spec.key)) {
+      spec.read(ctx, *f, out);
+    } else if (spec.required) {
+      layers.failMissing(spec.key);
+    }
+  }
+  return out;
+}
+
+template <typename S, std::size_t N>
+std::optional<MapView> subMap(const YamlContext& ctx, const std::optional<MapView>& parent,
+                              std::string_view key, const std::array<FieldSpec<S>, N>& specs) {
+  if (!parent) {
+    return std::nullopt;
+  }
+  if (const std::optional<Field> f = parent->find(key)) {
+    return MapView(ctx, *f, keysOf(specs));
+  }
+  return std::nullopt;
+}
+
+std::string formatValue(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Checks within one actuator that single fields cannot express.
+void checkActuator(const YamlContext& ctx, const ActuatorConfig& a, const Layered& adc,
+                   const Layered& output, const Layered& limits, double period_s) {
+  if (!(a.adc.volts_max > a.adc.volts_min)) {
+    ctx.fail(adc.at("volts_max"),
+             "must be greater than volts_min (" + formatValue(a.adc.volts_min) + ")");
+  }
+  if (!(a.output.max > a.output.min)) {
+    ctx.fail(output.at("max"), "must be greater than min (" + formatValue(a.output.min) + ")");
+  }
+  // FAULT and ESTOP write zero: zero must be inside the output range.
+  if (a.output.min > 0.0) {
+    ctx.fail(output.at("min"), "must be <= 0 so that a zero output is possible");
+  }
+  if (a.output.max < 0.0) {
+    ctx.fail(output.at("max"), "must be >= 0 so that a zero output is possible");
+  }
+  if (!(a.limits.position_max_rad > a.limits.position_min_rad)) {
+    ctx.fail(limits.at("position_max_rad"), "must be greater than position_min_rad (" +
+                                                formatValue(a.limits.position_min_rad) + ")");
+  }
+  // A current the loop may command must be measurable; otherwise ADC
+  // saturation (a fault) would be normal operation.
+  const auto top = static_cast<std::int32_t>((1U << a.adc.bits) - 1U);
+  const double adc_lo_a = currentFromAdcCode(a.adc, 0);
+  const double adc_hi_a = currentFromAdcCode(a.adc, top);
+  if (!(a.limits.current_max_a < adc_hi_a && -a.limits.current_max_a > adc_lo_a)) {
+    ctx.fail(limits.at("current_max_a"), "exceeds what the A/D channel measures (" +
+                                             formatValue(adc_lo_a) + " .. " +
+                                             formatValue(adc_hi_a) + " A)");
+  }
+  // At start-up the decoder reads the raw counter as a signed count around
+  // offset_rad: every angle within the limits must be representable.
+  const EncoderDecoder decoder(a.encoder);
+  const double rad_per_count = std::abs(decoder.radPerCount());
+  const double half_range = std::ldexp(1.0, static_cast<int>(a.encoder.counter_bits) - 1);
+  const std::string bits = std::to_string(a.encoder.counter_bits);
+  for (const std::string_view key : {"position_min_rad", "position_max_rad"}) {
+    const double q =
+        key == "position_min_rad" ? a.limits.position_min_rad : a.limits.position_max_rad;
+    const double counts = std::abs(q - a.encoder.offset_rad) / rad_per_count;
+    if (!(counts < half_range)) {
+      ctx.fail(limits.at(key), "is " + formatValue(std::round(counts)) +
+                                   " counts from encoder.offset_rad, beyond the " + bits +
+                                   "-bit counter's signed range (" + formatValue(half_range - 1.0) +
+                                   ")");
+    }
+  }
+  // Unwrapping needs less than half the counter range per cycle; keep a 2x
+  // margin at the velocity limit.
+  const double counts_per_cycle = a.limits.velocity_max_rad_s * period_s / rad_per_count;
+  if (!(counts_per_cycle < half_range / 2.0)) {
+    ctx.fail(limits.at("velocity_max_rad_s"),
+             "moves " + formatValue(std::round(counts_per_cycle)) +
+                 " counts per period, too close to half the " + bits +
+                 "-bit counter range for unwrapping (check encoder resolution and counter_bits)");
+  }
+}
+
+struct DefaultsMaps {
+  bool present = false;
+  YAML::Node node;
+  std::optional<MapView> maps[6];  // in kActuatorSections order
+};
+
+template <typename S, std::size_t N>
+void validateDefaultValues(const YamlContext& ctx, const std::optional<MapView>& map,
+                           const std::array<FieldSpec<S>, N>& specs) {
+  if (!map) {
+    return;
+  }
+  S scratch{};
+  for (const auto& spec : specs) {
+    if (const std::optional<Field> f = map->find(spec.key)) {
+      spec.read(ctx, *f, scratch);
+    }
+  }
+}
+
+DefaultsMaps readDefaults(const YamlContext& ctx, const MapView& root) {
+  DefaultsMaps d;
+  const std::optional<Field> f = root.find("actuator_defaults");
+  if (!f) {
+    return d;
+  }
+  d.present = true;
+  d.node = f->node;
+  const std::optional<MapView> view = MapView(ctx, *f, kActuatorSections);
+  d.maps[0] = subMap(ctx, view, "encoder", kEncoderFields);
+  d.maps[1] = subMap(ctx, view, "adc", kAdcFields);
+  d.maps[2] = subMap(ctx, view, "output", kOutputFields);
+  d.maps[3] = subMap(ctx, view, "limits", kLimitsFields);
+  d.maps[4] = subMap(ctx, view, "gains", kGainsFields);
+  d.maps[5] = subMap(ctx, view, "plant", kPlantFields);
+  // Each default value is checked on its own even if every actuator overrides it.
+  validateDefaultValues(ctx, d.maps[0], kEncoderFields);
+  validateDefaultValues(ctx, d.maps[1], kAdcFields);
+  validateDefaultValues(ctx, d.maps[2], kOutputFields);
+  validateDefaultValues(ctx, d.maps[3], kLimitsFields);
+  validateDefaultValues(ctx, d.maps[4], kGainsFields);
+  validateDefaultValues(ctx, d.maps[5], kPlantFields);
+  return d;
+}
+
+struct ReadActuator {
+  ActuatorConfig config;
+  Field name;  // where the name is, for duplicate-name messages
+};
+
+ReadActuator readActuator(const YamlContext& ctx, const Field& entry, const DefaultsMaps& defaults,
+                          double period_s) {
+  const std::optional<MapView> view = MapView(ctx, entry, actuatorKeys());
+  const Field name = view->require("name");
+  ActuatorConfig a;
+  a.name = ctx.identifier(name);
+
+  const auto layered = [&](std::size_t index, std::string_view key, std::optional<MapView> own) {
+    const int missing_line = own ? own->line() : view->line();
+    return Layered(ctx, std::move(own), defaults.maps[index], missing_line, view->childPath(key),
+                   defaults.present);
+  };
+  const Layered encoder = layered(0, "encoder", subMap(ctx, view, "encoder", kEncoderFields));
+  const Layered adc = layered(1, "adc", subMap(ctx, view, "adc", kAdcFields));
+  const Layered output = layered(2, "output", subMap(ctx, view, "output", kOutputFields));
+  const Layered limits = layered(3, "limits", subMap(ctx, view, "limits", kLimitsFields));
+  const Layered gains = layered(4, "gains", subMap(ctx, view, "gains", kGainsFields));
+  const Layered plant = layered(5, "plant", subMap(ctx, view, "plant", kPlantFields));
+
+  a.encoder = readSection(ctx, kEncoderFields, encoder);
+  a.adc = readSection(ctx, kAdcFields, adc);
+  a.output = readSection(ctx, kOutputFields, output);
+  a.limits = readSection(ctx, kLimitsFields, limits);
+  a.gains = readSection(ctx, kGainsFields, gains);
+  a.plant = readSection(ctx, kPlantFields, plant);
+  checkActuator(ctx, a, adc, output, limits, period_s);
+  return {std::move(a), name};
+}
+
+std::string indexPath(const std::string& list, std::size_t i) {
+  return list + '[' + std::to_string(i) + ']';
+}
+
+std::vector<ActuatorConfig> readActuators(const YamlContext& ctx, const MapView& root,
+                                          const DefaultsMaps& defaults, double period_s) {
+  const Field list = root.require("actuators");
+  ctx.requireSequence(list);
+  if (list.node.size() < 1 || list.node.size() > kMaxJoints) {
+    ctx.fail(list, "must list 1 to " + std::to_string(kMaxJoints) + " actuators, got " +
+                       std::to_string(list.node.size()));
+  }
+  std::vector<ActuatorConfig> actuators;
+  std::vector<int> name_lines;
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const Field entry{list.node[i], indexPath(list.path, i)};
+    ReadActuator a = readActuator(ctx, entry, defaults, period_s);
+    for (std::size_t j = 0; j < actuators.size(); ++j) {
+      if (actuators[j].name == a.config.name) {
+        ctx.fail(a.name, "duplicate actuator name '" + a.config.name + "' (first at line " +
+                             std::to_string(name_lines[j]) + ")");
+      }
+    }
+    name_lines.push_back(YamlContext::lineOf(a.name.node));
+    actuators.push_back(std::move(a.config));
+  }
+  return actuators;
+}
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::vector<std::string> readJoints(const YamlContext& ctx, const MapView& root,
+                                    const std::vector<ActuatorConfig>& actuators) {
+  std::vector<std::string> joints;
+  const std::optional<Field> list = root.find("joints");
+  if (!list) {  // no coupled joints: the kinematic joints are the actuators
+    for (const ActuatorConfig& a : actuators) {
+      joints.push_back(a.name);
+    }
+    return joints;
+  }
+  ctx.requireSequence(*list);
+  if (list->node.size() < 1 || list->node.size() > kMaxJoints) {
+    ctx.fail(*list, "must list 1 to " + std::to_string(kMaxJoints) + " joints, got " +
+                        std::to_string(list->node.size()));
+  }
+  std::vector<int> lines;
+  for (std::size_t i = 0; i < list->node.size(); ++i) {
+    const Field entry{list->node[i], indexPath(list->path, i)};
+    std::string name = ctx.identifier(entry);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      if (joints[j] == name) {
+        ctx.fail(entry, "duplicate joint name '" + name + "' (first at line " +
+                            std::to_string(lines[j]) + ")");
+      }
+    }
+    lines.push_back(YamlContext::lineOf(entry.node));
+    joints.push_back(std::move(name));
+  }
+  for (const ActuatorConfig& a : actuators) {
+    if (!contains(joints, a.name)) {
+      ctx.fail(*list, "does not list actuator '" + a.name + "' (every actuator is a joint)");
+    }
+  }
+  return joints;
+}
+
+std::vector<CouplingConfig> readCouplings(const YamlContext& ctx, const MapView& root,
+                                          const std::vector<ActuatorConfig>& actuators,
+                                          const std::vector<std::string>& joints) {
+  std::vector<CouplingConfig> couplings;
+  const std::optional<Field> list = root.find("couplings");
+  if (!list) {
+    return couplings;
+  }
+  ctx.requireSequence(*list);
+  std::vector<std::string> actuator_names;
+  for (const ActuatorConfig& a : actuators) {
+    actuator_names.push_back(a.name);
+  }
+  for (std::size_t i = 0; i < list->node.size(); ++i) {
+    const MapView view(ctx, Field{list->node[i], indexPath(list->path, i)}, kCouplingKeys);
+    CouplingConfig c;
+    const Field joint = view.require("joint");
+    const Field actuator = view.require("actuator");
+    c.joint = ctx.identifier(joint);
+    c.actuator = ctx.identifier(actuator);
+    c.ratio = ctx.nonZero(view.require("ratio"));
+    if (const std::optional<Field> f = view.find("link_inertia_kg_m2")) {
+      c.link_inertia_kg_m2 = ctx.nonNegative(*f);
+    }
+    if (!contains(actuator_names, c.actuator)) {
+      ctx.fail(actuator, "no actuator named '" + c.actuator + "'");
+    }
+    if (!contains(joints, c.joint)) {
+      ctx.fail(joint, "'" + c.joint + "' is not listed in joints");
+    }
+    if (contains(actuator_names, c.joint)) {
+      ctx.fail(joint, "'" + c.joint + "' is an actuator; only a joint without one can be coupled");
+    }
+    for (std::size_t j = 0; j < couplings.size(); ++j) {
+      if (couplings[j].joint == c.joint) {
+        ctx.fail(joint, "'" + c.joint + "' is already coupled by " + indexPath(list->path, j));
+      }
+    }
+    couplings.push_back(std::move(c));
+  }
+  return couplings;
+}
+
+void checkEveryJointIsDriven(const YamlContext& ctx, const MapView& root,
+                             const RobotConfig& robot) {
+  const std::optional<Field> list = root.find("joints");
+  if (!list) {
+    return;
+  }
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const std::string& joint = robot.joints[i];
+    bool driven = false;
+    for (const ActuatorConfig& a : robot.actuators) {
+      driven = driven || a.name == joint;
+    }
+    for (const CouplingConfig& c : robot.couplings) {
+      driven = driven || c.joint == joint;
+    }
+    if (!driven) {
+      ctx.fail(Field{list->node[i], indexPath(list->path, i)},
+               "'" + joint + "' is neither an actuator nor the joint of a coupling");
+    }
+  }
+}
+
+std::vector<std::string_view> rootKeys() {
+  std::vector<std::string_view> keys = keysOf(kRobotScalarFields);
+  keys.insert(keys.end(),
+              {"safety", "actuator_defaults", "actuators", "joints", "couplings", "kinematics"});
+  return keys;
+}
+
+RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
+  const MapView root(ctx, Field{document, ""}, rootKeys());
+  RobotConfig robot;
+  robot.source_file = ctx.file();
+  robot = readSection(ctx, kRobotScalarFields,
+                      Layered(ctx, root, std::nullopt, root.line(), "", false), robot);
+  const double period_s = static_cast<double>(robot.period_ns) * 1e-9;
+
+  // The velocity filter runs at the loop rate: its cut-off must be below Nyquist.
+  if (!(robot.velocity_filter_hz < 0.5 / period_s)) {
+    ctx.fail(root.require("velocity_filter_hz"),
+             "must be below half the loop rate (" + formatValue(0.5 / period_s) + " Hz)");
+  }
+
+  if (const std::optional<Field> f = root.find("safety")) {
+    const MapView safety(ctx, *f, keysOf(kSafetyFields));
+    robot.safety =
+        readSection(ctx, kSafetyFields,
+                    Layered(ctx, safety, std::nullopt, safety.line(), safety.path(), false));
+    if (const std::optional<Field> t = safety.find("setpoint_timeout_s");
+        t && !(robot.safety.setpoint_timeout_s > period_s)) {
+      ctx.fail(*t, "must be longer than one period (" + formatValue(period_s) + " s)");
+    }
+  }
+
+  const DefaultsMaps defaults = readDefaults(ctx, root);
+  robot.actuators = readActuators(ctx, root, defaults, period_s);
+  robot.joints = readJoints(ctx, root, robot.actuators);
+  robot.couplings = readCouplings(ctx, root, robot.actuators, robot.joints);
+  checkEveryJointIsDriven(ctx, root, robot);
+  // `kinematics:` is accepted as a key and left to the host kinematics code.
+  return robot;
+}
+
+}  // namespace
+
+RobotConfig loadRobotConfigFromString(std::string_view text, const std::string& name_for_messages) {
+  const YamlContext ctx(name_for_messages);
+  YAML::Node document;
+  try {
+    document = YAML::Load(std::string(text));
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                      "YAML syntax error: " + e.msg);
+  }
+  try {
+    return parse(ctx, document);
+  } catch (const YAML::Exception& e) {  // not expected: every access is checked first
+    throw ConfigError(name_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1, "", e.msg);
+  }
+}
+
+RobotConfig loadRobotConfig(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw ConfigError(
+        name, 0, "",
+        std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open: no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    throw ConfigError(name, 0, "", std::string("cannot read: ") + std::strerror(errno));
+  }
+  return loadRobotConfigFromString(text, name);
+}
+
+}  // namespace skillsynth::hal

@@ -90,6 +90,17 @@ ActuatorPlantParams plantParamsFromConfig(const RobotConfig& config, std::size_t
   return p;
 }
 
+ActuatorPlant::FreeStep ActuatorPlant::exactFreeStep(double inertia_kg_m2, double damping_nm_s,
+                                                     double h_s) noexcept {
+  FreeStep step;
+  const double x = h_s * damping_nm_s / inertia_kg_m2;
+  step.decay = std::exp(-x);
+  // (1 - e^-x) / B, written with expm1 so that small x loses no digits; B -> 0
+  // gives the undamped h / J.
+  step.gain_s_per_kg_m2 = damping_nm_s > 0.0 ? -std::expm1(-x) / damping_nm_s : h_s / inertia_kg_m2;
+  return step;
+}
+
 void ActuatorPlant::configure(const ActuatorPlantParams& params, double substep_s,
                               double position_rad, double velocity_rad_s) noexcept {
   params_ = params;
@@ -97,6 +108,8 @@ void ActuatorPlant::configure(const ActuatorPlantParams& params, double substep_
   position_rad_ = position_rad;
   velocity_rad_s_ = velocity_rad_s;
   inertia_over_h_ = params_.inertia_kg_m2 / substep_s_;
+  powered_step_ = exactFreeStep(params_.inertia_kg_m2, poweredDampingNmSPerRad(), substep_s_);
+  dead_step_ = exactFreeStep(params_.inertia_kg_m2, params_.viscous_nm_s_per_rad, substep_s_);
   setDrive(0.0, true);
 }
 
@@ -108,7 +121,7 @@ void ActuatorPlant::setDrive(double output, bool powered) noexcept {
   powered_ = powered;
   drive_torque_nm_ = powered_ ? stallTorqueNm() : 0.0;
   damping_nm_s_ = powered_ ? poweredDampingNmSPerRad() : params_.viscous_nm_s_per_rad;
-  inv_free_ = 1.0 / (inertia_over_h_ + damping_nm_s_);
+  free_ = powered_ ? powered_step_ : dead_step_;
 }
 
 double ActuatorPlant::poweredDampingNmSPerRad() const noexcept {
@@ -131,56 +144,57 @@ double ActuatorPlant::currentA() const noexcept {
   return (voltage_v_ - params_.back_emf_v_s_per_rad * motor_rad_s) / params_.winding_resistance_ohm;
 }
 
+namespace {
+
+// Coulomb friction as a 1-D complementarity problem. `trial` is the end-of-step
+// velocity without friction, `friction_dv` the most the friction can change it
+// in one sub-step: if that brings the joint to rest it sticks, else it slides
+// with the full friction opposing.
+double applyCoulomb(double trial, double friction_dv) noexcept {
+  if (std::abs(trial) <= friction_dv) {
+    return 0.0;
+  }
+  return trial - std::copysign(friction_dv, trial);
+}
+
+}  // namespace
+
 void ActuatorPlant::step() noexcept {
   const double h = substep_s_;
-  const double k = params_.stop_stiffness_nm_per_rad;
-  const double c = params_.stop_damping_nm_s_per_rad;
+  const double w0 = velocity_rad_s_;
 
-  // Backward Euler in velocity: a * qd_new = rhs - f_c, with the linear terms in a.
-  const double rhs_free = inertia_over_h_ * velocity_rad_s_ + drive_torque_nm_;
-  double a = inertia_over_h_ + damping_nm_s_;
-  double inv_a = inv_free_;
-  double rhs = rhs_free;
-
-  // Stop contact is decided at the start of the sub-step; the spring acts on
-  // the end-of-step position q + h qd_new, so it is implicit too.
   double penetration_rad = 0.0;
   if (position_rad_ > params_.stop_max_rad) {
     penetration_rad = position_rad_ - params_.stop_max_rad;
   } else if (position_rad_ < params_.stop_min_rad) {
     penetration_rad = position_rad_ - params_.stop_min_rad;
   }
-  const bool contact = penetration_rad != 0.0;
-  if (contact) {
-    a += k * h + c;
-    inv_a = 1.0 / a;
-    rhs -= k * penetration_rad;
-  }
 
-  // Coulomb friction as a 1-D complementarity problem: if the largest friction
-  // impulse can bring the joint to rest, it sticks; else it slides against it.
-  const auto solve = [this](double rhs_nm, double inv) noexcept {
-    const double trial = rhs_nm * inv;
-    const double friction_dv = params_.coulomb_nm * inv;
-    if (std::abs(trial) <= friction_dv) {
-      return 0.0;
-    }
-    return trial - std::copysign(friction_dv, trial);
-  };
-  double velocity_new = solve(rhs, inv_a);
-
-  if (contact) {
-    // A stop pushes, never pulls: if the spring-damper would hold the joint
-    // back while it leaves, the joint separates this sub-step.
-    const double stop_force_nm = -(k * (penetration_rad + h * velocity_new) + c * velocity_new);
+  if (penetration_rad != 0.0) {
+    // Backward Euler with the stop: a * qd_new = rhs - f_c, the spring acting on
+    // the end-of-step position q + h qd_new. Contact is decided at the start of
+    // the sub-step.
+    const double k = params_.stop_stiffness_nm_per_rad;
+    const double c = params_.stop_damping_nm_s_per_rad;
+    const double a = inertia_over_h_ + damping_nm_s_ + k * h + c;
+    const double rhs = inertia_over_h_ * w0 + drive_torque_nm_ - k * penetration_rad;
+    const double w1 = applyCoulomb(rhs / a, params_.coulomb_nm / a);
+    // A stop pushes, never pulls: if the spring-damper would hold the joint back
+    // while it leaves, the joint separates this sub-step (free step below).
+    const double stop_force_nm = -(k * (penetration_rad + h * w1) + c * w1);
     const bool pulling = penetration_rad > 0.0 ? stop_force_nm > 0.0 : stop_force_nm < 0.0;
-    if (pulling) {
-      velocity_new = solve(rhs_free, inv_free_);
+    if (!pulling) {
+      velocity_rad_s_ = w1;
+      position_rad_ += h * w1;
+      return;
     }
   }
 
-  velocity_rad_s_ = velocity_new;
-  position_rad_ += h * velocity_new;
+  // Free motion: exact step of the linear part, friction at the new velocity.
+  const double w1 = applyCoulomb(free_.decay * w0 + free_.gain_s_per_kg_m2 * drive_torque_nm_,
+                                 free_.gain_s_per_kg_m2 * params_.coulomb_nm);
+  velocity_rad_s_ = w1;
+  position_rad_ += 0.5 * h * (w0 + w1);
 }
 
 }  // namespace skillsynth::hal::mock

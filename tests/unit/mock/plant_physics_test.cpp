@@ -95,8 +95,9 @@ TEST(PlantPhysics, RiseFromRestFollowsMechanicalTimeConstant) {
     worst_rel = std::max(worst_rel, std::abs(mock.trueVelocityRadS(0) - expected) / expected);
   }
   std::printf("rise: worst relative velocity error over 1 s = %.2e\n", worst_rel);
-  // Backward Euler's first-order error, about h / (2 tau) = 4e-4 at h = 0.2 ms.
-  EXPECT_LT(worst_rel, 1e-3);
+  // The free linear part is integrated exactly: only rounding remains (backward
+  // Euler would be off by ~h / (2 tau) = 4e-4 here).
+  EXPECT_LT(worst_rel, 1e-9);
 }
 
 TEST(PlantPhysics, StaticFrictionHoldsBelowCoulombTorque) {
@@ -171,14 +172,14 @@ TEST(PlantPhysics, UndrivenJointWithViscousFrictionDecays) {
     const double e = 0.5 * x.inertia * w * w;
     ASSERT_LT(e, energy_j) << "cycle " << k;
     energy_j = e;
-    if (k == 250) {  // t = 0.5 s = 2 tau; BE error ~ (t / tau) (h / tau) / 2 = 8e-4
+    if (k == 250) {  // t = 0.5 s = 2 tau
       const double expected = 5.0 * std::exp(-0.5 * x.b_total / x.inertia);
-      EXPECT_NEAR(w, expected, 1.5e-3 * expected);
+      EXPECT_NEAR(w, expected, 1e-9 * expected);
     }
   }
   // After 1 s = 4 tau the energy is e^-8 of the start (w^2 decays at 2 / tau).
   EXPECT_NEAR(energy_j, std::exp(-8.0) * 0.5 * x.inertia * 25.0,
-              0.01 * std::exp(-8.0) * 0.5 * x.inertia * 25.0);
+              1e-9 * std::exp(-8.0) * 0.5 * x.inertia * 25.0);
 }
 
 // A dead amplifier is an open circuit: no back-EMF braking, only b.
@@ -193,7 +194,7 @@ TEST(PlantPhysics, DeadActuatorDecaysWithViscousFrictionOnly) {
   mock.injectDeadActuator(0);
   (void)runCycles(mock, 3.0, 250);  // the output is ignored; t = 0.5 s = 1 tau_dead
   const double expected = 5.0 * std::exp(-0.5 * x.b_viscous / x.inertia);
-  EXPECT_NEAR(mock.trueVelocityRadS(0), expected, 1e-3 * expected);
+  EXPECT_NEAR(mock.trueVelocityRadS(0), expected, 1e-9 * expected);
   EXPECT_EQ(mock.trueCurrentA(0), 0.0);
 }
 
@@ -219,7 +220,8 @@ TEST(PlantPhysics, CoulombFrictionStopsJointInFiniteTimeAndHoldsIt) {
   const double stopped_at = mock.truePositionRad(0);
   std::printf("coulomb stop: t_stop %.4f s, x %.6f rad (analytic %.6f)\n", t_stop, stopped_at,
               x_stop);
-  EXPECT_NEAR(stopped_at, x_stop, 1e-3 * x_stop);
+  // The stop lands on a sub-step boundary: error below w h^2 / 2 ~ 1e-7 rad.
+  EXPECT_NEAR(stopped_at, x_stop, 1e-6);
   (void)runCycles(mock, 0.0, 1000);
   EXPECT_EQ(mock.trueVelocityRadS(0), 0.0);
   EXPECT_EQ(mock.truePositionRad(0), stopped_at);

@@ -12,18 +12,23 @@
 // integration sub-step, so the current is in quasi-steady state at every
 // sub-step.
 //
-// Integration, per sub-step h: the velocity is advanced implicitly (backward
-// Euler) in every velocity- and position-dependent term, then the position
-// semi-implicitly, q += h * qd_new. Why this and not RK2:
-//  - Coulomb friction is set-valued at qd = 0. Solved implicitly it becomes a
-//    1-D complementarity problem with a closed-form answer (stick when the
-//    friction can absorb the step's impulse, else slide with f_c opposing):
-//    a joint at rest under |tau| <= f_c stays exactly at rest, no chattering.
-//    An explicit scheme needs a smoothing band or a stick-state machine.
-//  - Back-EMF damping (N^2 kt ke / R), viscous friction and the stiff stop
-//    spring-damper are then unconditionally stable whatever the sub-step.
-// The price is first order accuracy: relative error about h / (2 tau) on the
-// mechanical time constant tau = J / b (under 1e-3 for the nominal Gifu plant).
+// Integration, per sub-step h. The output is a zero-order hold over the
+// period, so between Coulomb events and stop contacts the plant is the linear
+// ODE J qd' = F - B qd with constant F, whose exact solution is used:
+//   qd(t + h) = e^(-h B/J) qd(t) + (1 - e^(-h B/J)) / B * (F - f_c)
+// (no discretisation error on the motor/viscous dynamics however stiff the
+// back-EMF damping is; the factors are precomputed, no exp() per cycle).
+// Coulomb friction is set-valued at qd = 0; taken at the end-of-step velocity
+// it becomes a 1-D complementarity problem with a closed-form answer: stick
+// when the largest friction impulse can bring the joint to rest, else slide
+// with f_c opposing. A joint at rest under |tau| <= f_c stays exactly at rest,
+// no chattering (an explicit scheme, RK2 included, needs a smoothing band or a
+// stick-state machine for that). Position: trapezoid on the velocity.
+// In stop contact the stiff spring-damper is taken backward Euler (implicit in
+// velocity and position, q += h qd_new): unconditionally stable for any stop
+// stiffness; accuracy inside a stop does not matter, stability does.
+// Remaining error: Coulomb reversals and stop entries land on sub-step
+// boundaries (at most one sub-step, period / substeps, late).
 
 #include <cstddef>
 
@@ -106,7 +111,17 @@ class ActuatorPlant {
   double drive_torque_nm_ = 0.0;  // N kt V / R while powered
   double damping_nm_s_ = 0.0;     // linear damping of the current drive state
   double inertia_over_h_ = 0.0;   // J / h
-  double inv_free_ = 0.0;         // 1 / (J/h + damping), the free-motion denominator
+  // Exact one-sub-step map of the free linear ODE J qd' = F - B qd:
+  // qd_new = decay * qd + gain * (F - f_c), one per amplifier state.
+  struct FreeStep {
+    double decay = 1.0;
+    double gain_s_per_kg_m2 = 0.0;
+  };
+  [[nodiscard]] static FreeStep exactFreeStep(double inertia_kg_m2, double damping_nm_s,
+                                              double h_s) noexcept;
+  FreeStep powered_step_{};
+  FreeStep dead_step_{};
+  FreeStep free_{};  // the one of the latched state
 };
 
 }  // namespace skillsynth::hal::mock

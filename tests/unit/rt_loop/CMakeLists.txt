@@ -4,3 +4,11 @@ skillsynth_add_gtest(rt_loop_test LABEL unit
   SOURCES latency_histogram_test.cpp cyclictest_format_test.cpp tracking_error_test.cpp
           reference_source_test.cpp rt_setup_test.cpp
   LIBS skillsynth_rt_loop)
+
+# Fixed memory, proven (issue 2): interposed allocator + RUSAGE_THREAD faults
+# over 100 000 cycles. Not under sanitizers: they interpose malloc themselves.
+if(NOT SKILLSYNTH_SANITIZE AND TARGET skillsynth_hal_mock AND EXISTS ${PROJECT_SOURCE_DIR}/rt/src/controller.cpp)
+  skillsynth_add_gtest(rt_zero_alloc_test LABEL unit
+    SOURCES zero_alloc_test.cpp
+    LIBS skillsynth_rt_loop skillsynth_hal_mock)
+endif()

@@ -1,0 +1,257 @@
+// Fixed memory, proven: after start-up the RT thread neither allocates nor
+// frees heap memory and takes no page fault, over 100 000 free-running cycles
+// of the full loop (Gifu Hand config, mock plant, controller, executive, the
+// built-in sine reference polled on the loop thread).
+//
+// malloc/free/calloc/realloc, the aligned allocators and every operator
+// new/delete are interposed in this binary and counted per thread; the RT
+// thread's counts are read by the executive's loop_begin/loop_end hooks, and
+// its minor faults come from getrusage(RUSAGE_THREAD) around the loop.
+
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <new>
+
+#include "skillsynth/hal/mock/mock_hardware.hpp"
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/rt/controller.hpp"
+#include "skillsynth/rt/cyclic_executive.hpp"
+#include "skillsynth/rt/reference_source.hpp"
+#include "skillsynth/rt/rt_setup.hpp"
+
+// ---- The interposed allocator: glibc's own entry points underneath.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void __libc_free(void* ptr);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+// constinit primitives in the executable's static TLS: reading them from
+// inside malloc never calls back into the allocator.
+constinit thread_local std::uint64_t t_allocs = 0;
+constinit thread_local std::uint64_t t_frees = 0;
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  ++t_allocs;
+  return __libc_malloc(size);
+}
+void free(void* ptr) {
+  if (ptr != nullptr) {
+    ++t_frees;
+  }
+  __libc_free(ptr);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  ++t_allocs;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) {
+  ++t_allocs;
+  return __libc_realloc(ptr, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  ++t_allocs;
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  ++t_allocs;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  ++t_allocs;
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) {
+    return ENOMEM;
+  }
+  *out = p;
+  return 0;
+}
+}
+
+namespace {
+void* countedNew(std::size_t size) {
+  ++t_allocs;
+  void* p = __libc_malloc(size == 0 ? 1 : size);
+  if (p == nullptr) {
+    throw std::bad_alloc();
+  }
+  return p;
+}
+void* countedAlignedNew(std::size_t size, std::align_val_t alignment) {
+  ++t_allocs;
+  void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
+  if (p == nullptr) {
+    throw std::bad_alloc();
+  }
+  return p;
+}
+void countedDelete(void* p) noexcept {
+  if (p != nullptr) {
+    ++t_frees;
+  }
+  __libc_free(p);
+}
+}  // namespace
+
+void* operator new(std::size_t size) {
+  return countedNew(size);
+}
+void* operator new[](std::size_t size) {
+  return countedNew(size);
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++t_allocs;
+  return __libc_malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  ++t_allocs;
+  return __libc_malloc(size == 0 ? 1 : size);
+}
+void* operator new(std::size_t size, std::align_val_t a) {
+  return countedAlignedNew(size, a);
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return countedAlignedNew(size, a);
+}
+void operator delete(void* p) noexcept {
+  countedDelete(p);
+}
+void operator delete[](void* p) noexcept {
+  countedDelete(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  countedDelete(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  countedDelete(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  countedDelete(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  countedDelete(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  countedDelete(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  countedDelete(p);
+}
+
+namespace skillsynth::rt {
+namespace {
+
+constexpr std::uint64_t kCycles = 100'000;
+
+struct Probe {
+  ReferenceSource* reference = nullptr;
+  std::uint64_t allocs_begin = 0;
+  std::uint64_t frees_begin = 0;
+  std::uint64_t allocs_end = 0;
+  std::uint64_t frees_end = 0;
+};
+
+void beforeCycle(void* context, std::uint64_t /*cycle*/, std::int64_t now_ns) noexcept {
+  static_cast<Probe*>(context)->reference->pollFromLoop(now_ns);
+}
+void loopBegin(void* context) noexcept {
+  auto* p = static_cast<Probe*>(context);
+  p->allocs_begin = t_allocs;
+  p->frees_begin = t_frees;
+}
+void loopEnd(void* context) noexcept {
+  auto* p = static_cast<Probe*>(context);
+  p->allocs_end = t_allocs;
+  p->frees_end = t_frees;
+}
+
+std::filesystem::path gifuConfig() {
+  const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
+  return std::filesystem::path(src != nullptr ? src : ".") / "config" / "gifu_hand.yaml";
+}
+
+TEST(RtZeroAlloc, TheCounterSeesAllocations) {
+  const std::uint64_t before = t_allocs;
+  auto p = std::make_unique<int>(3);
+  void* q = std::malloc(10);
+  std::free(q);
+  EXPECT_EQ(t_allocs - before, 2U)
+      << "the interposition is not in effect: the test would be vacuous";
+  EXPECT_EQ(*p, 3);
+}
+
+TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFault) {
+  const hal::RobotConfig config = hal::loadRobotConfig(gifuConfig());
+
+  // Process set-up as skillsynth-rt does it. mlockall may be refused without
+  // privileges (no CAP_IPC_LOCK, small RLIMIT_MEMLOCK): the allocation
+  // count is checked regardless, the page faults only when memory is locked.
+  const RtStepResult locked = lockMemory();
+  const RtStepResult malloc_tuned = tuneMalloc();
+  EXPECT_TRUE(malloc_tuned.ok) << malloc_tuned.detail;
+
+  auto hardware = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+  auto controller = std::make_unique<Controller>(config, ControllerOptions{});
+  auto channels = std::make_unique<ControllerChannels>();
+  ReferenceOptions ref_options;
+  ref_options.kind = ReferenceKind::kSine;
+  auto reference = std::make_unique<ReferenceSource>(config, ref_options, *channels);
+
+  ExecutiveOptions options;
+  options.mode = ClockMode::kFreeRun;
+  options.period_ns = config.period_ns;
+  options.max_cycles = kCycles;
+  options.free_run_start_ns = 1'000'000'000;
+  options.rt.priority = config.rt_priority;
+  auto executive = std::make_unique<CyclicExecutive>(*controller, *hardware, *channels, options);
+  Probe probe;
+  probe.reference = reference.get();
+  executive->setHooks(LoopHooks{&probe, &beforeCycle, &loopBegin, &loopEnd});
+
+  hardware->start();
+  const RtSetupReport thread_setup = executive->start(/*allow_refused=*/true);
+  ASSERT_TRUE(executive->waitForEnd(std::chrono::seconds(120))) << "loop did not end";
+  executive->stop();
+  hardware->stop();
+
+  const ExecutiveStats& stats = executive->stats();
+  ASSERT_EQ(stats.cycles, kCycles);
+  // The loop really did the work: the stream reached the controller, which
+  // is tracking it (not parked in DISABLED or FAULT with zero outputs).
+  EXPECT_GT(stats.setpoints_offered, kCycles * 2 / 1000 * 30 - 10);
+  EXPECT_EQ(stats.commands_applied, 1U);
+  EXPECT_EQ(controller->status().state, SafetyState::kEnabled)
+      << "fault " << toString(controller->status().fault);
+
+  EXPECT_EQ(probe.allocs_end - probe.allocs_begin, 0U) << "heap allocations on the RT thread";
+  EXPECT_EQ(probe.frees_end - probe.frees_begin, 0U) << "heap frees on the RT thread";
+  std::printf(
+      "RT thread: %llu cycles, %llu allocations, %llu frees, %lld minor faults, "
+      "%lld major faults (mlockall %s; thread set-up %s)\n",
+      static_cast<unsigned long long>(stats.cycles),
+      static_cast<unsigned long long>(probe.allocs_end - probe.allocs_begin),
+      static_cast<unsigned long long>(probe.frees_end - probe.frees_begin),
+      static_cast<long long>(stats.rt_thread_minor_faults),
+      static_cast<long long>(stats.rt_thread_major_faults), locked.detail.c_str(),
+      thread_setup.allOk() ? "ok" : thread_setup.describeFailures().c_str());
+  ASSERT_GE(stats.rt_thread_minor_faults, 0);
+  EXPECT_EQ(stats.rt_thread_major_faults, 0);
+  if (locked.ok) {
+    EXPECT_EQ(stats.rt_thread_minor_faults, 0) << "page faults on the RT thread";
+  } else {
+    std::printf("mlockall refused (%s): minor faults not asserted\n", locked.detail.c_str());
+  }
+}
+
+}  // namespace
+}  // namespace skillsynth::rt

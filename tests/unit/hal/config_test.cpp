@@ -2,6 +2,7 @@
 // of bad input, each asserting the exact `file:line: field: problem`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -434,6 +435,76 @@ TEST(RobotConfigErrors, FileNameAppearsInMessages) {
     EXPECT_EQ(std::string(e.what()), path.string() + ":3: rt_priority: must be in 1..99, got 120");
   }
   std::filesystem::remove(path);
+}
+
+// --- every edit either loads a valid description or fails cleanly ---------------
+
+// What any description the loader accepts must satisfy.
+void expectValid(const RobotConfig& c, const std::string& context) {
+  SCOPED_TRACE(context);
+  EXPECT_GT(c.period_ns, 0);
+  EXPECT_LE(c.period_ns, 100'000'000);
+  EXPECT_GE(c.rt_priority, 1);
+  EXPECT_LE(c.rt_priority, 99);
+  ASSERT_GE(c.actuators.size(), 1U);
+  ASSERT_LE(c.actuators.size(), kMaxJoints);
+  for (const ActuatorConfig& a : c.actuators) {
+    EXPECT_GT(a.encoder.counts_per_rev, 0.0);
+    EXPECT_NE(a.encoder.gear_ratio, 0.0);
+    EXPECT_TRUE(a.encoder.sign == 1 || a.encoder.sign == -1);
+    EXPECT_TRUE(a.encoder.counter_bits == 16 || a.encoder.counter_bits == 24 ||
+                a.encoder.counter_bits == 32);
+    EXPECT_LT(a.adc.volts_min, a.adc.volts_max);
+    EXPECT_LE(a.output.min, 0.0);
+    EXPECT_GE(a.output.max, 0.0);
+    EXPECT_LT(a.output.min, a.output.max);
+    EXPECT_LT(a.limits.position_min_rad, a.limits.position_max_rad);
+    EXPECT_GT(a.limits.current_max_a, 0.0);
+    EXPECT_GE(a.gains.kp_a_per_rad, 0.0);
+    EXPECT_GE(a.gains.kd_a_s_per_rad, 0.0);
+    EXPECT_GT(a.plant.winding_resistance_ohm, 0.0);
+  }
+  for (const ActuatorConfig& a : c.actuators) {
+    EXPECT_NE(std::find(c.joints.begin(), c.joints.end(), a.name), c.joints.end());
+  }
+  for (const CouplingConfig& k : c.couplings) {
+    EXPECT_NE(std::find(c.joints.begin(), c.joints.end(), k.joint), c.joints.end());
+    EXPECT_NE(k.ratio, 0.0);
+  }
+}
+
+TEST(RobotConfigRobustness, EveryLineDeletedOrGarbledFailsCleanly) {
+  const char* garbage[] = {
+      "",      "x",    "-1",  "0",    "1e400", "[1, 2]", "{a: 1}",
+      "\"q\"", ".nan", "- 3", "&a 1", "*nope", "0x10",   "99999999999999999999"};
+  std::istringstream in(kBase);
+  std::string line;
+  std::size_t failures = 0;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::vector<std::string> variants{""};  // the line deleted
+    const std::size_t colon = line.find(':');
+    for (const char* g : garbage) {
+      if (colon != std::string::npos) {
+        variants.push_back(line.substr(0, colon + 1) + " " + g);
+      }
+      variants.push_back(line + g);
+    }
+    for (const std::string& v : variants) {
+      const std::string context = "line " + std::to_string(n) + " -> '" + v + "'";
+      try {
+        expectValid(loadRobotConfigFromString(edit({{n, v}}), "test.yaml"), context);
+      } catch (const ConfigError& e) {
+        ++failures;
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("test.yaml", 0), 0U) << context << ": " << what;
+        EXPECT_GE(e.line(), 0) << context;
+        EXPECT_FALSE(e.problem().empty()) << context;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << context << ": not a ConfigError: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(failures, 500U);  // most edits are errors; the loop must have run
 }
 
 // --- the shipped robot descriptions ---------------------------------------------

@@ -33,8 +33,8 @@ constexpr std::int64_t kMaxCpu = 1023;              // CPU_SETSIZE - 1
 template <typename S>
 struct FieldSpec {
   std::string_view key;
-  bool required;
-  void (*read)(const YamlContext&, const Field&, S&);
+  bool required = false;
+  void (*read)(const YamlContext&, const Field&, S&) = nullptr;
 };
 
 template <typename S, std::size_t N>
@@ -541,6 +541,7 @@ std::vector<CouplingConfig> readCouplings(const YamlContext& ctx, const MapView&
   }
   ctx.requireSequence(*list);
   std::vector<std::string> actuator_names;
+  actuator_names.reserve(actuators.size());
   for (const ActuatorConfig& a : actuators) {
     actuator_names.push_back(a.name);
   }

@@ -5,6 +5,7 @@ add_library(skillsynth_hal_mock STATIC
   src/fault_injector.cpp
   src/gaussian_noise.cpp
   src/mock_hardware.cpp
+  src/plant_params.cpp
 )
 target_include_directories(skillsynth_hal_mock PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_hal_mock PUBLIC skillsynth_hal)

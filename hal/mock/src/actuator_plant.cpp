@@ -2,114 +2,59 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 namespace skillsynth::hal::mock {
 namespace {
 
-[[noreturn]] void badField(const RobotConfig& config, std::size_t index, const char* field,
-                           const char* what) {
-  std::string where = config.source_file.empty() ? std::string{"robot config"} : config.source_file;
-  throw std::invalid_argument(where + ": actuators[" + std::to_string(index) + "] (" +
-                              config.actuators[index].name + ")." + field + ": " + what);
+// Coulomb friction as a 1-D complementarity problem. `trial` is the end-of-step
+// velocity without friction, `friction_dv` the most the friction can change it
+// in that step: if that brings the joint to rest it sticks, else it slides
+// with the full friction opposing.
+double applyCoulomb(double trial, double friction_dv) noexcept {
+  if (std::abs(trial) <= friction_dv) {
+    return 0.0;
+  }
+  return trial - std::copysign(friction_dv, trial);
 }
 
-void requirePositive(const RobotConfig& config, std::size_t index, const char* field, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) {
-    badField(config, index, field, "must be a finite value > 0");
-  }
-}
-
-void requireNonNegative(const RobotConfig& config, std::size_t index, const char* field, double v) {
-  if (!(std::isfinite(v) && v >= 0.0)) {
-    badField(config, index, field, "must be a finite value >= 0");
-  }
+double signOf(double v) noexcept {
+  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
 }
 
 }  // namespace
 
-ActuatorPlantParams plantParamsFromConfig(const RobotConfig& config, std::size_t index,
-                                          const HardStopOptions& stops) {
-  if (index >= config.actuators.size()) {
-    throw std::out_of_range("plantParamsFromConfig: actuator index " + std::to_string(index) +
-                            " out of range");
-  }
-  const ActuatorConfig& act = config.actuators[index];
-  const PlantConfig& plant = act.plant;
-  requirePositive(config, index, "plant.torque_constant_nm_per_a", plant.torque_constant_nm_per_a);
-  requireNonNegative(config, index, "plant.back_emf_v_s_per_rad", plant.back_emf_v_s_per_rad);
-  requirePositive(config, index, "plant.winding_resistance_ohm", plant.winding_resistance_ohm);
-  requireNonNegative(config, index, "plant.rotor_inertia_kg_m2", plant.rotor_inertia_kg_m2);
-  requireNonNegative(config, index, "plant.link_inertia_kg_m2", plant.link_inertia_kg_m2);
-  requireNonNegative(config, index, "plant.viscous_nm_s_per_rad", plant.viscous_nm_s_per_rad);
-  requireNonNegative(config, index, "plant.coulomb_nm", plant.coulomb_nm);
-  requireNonNegative(config, index, "plant.adc_noise_a", plant.adc_noise_a);
-  requirePositive(config, index, "encoder.gear_ratio", act.encoder.gear_ratio);
-  if (!std::isfinite(plant.amplifier_gain_v_per_v)) {
-    badField(config, index, "plant.amplifier_gain_v_per_v", "must be finite");
-  }
-  if (!(act.output.min <= act.output.max)) {
-    badField(config, index, "output.min", "must be <= output.max");
-  }
-
-  ActuatorPlantParams p;
-  const double n = act.encoder.gear_ratio;
-  // Reflected inertia: the rotor turns N times faster, so it weighs N^2 on the
-  // joint; a coupled link turning `ratio` times the joint weighs ratio^2.
-  double coupled_kg_m2 = 0.0;
-  for (const CouplingConfig& c : config.couplings) {
-    if (c.actuator == act.name) {
-      coupled_kg_m2 += c.ratio * c.ratio * c.link_inertia_kg_m2;
-    }
-  }
-  p.inertia_kg_m2 = plant.link_inertia_kg_m2 + n * n * plant.rotor_inertia_kg_m2 + coupled_kg_m2;
-  requirePositive(config, index, "plant (link + N^2 rotor + coupled inertia)", p.inertia_kg_m2);
-  p.viscous_nm_s_per_rad = plant.viscous_nm_s_per_rad;
-  p.coulomb_nm = plant.coulomb_nm;
-  p.torque_constant_nm_per_a = plant.torque_constant_nm_per_a;
-  p.back_emf_v_s_per_rad = plant.back_emf_v_s_per_rad;
-  p.winding_resistance_ohm = plant.winding_resistance_ohm;
-  p.gear_ratio = n;
-  p.amplifier_gain_v_per_v = plant.amplifier_gain_v_per_v;
-  p.output_min = act.output.min;
-  p.output_max = act.output.max;
-  p.stop_min_rad = act.limits.position_min_rad - stops.margin_rad;
-  p.stop_max_rad = act.limits.position_max_rad + stops.margin_rad;
-
-  // Stiffness from the worst push the drive can give: the stall torque at full
-  // output then compresses the stop by `penetration_at_stall_rad`.
-  const double full_output = std::max(std::abs(act.output.min), std::abs(act.output.max));
-  const double stall_nm = n * p.torque_constant_nm_per_a * std::abs(p.amplifier_gain_v_per_v) *
-                          full_output / p.winding_resistance_ohm;
-  const double penetration = std::max(stops.penetration_at_stall_rad, 1e-9);
-  // A drive that cannot push at all still needs a stop; 1 N m is then the scale.
-  p.stop_stiffness_nm_per_rad = (stall_nm > 0.0 ? stall_nm : 1.0) / penetration;
-  p.stop_damping_nm_s_per_rad = 2.0 * std::max(stops.damping_ratio, 0.0) *
-                                std::sqrt(p.stop_stiffness_nm_per_rad * p.inertia_kg_m2);
-  return p;
-}
-
-ActuatorPlant::FreeStep ActuatorPlant::exactFreeStep(double inertia_kg_m2, double damping_nm_s,
-                                                     double h_s) noexcept {
-  FreeStep step;
+ActuatorPlant::LinearStep ActuatorPlant::exactLinearStep(double inertia_kg_m2, double damping_nm_s,
+                                                         double h_s) noexcept {
+  LinearStep step;
   const double x = h_s * damping_nm_s / inertia_kg_m2;
   step.decay = std::exp(-x);
-  // (1 - e^-x) / B, written with expm1 so that small x loses no digits; B -> 0
-  // gives the undamped h / J.
-  step.gain_s_per_kg_m2 = damping_nm_s > 0.0 ? -std::expm1(-x) / damping_nm_s : h_s / inertia_kg_m2;
+  if (x < 1e-3) {
+    // Series in x: the closed forms below cancel badly as B -> 0 (and divide by
+    // zero at B = 0, the undamped h / J and h^2 / 2J). Truncation < x^3 / 24.
+    step.gain_s_per_kg_m2 = h_s / inertia_kg_m2 * (1.0 - x / 2.0 + x * x / 6.0);
+    step.pos_per_velocity_s = h_s * (1.0 - x / 2.0 + x * x / 6.0);
+    step.pos_per_force_s2_per_kg_m2 = h_s * h_s / inertia_kg_m2 * (0.5 - x / 6.0 + x * x / 24.0);
+  } else {
+    step.gain_s_per_kg_m2 = -std::expm1(-x) / damping_nm_s;
+    step.pos_per_velocity_s = inertia_kg_m2 * step.gain_s_per_kg_m2;
+    step.pos_per_force_s2_per_kg_m2 = (h_s - step.pos_per_velocity_s) / damping_nm_s;
+  }
   return step;
 }
 
-void ActuatorPlant::configure(const ActuatorPlantParams& params, double substep_s,
+void ActuatorPlant::configure(const ActuatorPlantParams& params, double period_s, unsigned substeps,
                               double position_rad, double velocity_rad_s) noexcept {
   params_ = params;
-  substep_s_ = substep_s;
+  substeps_ = std::max(substeps, 1U);
+  substep_s_ = period_s / static_cast<double>(substeps_);
   position_rad_ = position_rad;
   velocity_rad_s_ = velocity_rad_s;
   inertia_over_h_ = params_.inertia_kg_m2 / substep_s_;
-  powered_step_ = exactFreeStep(params_.inertia_kg_m2, poweredDampingNmSPerRad(), substep_s_);
-  dead_step_ = exactFreeStep(params_.inertia_kg_m2, params_.viscous_nm_s_per_rad, substep_s_);
+  const double j = params_.inertia_kg_m2;
+  powered_substep_ = exactLinearStep(j, poweredDampingNmSPerRad(), substep_s_);
+  powered_period_ = exactLinearStep(j, poweredDampingNmSPerRad(), period_s);
+  dead_substep_ = exactLinearStep(j, params_.viscous_nm_s_per_rad, substep_s_);
+  dead_period_ = exactLinearStep(j, params_.viscous_nm_s_per_rad, period_s);
   setDrive(0.0, true);
 }
 
@@ -121,7 +66,8 @@ void ActuatorPlant::setDrive(double output, bool powered) noexcept {
   powered_ = powered;
   drive_torque_nm_ = powered_ ? stallTorqueNm() : 0.0;
   damping_nm_s_ = powered_ ? poweredDampingNmSPerRad() : params_.viscous_nm_s_per_rad;
-  free_ = powered_ ? powered_step_ : dead_step_;
+  substep_map_ = powered_ ? powered_substep_ : dead_substep_;
+  period_map_ = powered_ ? powered_period_ : dead_period_;
 }
 
 double ActuatorPlant::poweredDampingNmSPerRad() const noexcept {
@@ -144,22 +90,47 @@ double ActuatorPlant::currentA() const noexcept {
   return (voltage_v_ - params_.back_emf_v_s_per_rad * motor_rad_s) / params_.winding_resistance_ohm;
 }
 
-namespace {
-
-// Coulomb friction as a 1-D complementarity problem. `trial` is the end-of-step
-// velocity without friction, `friction_dv` the most the friction can change it
-// in one sub-step: if that brings the joint to rest it sticks, else it slides
-// with the full friction opposing.
-double applyCoulomb(double trial, double friction_dv) noexcept {
-  if (std::abs(trial) <= friction_dv) {
-    return 0.0;
+void ActuatorPlant::advancePeriod() noexcept {
+  if (tryExactPeriod()) {
+    return;
   }
-  return trial - std::copysign(friction_dv, trial);
+  for (unsigned s = 0; s < substeps_; ++s) {
+    substep();
+  }
 }
 
-}  // namespace
+bool ActuatorPlant::tryExactPeriod() noexcept {
+  if (!insideStops(position_rad_)) {
+    return false;
+  }
+  const double w0 = velocity_rad_s_;
+  const double fc = params_.coulomb_nm;
+  double direction = signOf(w0);
+  if (direction == 0.0) {
+    if (std::abs(drive_torque_nm_) <= fc) {
+      return true;  // at rest and static friction holds: exactly nothing moves
+    }
+    direction = signOf(drive_torque_nm_);  // breaks away the way it is pushed
+  }
+  const double force_nm = drive_torque_nm_ - fc * direction;
+  const double w1 = period_map_.decay * w0 + period_map_.gain_s_per_kg_m2 * force_nm;
+  // qd is monotone over the period (exponential approach to a constant), so
+  // the same sign at both ends means it never stopped or reversed inside.
+  if (w1 * direction <= 0.0) {
+    return false;
+  }
+  // q is monotone too: inside the stops at both ends means inside throughout.
+  const double q1 = position_rad_ + period_map_.pos_per_velocity_s * w0 +
+                    period_map_.pos_per_force_s2_per_kg_m2 * force_nm;
+  if (!insideStops(q1)) {
+    return false;
+  }
+  velocity_rad_s_ = w1;
+  position_rad_ = q1;
+  return true;
+}
 
-void ActuatorPlant::step() noexcept {
+void ActuatorPlant::substep() noexcept {
   const double h = substep_s_;
   const double w0 = velocity_rad_s_;
 
@@ -190,11 +161,22 @@ void ActuatorPlant::step() noexcept {
     }
   }
 
-  // Free motion: exact step of the linear part, friction at the new velocity.
-  const double w1 = applyCoulomb(free_.decay * w0 + free_.gain_s_per_kg_m2 * drive_torque_nm_,
-                                 free_.gain_s_per_kg_m2 * params_.coulomb_nm);
+  // Free motion: exact linear step, friction at the end-of-step velocity.
+  const LinearStep& m = substep_map_;
+  const double w1 = applyCoulomb(m.decay * w0 + m.gain_s_per_kg_m2 * drive_torque_nm_,
+                                 m.gain_s_per_kg_m2 * params_.coulomb_nm);
+  const double direction = signOf(w1);
+  if (params_.coulomb_nm == 0.0 || (direction != 0.0 && direction * w0 >= 0.0)) {
+    // Constant force over the whole sub-step (no friction, or slid one way
+    // throughout): the exact position.
+    position_rad_ +=
+        m.pos_per_velocity_s * w0 +
+        m.pos_per_force_s2_per_kg_m2 * (drive_torque_nm_ - params_.coulomb_nm * direction);
+  } else {
+    // Stopped or reversed inside the sub-step: trapezoid.
+    position_rad_ += 0.5 * h * (w0 + w1);
+  }
   velocity_rad_s_ = w1;
-  position_rad_ += 0.5 * h * (w0 + w1);
 }
 
 }  // namespace skillsynth::hal::mock

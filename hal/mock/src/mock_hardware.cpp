@@ -64,7 +64,8 @@ MockHardware::MockHardware(const RobotConfig& config, const MockOptions& options
     counter_masks_[i] = counterMask(act.encoder.counter_bits);
     adc_top_codes_[i] = adcTopCode(act.adc.bits);
     adc_noise_a_[i] = act.plant.adc_noise_a;
-    plants_[i].configure(plantParamsFromConfig(config, i, options.hard_stops), substep_s_,
+    plants_[i].configure(plantParamsFromConfig(config, i, options.hard_stops),
+                         static_cast<double>(period_ns_) * 1e-9, substeps_,
                          options.initial_position_rad[i], options.initial_velocity_rad_s[i]);
     last_counts_[i] = countsFromJointRad(encoders_[i], plants_[i].positionRad());
   }
@@ -186,10 +187,7 @@ HalStatus MockHardware::writeFromRt(const OutputFrame& frame) noexcept {
     plants_[i].setDrive(valid ? frame.output[i] : 0.0, !faults_.actuatorDeadFromRt(i));
   }
   for (std::size_t i = 0; i < count_; ++i) {
-    ActuatorPlant& plant = plants_[i];
-    for (unsigned s = 0; s < substeps_; ++s) {
-      plant.step();
-    }
+    plants_[i].advancePeriod();
   }
   sim_time_ns_ += period_ns_;
   publishTruth();

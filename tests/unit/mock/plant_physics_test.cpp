@@ -93,11 +93,44 @@ TEST(PlantPhysics, RiseFromRestFollowsMechanicalTimeConstant) {
     const double t = k * kPeriodS;
     const double expected = w_ss * (1.0 - std::exp(-t / tau_s));
     worst_rel = std::max(worst_rel, std::abs(mock.trueVelocityRadS(0) - expected) / expected);
+    // q(t) = w_ss (t - tau (1 - exp(-t / tau)))
+    const double q = w_ss * (t - tau_s * (1.0 - std::exp(-t / tau_s)));
+    ASSERT_NEAR(mock.truePositionRad(0), q, 1e-9 * std::max(q, 1e-3)) << "cycle " << k;
   }
   std::printf("rise: worst relative velocity error over 1 s = %.2e\n", worst_rel);
   // The free linear part is integrated exactly: only rounding remains (backward
   // Euler would be off by ~h / (2 tau) = 4e-4 here).
   EXPECT_LT(worst_rel, 1e-9);
+}
+
+// Sub-steps resolve Coulomb events only: without Coulomb friction the motion
+// is linear and every sub-step count gives the exact answer; with it, the
+// stick/reversal instants land on sub-step boundaries.
+TEST(PlantPhysics, SubstepCountMattersOnlyAtCoulombEvents) {
+  for (const double coulomb_nm : {0.0, 2e-3}) {
+    RobotConfig config = freeConfig();
+    config.actuators[0].plant.coulomb_nm = coulomb_nm;
+    MockOptions coarse;
+    coarse.substeps = 10;
+    MockOptions fine;
+    fine.substeps = 200;
+    MockHardware a(config, coarse);
+    MockHardware b(config, fine);
+    a.start();
+    b.start();
+    OutputFrame out;
+    out.actuator_count = 1;
+    double worst_rad = 0.0;
+    for (int k = 0; k < 1000; ++k) {  // 2 s of a 2 Hz sine: reversals every 0.25 s
+      out.output[0] = 0.5 * std::sin(2.0 * 3.14159265358979 * 2.0 * k * kPeriodS);
+      ASSERT_EQ(a.writeFromRt(out), HalStatus::kOk);
+      ASSERT_EQ(b.writeFromRt(out), HalStatus::kOk);
+      worst_rad = std::max(worst_rad, std::abs(a.truePositionRad(0) - b.truePositionRad(0)));
+    }
+    std::printf("coulomb %.0e N m: 10 vs 200 sub-steps differ by at most %.3e rad\n", coulomb_nm,
+                worst_rad);
+    EXPECT_LT(worst_rad, coulomb_nm == 0.0 ? 1e-12 : 1e-4);
+  }
 }
 
 TEST(PlantPhysics, StaticFrictionHoldsBelowCoulombTorque) {

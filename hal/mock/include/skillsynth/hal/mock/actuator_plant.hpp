@@ -12,23 +12,28 @@
 // integration sub-step, so the current is in quasi-steady state at every
 // sub-step.
 //
-// Integration, per sub-step h. The output is a zero-order hold over the
-// period, so between Coulomb events and stop contacts the plant is the linear
-// ODE J qd' = F - B qd with constant F, whose exact solution is used:
-//   qd(t + h) = e^(-h B/J) qd(t) + (1 - e^(-h B/J)) / B * (F - f_c)
-// (no discretisation error on the motor/viscous dynamics however stiff the
-// back-EMF damping is; the factors are precomputed, no exp() per cycle).
-// Coulomb friction is set-valued at qd = 0; taken at the end-of-step velocity
-// it becomes a 1-D complementarity problem with a closed-form answer: stick
-// when the largest friction impulse can bring the joint to rest, else slide
-// with f_c opposing. A joint at rest under |tau| <= f_c stays exactly at rest,
-// no chattering (an explicit scheme, RK2 included, needs a smoothing band or a
-// stick-state machine for that). Position: trapezoid on the velocity.
-// In stop contact the stiff spring-damper is taken backward Euler (implicit in
-// velocity and position, q += h qd_new): unconditionally stable for any stop
-// stiffness; accuracy inside a stop does not matter, stability does.
-// Remaining error: Coulomb reversals and stop entries land on sub-step
-// boundaries (at most one sub-step, period / substeps, late).
+// Integration. The output is a zero-order hold over the period, so while the
+// joint slides one way and touches no stop, the plant is the linear ODE
+// J qd' = F' - B qd with constant F' = N kt V / R - f_c sign(qd), solved exactly:
+//   qd(t + h) = e^(-h B/J) qd(t) + (1 - e^(-h B/J)) / B * F'
+//   q(t + h)  = q(t) + P qd(t) + Q F',  P = J (1 - e^(-h B/J)) / B,  Q = (h - P) / B
+// with the factors precomputed (no exp() per cycle). No discretisation error on
+// the motor/viscous dynamics, however stiff the back-EMF damping.
+//  - Whole period at once: when the exact period step keeps the sign of qd
+//    (qd is monotone, so no Coulomb event inside) and ends inside the stops,
+//    it is the answer. Otherwise the period is cut into `substeps`:
+//  - Coulomb friction is set-valued at qd = 0; taken at the end-of-sub-step
+//    velocity it is a 1-D complementarity problem with a closed-form answer:
+//    stick when the largest friction impulse can bring the joint to rest, else
+//    slide with f_c opposing. A joint at rest under |tau| <= f_c stays exactly at
+//    rest, no chattering (an explicit scheme, RK2 included, needs a smoothing
+//    band or a stick-state machine for that).
+//  - In stop contact the stiff spring-damper is taken backward Euler (implicit
+//    in velocity and position, q += h qd_new): unconditionally stable for any
+//    stop stiffness; accuracy inside a stop does not matter, stability does.
+// Remaining error: a stick or reversal, and a stop entry, lands on a sub-step
+// boundary (at most period / substeps late); position within such a sub-step
+// is a trapezoid.
 
 #include <cstddef>
 
@@ -76,17 +81,18 @@ class ActuatorPlant {
  public:
   ActuatorPlant() = default;
 
-  /// Sets parameters, sub-step and initial state. Non-RT.
-  void configure(const ActuatorPlantParams& params, double substep_s, double position_rad,
-                 double velocity_rad_s) noexcept;
+  /// Sets parameters, period, sub-steps per period (>= 1) and initial state. Non-RT.
+  void configure(const ActuatorPlantParams& params, double period_s, unsigned substeps,
+                 double position_rad, double velocity_rad_s) noexcept;
 
   /// Latches the motor drive: `output` (clamped to the DAC range; NaN -> 0) and
   /// whether the amplifier is alive. A dead amplifier is an open circuit: no
   /// current, so neither drive torque nor back-EMF braking.
   void setDrive(double output, bool powered) noexcept;
 
-  /// Advances one sub-step under the latched drive.
-  void step() noexcept;
+  /// Advances one period under the latched drive: in one exact step when no
+  /// Coulomb event or stop contact can happen inside it, else in sub-steps.
+  void advancePeriod() noexcept;
 
   /// Winding current now, A (0 when unpowered).
   [[nodiscard]] double currentA() const noexcept;
@@ -102,26 +108,40 @@ class ActuatorPlant {
   [[nodiscard]] double stallTorqueNm() const noexcept;
 
  private:
+  // Exact map of the free linear ODE J qd' = F' - B qd over a time h:
+  // qd_new = decay qd + gain F',  q_new = q + pos_per_velocity qd + pos_per_force F'.
+  struct LinearStep {
+    double decay = 1.0;
+    double gain_s_per_kg_m2 = 0.0;
+    double pos_per_velocity_s = 0.0;
+    double pos_per_force_s2_per_kg_m2 = 0.0;
+  };
+  [[nodiscard]] static LinearStep exactLinearStep(double inertia_kg_m2, double damping_nm_s,
+                                                  double h_s) noexcept;
+  [[nodiscard]] bool tryExactPeriod() noexcept;
+  void substep() noexcept;
+  [[nodiscard]] bool insideStops(double position_rad) const noexcept {
+    return position_rad <= params_.stop_max_rad && position_rad >= params_.stop_min_rad;
+  }
+
   ActuatorPlantParams params_{};
   double substep_s_ = 1e-4;
+  unsigned substeps_ = 1;
   double position_rad_ = 0.0;
   double velocity_rad_s_ = 0.0;
   double voltage_v_ = 0.0;
   bool powered_ = true;
   double drive_torque_nm_ = 0.0;  // N kt V / R while powered
-  double damping_nm_s_ = 0.0;     // linear damping of the current drive state
-  double inertia_over_h_ = 0.0;   // J / h
-  // Exact one-sub-step map of the free linear ODE J qd' = F - B qd:
-  // qd_new = decay * qd + gain * (F - f_c), one per amplifier state.
-  struct FreeStep {
-    double decay = 1.0;
-    double gain_s_per_kg_m2 = 0.0;
-  };
-  [[nodiscard]] static FreeStep exactFreeStep(double inertia_kg_m2, double damping_nm_s,
-                                              double h_s) noexcept;
-  FreeStep powered_step_{};
-  FreeStep dead_step_{};
-  FreeStep free_{};  // the one of the latched state
+  double damping_nm_s_ = 0.0;     // linear damping B of the latched drive state
+  double inertia_over_h_ = 0.0;   // J / h of a sub-step
+  // Per amplifier state (powered: B = b + N^2 kt ke / R; dead: B = b) ...
+  LinearStep powered_substep_{};
+  LinearStep powered_period_{};
+  LinearStep dead_substep_{};
+  LinearStep dead_period_{};
+  // ... and the pair of the latched state.
+  LinearStep substep_map_{};
+  LinearStep period_map_{};
 };
 
 }  // namespace skillsynth::hal::mock

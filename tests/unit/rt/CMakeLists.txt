@@ -7,3 +7,8 @@ skillsynth_add_gtest(rt_control_pieces_test LABEL unit
   SOURCES velocity_filter_test.cpp pd_controller_test.cpp setpoint_interpolator_test.cpp
           enable_ramp_test.cpp safety_supervisor_test.cpp fault_monitor_test.cpp
   LIBS skillsynth_rt_core)
+
+# The Controller as a whole, cycle by cycle on a simulated clock.
+skillsynth_add_gtest(rt_controller_test LABEL unit
+  SOURCES controller_test.cpp
+  LIBS skillsynth_rt_core)

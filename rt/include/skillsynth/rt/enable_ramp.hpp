@@ -50,6 +50,9 @@ class EnableRamp {
   /// follow the blend's product rule; the feed-forward fades in with s.
   [[nodiscard]] static JointReference blend(const Blend& b, double start_rad,
                                             const JointReference& target) noexcept {
+    if (b.s >= 1.0) {
+      return target;  // exactly the stream once the ramp is over
+    }
     const double offset_rad = target.position_rad - start_rad;
     return {start_rad + b.s * offset_rad, b.s * target.velocity_rad_s + b.ds_dt_per_s * offset_rad,
             b.s * target.feedforward_a};

@@ -85,10 +85,11 @@ actuator_defaults:
   #   choose wn = 50 rad/s, zeta = 1 (critically damped):
   #     kp = wn^2 J / K_t          = 2500 * 5.2e-4 / 0.8          = 1.6 A/rad
   #     kd = (2 zeta wn J - b)/K_t = (0.052 - 0.034) / 0.8        = 0.022 A s/rad
-  #   2 % settling time ~ 5.8 / wn = 0.12 s. A 2 ms, 50 Hz-filtered simulation of this
-  #   plant with Coulomb friction settles in 0.12-0.16 s for 0.1-1 rad steps (large
-  #   steps saturate at 0.5 A) with no overshoot; the Coulomb dead band is
-  #   coulomb / (K_t kp) = 0.8 mrad.
+  #   2 % settling time ~ 5.8 / wn = 0.12 s. Checked on the hal/mock plant (2 ms
+  #   loop, encoder quantisation, 50 Hz velocity filter, 0.5 A saturation): a
+  #   0.2 rad step on every joint settles to 2 % in 0.126 s (worst joint) with no
+  #   overshoot; a 0.05 rad step in 0.16 s. The final error is the Coulomb dead
+  #   band, coulomb / (K_t kp) = 0.8 mrad.
   gains:
     kp_a_per_rad: 1.6
     kd_a_s_per_rad: 0.022

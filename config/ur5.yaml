@@ -63,23 +63,28 @@ actuator_defaults:
   #   J = J_link + N^2 J_rotor = 2.0 + 10201 * 1e-5 = 2.1 kg m^2
   #   K_t = N kt = 101 * 0.1 = 10.1 N m/A
   #   wn = 10 rad/s, zeta = 1: kp = wn^2 J / K_t = 20.8 A/rad, kd = 2 wn J / K_t = 4.2 A s/rad
-  #   (2 % settling ~ 0.6 s). The bench mock models a voltage-driven motor; it
-  #   adds the back-EMF damping N^2 kt ke / R and is therefore slower than this.
+  #   (2 % settling ~ 0.6 s; on hal/mock, with friction and the extra damping of
+  #   the plant below, a 0.2 rad step settles in 0.83 s without overshoot).
   gains:
     kp_a_per_rad: 20.8
     kd_a_s_per_rad: 4.2
-  # NOMINAL bench plant. The mock drives motor volts = amplifier gain * output;
-  # with gain = R / units_per_amp = 0.5 / 200 an output maps to the current it
-  # commands at standstill, as the real torque-mode drive does.
+  # NOMINAL bench plant (hal/mock). The mock drives motor volts = amplifier gain *
+  # output through the winding resistance. A torque-mode drive closes a current
+  # loop, which makes it a high-impedance source: the plant models it with a
+  # virtual series resistance of 50 ohm (the winding itself is ~0.5 ohm), so the
+  # back-EMF damping N^2 kt ke / R = 10201 * 0.01 / 50 = 2 N m s/rad stays small
+  # against the PD's K_t kd = 42 N m s/rad, as with the real drive. The amplifier
+  # gain R / units_per_amp = 50 / 200 makes an output command the current it
+  # names at standstill (2000 per mille -> 500 V / 50 ohm = 10 A).
   plant:
     torque_constant_nm_per_a: 0.1
     back_emf_v_s_per_rad: 0.1
-    winding_resistance_ohm: 0.5
+    winding_resistance_ohm: 50.0
     rotor_inertia_kg_m2: 1.0e-5
     link_inertia_kg_m2: 2.0
     viscous_nm_s_per_rad: 0.5
-    coulomb_nm: 0.5
-    amplifier_gain_v_per_v: 0.0025
+    coulomb_nm: 0.2
+    amplifier_gain_v_per_v: 0.25
     adc_noise_a: 0.01
 
 actuators:
@@ -101,12 +106,12 @@ actuators:
     plant: &wrist_plant
       torque_constant_nm_per_a: 0.05
       back_emf_v_s_per_rad: 0.05
-      winding_resistance_ohm: 1.0
+      winding_resistance_ohm: 50.0     # virtual, see actuator_defaults.plant
       rotor_inertia_kg_m2: 2.0e-6
       link_inertia_kg_m2: 0.05
-      viscous_nm_s_per_rad: 0.1
-      coulomb_nm: 0.1
-      amplifier_gain_v_per_v: 0.0025   # 1.0 / 400
+      viscous_nm_s_per_rad: 0.05
+      coulomb_nm: 0.05
+      amplifier_gain_v_per_v: 0.125    # 50 / 400
   - name: wrist_2
     adc: {amps_per_volt: 0.0025}
     output: {units_per_amp: 400.0}
@@ -121,3 +126,19 @@ actuators:
     plant: *wrist_plant
 
 joints: [shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3]
+
+kinematics:
+  model: ur   # closed-form IK (host/kinematics/ur_ik.hpp); numerical IK works too
+  source: "Universal Robots' published DH table: 'DH parameters for calculations of kinematics and dynamics', https://www.universal-robots.com/articles/ur/application-installation/dh-parameters-for-calculations-of-kinematics-and-dynamics/"
+  # Standard DH: A_i = Rz(q_i + theta_offset) Tz(d) Tx(a) Rx(alpha); base = robot base frame
+  # (UR's DH base, not the URDF base_link, which is turned by pi about z), tool = flange.
+  # Joint ranges: +-2 pi on every joint (UR data sheets: +-360 deg).
+  base: {xyz_m: [0, 0, 0], rpy_rad: [0, 0, 0]}
+  tool: {xyz_m: [0, 0, 0], rpy_rad: [0, 0, 0]}
+  joints:
+    - {name: shoulder_pan, d_m: 0.089159, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
+    - {name: shoulder_lift, d_m: 0, a_m: -0.425, alpha_rad: 0.0, range_rad: [-6.283185307179586, 6.283185307179586]}
+    - {name: elbow, d_m: 0, a_m: -0.39225, alpha_rad: 0.0, range_rad: [-6.283185307179586, 6.283185307179586]}
+    - {name: wrist_1, d_m: 0.10915, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
+    - {name: wrist_2, d_m: 0.09465, a_m: 0, alpha_rad: -1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
+    - {name: wrist_3, d_m: 0.0823, a_m: 0, alpha_rad: 0.0, range_rad: [-6.283185307179586, 6.283185307179586]}

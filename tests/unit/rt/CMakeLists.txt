@@ -12,3 +12,9 @@ skillsynth_add_gtest(rt_control_pieces_test LABEL unit
 skillsynth_add_gtest(rt_controller_test LABEL unit
   SOURCES controller_test.cpp
   LIBS skillsynth_rt_core)
+
+# Mailboxes: semantics, and two threads hammering each (run it under the tsan
+# preset too: cmake --preset tsan -B build/<name>-tsan).
+skillsynth_add_gtest(rt_mailbox_stress_test LABEL unit
+  SOURCES mailbox_test.cpp mailbox_stress_test.cpp
+  LIBS skillsynth_rt_core)

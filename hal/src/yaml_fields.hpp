@@ -58,6 +58,7 @@ class YamlContext {
 
 /// A YAML map whose keys have been checked against an allowed list (unknown
 /// keys and duplicates are errors: a typo must not fall back to a default).
+// NOLINTNEXTLINE(bugprone-exception-escape): yaml-cpp Node assignment is not noexcept
 class MapView {
  public:
   /// Fails unless `field.node` is a map with only `allowed` keys, each once.

@@ -1,7 +1,4 @@
 # skillsynth-rt: the RT process (see rt/app/main.cpp).
-# Transitional guard while the mock HAL and the controller land in parallel.
-if(TARGET skillsynth_hal_mock AND EXISTS ${PROJECT_SOURCE_DIR}/rt/src/controller.cpp)
-  add_executable(skillsynth-rt main.cpp)
-  target_link_libraries(skillsynth-rt PRIVATE skillsynth_rt_loop skillsynth_hal_mock CLI11::CLI11)
-  skillsynth_target(skillsynth-rt)
-endif()
+add_executable(skillsynth-rt main.cpp)
+target_link_libraries(skillsynth-rt PRIVATE skillsynth_rt_loop skillsynth_hal_mock CLI11::CLI11)
+skillsynth_target(skillsynth-rt)

@@ -7,7 +7,7 @@ skillsynth_add_gtest(rt_loop_test LABEL unit
 
 # Fixed memory, proven (issue 2): interposed allocator + RUSAGE_THREAD faults
 # over 100 000 cycles. Not under sanitizers: they interpose malloc themselves.
-if(NOT SKILLSYNTH_SANITIZE AND TARGET skillsynth_hal_mock AND EXISTS ${PROJECT_SOURCE_DIR}/rt/src/controller.cpp)
+if(NOT SKILLSYNTH_SANITIZE)
   skillsynth_add_gtest(rt_zero_alloc_test LABEL unit
     SOURCES zero_alloc_test.cpp
     LIBS skillsynth_rt_loop skillsynth_hal_mock)

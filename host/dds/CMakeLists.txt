@@ -4,6 +4,8 @@ add_library(skillsynth_host_dds STATIC
   src/controller_client.cpp
   src/domain.cpp
   src/endpoints.cpp
+  src/interrupt.cpp
+  src/state_stats.cpp
   src/status_text.cpp
 )
 target_include_directories(skillsynth_host_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

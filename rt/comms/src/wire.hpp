@@ -19,6 +19,20 @@ static_assert(skillsynth_proto_MAX_JOINTS == hal::kMaxJoints,
 static_assert(sizeof(skillsynth_proto_JointArray) == sizeof(hal::JointVector),
               "a wire joint array and a JointVector hold the same doubles");
 
+static_assert(skillsynth_proto_SAFETY_STATE_ENABLED == static_cast<int>(SafetyState::kEnabled) &&
+                  skillsynth_proto_SAFETY_STATE_HOLD == static_cast<int>(SafetyState::kHold) &&
+                  skillsynth_proto_SAFETY_STATE_ESTOP == static_cast<int>(SafetyState::kEstop) &&
+                  skillsynth_proto_SAFETY_STATE_FAULT == static_cast<int>(SafetyState::kFault) &&
+                  skillsynth_proto_SAFETY_STATE_DISABLED ==
+                      static_cast<int>(SafetyState::kDisabled),
+              "proto safety-state numbering must follow rt::SafetyState");
+static_assert(skillsynth_proto_COMMAND_ESTOP == static_cast<int>(CommandKind::kEstop) &&
+                  skillsynth_proto_COMMAND_RESET == static_cast<int>(CommandKind::kReset) &&
+                  skillsynth_proto_COMMAND_ENABLE == static_cast<int>(CommandKind::kEnable),
+              "proto command numbering must follow rt::CommandKind");
+static_assert(skillsynth_proto_SETPOINT_MODE_HOLD == static_cast<int>(SetpointMode::kHold),
+              "proto setpoint modes must follow rt::SetpointMode");
+
 /// True when a sample's robot id addresses `robot` ("" addresses every robot).
 [[nodiscard]] bool addressesRobot(const char* wire_id, std::string_view robot) noexcept;
 

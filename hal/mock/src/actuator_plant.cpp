@@ -50,6 +50,15 @@ void ActuatorPlant::configure(const ActuatorPlantParams& params, double period_s
   position_rad_ = position_rad;
   velocity_rad_s_ = velocity_rad_s;
   inertia_over_h_ = params_.inertia_kg_m2 / substep_s_;
+  torque_per_volt_ =
+      params_.gear_ratio * params_.torque_constant_nm_per_a / params_.winding_resistance_ohm;
+  amps_per_volt_ = 1.0 / params_.winding_resistance_ohm;
+  amps_per_joint_rad_s_ =
+      params_.back_emf_v_s_per_rad * params_.gear_ratio / params_.winding_resistance_ohm;
+  const double stop_terms =
+      params_.stop_stiffness_nm_per_rad * substep_s_ + params_.stop_damping_nm_s_per_rad;
+  contact_inv_powered_ = 1.0 / (inertia_over_h_ + poweredDampingNmSPerRad() + stop_terms);
+  contact_inv_dead_ = 1.0 / (inertia_over_h_ + params_.viscous_nm_s_per_rad + stop_terms);
   const double j = params_.inertia_kg_m2;
   powered_substep_ = exactLinearStep(j, poweredDampingNmSPerRad(), substep_s_);
   powered_period_ = exactLinearStep(j, poweredDampingNmSPerRad(), period_s);
@@ -65,9 +74,9 @@ void ActuatorPlant::setDrive(double output, bool powered) noexcept {
   voltage_v_ = params_.amplifier_gain_v_per_v * clamped;
   powered_ = powered;
   drive_torque_nm_ = powered_ ? stallTorqueNm() : 0.0;
-  damping_nm_s_ = powered_ ? poweredDampingNmSPerRad() : params_.viscous_nm_s_per_rad;
   substep_map_ = powered_ ? powered_substep_ : dead_substep_;
   period_map_ = powered_ ? powered_period_ : dead_period_;
+  contact_inv_ = powered_ ? contact_inv_powered_ : contact_inv_dead_;
 }
 
 double ActuatorPlant::poweredDampingNmSPerRad() const noexcept {
@@ -78,16 +87,14 @@ double ActuatorPlant::poweredDampingNmSPerRad() const noexcept {
 }
 
 double ActuatorPlant::stallTorqueNm() const noexcept {
-  return params_.gear_ratio * params_.torque_constant_nm_per_a * voltage_v_ /
-         params_.winding_resistance_ohm;
+  return torque_per_volt_ * voltage_v_;
 }
 
 double ActuatorPlant::currentA() const noexcept {
   if (!powered_) {
     return 0.0;
   }
-  const double motor_rad_s = params_.gear_ratio * velocity_rad_s_;
-  return (voltage_v_ - params_.back_emf_v_s_per_rad * motor_rad_s) / params_.winding_resistance_ohm;
+  return amps_per_volt_ * voltage_v_ - amps_per_joint_rad_s_ * velocity_rad_s_;
 }
 
 void ActuatorPlant::advancePeriod() noexcept {
@@ -142,14 +149,13 @@ void ActuatorPlant::substep() noexcept {
   }
 
   if (penetration_rad != 0.0) {
-    // Backward Euler with the stop: a * qd_new = rhs - f_c, the spring acting on
+    // Backward Euler with the stop: (J/h + B + k h + c) qd_new = rhs - f_c, the spring acting on
     // the end-of-step position q + h qd_new. Contact is decided at the start of
     // the sub-step.
     const double k = params_.stop_stiffness_nm_per_rad;
     const double c = params_.stop_damping_nm_s_per_rad;
-    const double a = inertia_over_h_ + damping_nm_s_ + k * h + c;
     const double rhs = inertia_over_h_ * w0 + drive_torque_nm_ - k * penetration_rad;
-    const double w1 = applyCoulomb(rhs / a, params_.coulomb_nm / a);
+    const double w1 = applyCoulomb(rhs * contact_inv_, params_.coulomb_nm * contact_inv_);
     // A stop pushes, never pulls: if the spring-damper would hold the joint back
     // while it leaves, the joint separates this sub-step (free step below).
     const double stop_force_nm = -(k * (penetration_rad + h * w1) + c * w1);

@@ -5,4 +5,5 @@ skillsynth_add_gtest(mock_plant_test LABEL unit
     faults_test.cpp
     mock_hardware_test.cpp
     gifu_plant_test.cpp
+    gaussian_noise_test.cpp
   LIBS skillsynth_hal_mock Threads::Threads)

@@ -132,8 +132,14 @@ class ActuatorPlant {
   double voltage_v_ = 0.0;
   bool powered_ = true;
   double drive_torque_nm_ = 0.0;  // N kt V / R while powered
-  double damping_nm_s_ = 0.0;     // linear damping B of the latched drive state
   double inertia_over_h_ = 0.0;   // J / h of a sub-step
+  // Reciprocals precomputed so the cycle multiplies instead of dividing.
+  double torque_per_volt_ = 0.0;       // N kt / R
+  double amps_per_volt_ = 0.0;         // 1 / R
+  double amps_per_joint_rad_s_ = 0.0;  // ke N / R
+  double contact_inv_powered_ = 0.0;   // 1 / (J/h + B + k h + c), backward Euler in a stop
+  double contact_inv_dead_ = 0.0;
+  double contact_inv_ = 0.0;  // the one of the latched state
   // Per amplifier state (powered: B = b + N^2 kt ke / R; dead: B = b) ...
   LinearStep powered_substep_{};
   LinearStep powered_period_{};

@@ -45,10 +45,10 @@ struct Controller::Impl {
   Impl(const hal::RobotConfig& config, const ControllerOptions& options)
       : joint_count(static_cast<std::uint32_t>(config.actuators.size())),
         setpoint_timeout_ns(secondsToNs(config.safety.setpoint_timeout_s)),
+        period_s(static_cast<double>(config.period_ns) * 1e-9),
         interpolator(options.interpolation, joint_count, setpoint_timeout_ns),
         ramp(config.safety.enable_ramp_s),
         monitor(config) {
-    const double period_s = static_cast<double>(config.period_ns) * 1e-9;
     decoders.reserve(joint_count);
     for (std::uint32_t i = 0; i < joint_count; ++i) {
       const hal::ActuatorConfig& a = config.actuators[i];
@@ -65,7 +65,7 @@ struct Controller::Impl {
     }
   }
 
-  void decode(const hal::SensorFrame& sensors) noexcept;
+  void decode(const hal::SensorFrame& sensors, std::int64_t now_ns) noexcept;
   void checkFaults(bool frame_ok, bool overrun_fault, std::int64_t now_ns) noexcept;
   void takeSetpoint(std::int64_t now_ns) noexcept;
   void superviseStream(std::int64_t now_ns) noexcept;
@@ -74,6 +74,7 @@ struct Controller::Impl {
   // Fixed after construction.
   std::uint32_t joint_count;
   std::int64_t setpoint_timeout_ns;
+  double period_s;
   std::vector<hal::EncoderDecoder> decoders;  // sized once, never grows
   hal::PerJoint<hal::AdcConfig> adc{};
   hal::PerJoint<hal::OutputConfig> output{};
@@ -89,6 +90,7 @@ struct Controller::Impl {
 
   // Measurements of the last cycle.
   bool sensors_valid = false;
+  std::int64_t last_read_ns = 0;  // RT time of the last valid read
   hal::PerJoint<std::uint32_t> last_counts{};
   hal::PerJoint<JointMeasurement> measured{};
   hal::JointVector current_a{};
@@ -119,8 +121,13 @@ struct Controller::Impl {
   StatusSnapshot status{};
 };
 
-void Controller::Impl::decode(const hal::SensorFrame& sensors) noexcept {
+void Controller::Impl::decode(const hal::SensorFrame& sensors, std::int64_t now_ns) noexcept {
   const bool first = !sensors_valid;
+  // The encoder difference spans the time since the previous valid read: one
+  // period on time, more after a late cycle or skipped periods.
+  const std::int64_t elapsed_ns = now_ns - last_read_ns;
+  const double elapsed_s = elapsed_ns > 0 ? static_cast<double>(elapsed_ns) * 1e-9 : period_s;
+  last_read_ns = now_ns;
   for (std::uint32_t i = 0; i < joint_count; ++i) {
     const std::uint32_t counts = sensors.encoder_counts[i];
     JointMeasurement& m = measured[i];
@@ -138,7 +145,7 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors) noexcept {
       const double q_rad = decoders[i].update(counts);
       m.step_rad = q_rad - m.position_rad;
       m.position_rad = q_rad;
-      m.velocity_rad_s = filters[i].update(q_rad);
+      m.velocity_rad_s = filters[i].update(q_rad, elapsed_s);
       m.counts_changed = counts != last_counts[i];
     }
     last_counts[i] = counts;
@@ -296,7 +303,7 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
   const bool frame_ok =
       hal_status == hal::HalStatus::kOk && sensors.actuator_count == d.joint_count;
   if (frame_ok) {
-    d.decode(sensors);
+    d.decode(sensors, now_ns);
     d.supervisor.sensorsValid();
   }
   d.checkFaults(frame_ok, overrun_fault, now_ns);

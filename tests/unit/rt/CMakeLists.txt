@@ -18,3 +18,8 @@ skillsynth_add_gtest(rt_controller_test LABEL unit
 skillsynth_add_gtest(rt_mailbox_stress_test LABEL unit
   SOURCES mailbox_test.cpp mailbox_stress_test.cpp
   LIBS skillsynth_rt_core)
+
+# No allocation after construction (operator new/delete counted around the cycles).
+skillsynth_add_gtest(rt_controller_alloc_test LABEL unit
+  SOURCES controller_alloc_test.cpp
+  LIBS skillsynth_rt_core)

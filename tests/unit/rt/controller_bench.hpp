@@ -85,6 +85,9 @@ class ControllerBench {
     }
   }
 
+  /// The executive skipped `n` periods (a late cycle): time moves, no cycle runs.
+  void skipPeriods(int n) { now_ns_ += n * kPeriodNs; }
+
   void command(CommandKind kind) { controller_.applyCommand({kind, ++command_sequence_}); }
 
   /// Offers a position setpoint (both joints) stamped `stamp_ns` on the source clock, now.

@@ -461,6 +461,24 @@ TEST(ControllerFaults, VelocityOnTheCycleTheFilteredEstimatePassesTheLimit) {
   EXPECT_TRUE(bench.outputsZero());
 }
 
+TEST(ControllerTest, SkippedPeriodsDoNotFakeAVelocitySpike) {
+  ControllerBench bench;
+  start(bench);
+  double q = 0.0;
+  for (int k = 0; k < 50; ++k) {  // 2 rad/s, settled
+    q += 0.004;
+    bench.setPosition(0, q);
+    bench.cycle();
+  }
+  ASSERT_NEAR(bench.sample().velocity_rad_s[0], 2.0, 0.01);
+  bench.skipPeriods(2);  // the plant keeps moving over the three periods
+  q += 3 * 0.004;
+  bench.setPosition(0, q);
+  bench.cycle(hal::HalStatus::kOk, true);
+  EXPECT_NEAR(bench.sample().velocity_rad_s[0], 2.0, 0.01);
+  EXPECT_EQ(bench.state(), SafetyState::kDisabled);
+}
+
 TEST(ControllerFaults, OverrunsPastTheConsecutiveLimit) {
   ControllerBench bench;
   enableWithOutput(bench);

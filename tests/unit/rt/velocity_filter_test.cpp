@@ -54,6 +54,15 @@ TEST(VelocityFilterTest, PositionStepDecaysGeometrically) {
   }
 }
 
+TEST(VelocityFilterTest, DifferenceOverTheElapsedTime) {
+  VelocityFilter f(kCutoffHz, kPeriodS);
+  f.reset(0.0);
+  // 8 mrad over two periods is 2 rad/s, not 4.
+  EXPECT_NEAR(f.update(0.008, 2 * kPeriodS), f.alpha() * 2.0, 1e-12);
+  EXPECT_NEAR(f.update(0.012, kPeriodS), f.alpha() * 2.0 + f.alpha() * (2.0 - f.alpha() * 2.0),
+              1e-12);
+}
+
 TEST(VelocityFilterTest, NegativeMotionGivesNegativeVelocity) {
   VelocityFilter f(kCutoffHz, kPeriodS);
   f.reset(0.0);

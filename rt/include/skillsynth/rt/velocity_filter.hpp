@@ -30,16 +30,28 @@ class VelocityFilter {
 
   /// RT. Takes this cycle's position, rad; returns the filtered velocity, rad/s.
   double update(double position_rad) noexcept {
-    const double raw_rad_s = (position_rad - last_position_rad_) * inv_period_s_;
-    last_position_rad_ = position_rad;
-    velocity_rad_s_ += alpha_ * (raw_rad_s - velocity_rad_s_);
-    return velocity_rad_s_;
+    return updateDifference(position_rad, inv_period_s_);
+  }
+
+  /// RT. As update(), over `elapsed_s` > 0 since the previous position (a
+  /// late read, or missed periods): the difference is divided by the time it
+  /// really spans, so lateness does not fake a velocity spike. The smoothing
+  /// factor stays the nominal period's.
+  double update(double position_rad, double elapsed_s) noexcept {
+    return updateDifference(position_rad, 1.0 / elapsed_s);
   }
 
   [[nodiscard]] double velocityRadS() const noexcept { return velocity_rad_s_; }
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
 
  private:
+  double updateDifference(double position_rad, double inv_elapsed_s) noexcept {
+    const double raw_rad_s = (position_rad - last_position_rad_) * inv_elapsed_s;
+    last_position_rad_ = position_rad;
+    velocity_rad_s_ += alpha_ * (raw_rad_s - velocity_rad_s_);
+    return velocity_rad_s_;
+  }
+
   double alpha_ = 1.0;
   double inv_period_s_ = 1.0;
   double last_position_rad_ = 0.0;

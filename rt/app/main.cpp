@@ -1,7 +1,10 @@
 // skillsynth-rt: the RT process. Loads a robot description, builds the HAL,
 // the controller and the cyclic executive, sets the process up for real time
-// (rt_setup.hpp), runs the loop fed by a built-in reference for --duration
-// seconds and reports timing, supervisor state and tracking.
+// (rt_setup.hpp), runs the loop fed by the DDS comms thread (--source dds,
+// the default: setpoints, commands, state and status over Cyclone DDS on
+// --domain N, until SIGINT/SIGTERM or --duration) or by a built-in reference
+// (--source reference) for --duration seconds, and reports timing,
+// supervisor state and tracking.
 //
 // Exit status: 0 success; 1 the run failed (RT set-up refused without
 // --allow-non-rt, a fault was reached, the HAL did not start); 2 bad usage or
@@ -21,6 +24,7 @@
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/rt/atomic_file.hpp"
+#include "skillsynth/rt/comms/dds_comms.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/cyclic_executive.hpp"
 #include "skillsynth/rt/cyclictest_format.hpp"
@@ -45,6 +49,11 @@ extern "C" void onSignal(int /*signal*/) {
 struct Arguments {
   std::string robot = "config/gifu_hand.yaml";
   std::string hal = "mock";
+  std::string source = "dds";  // dds | reference
+  std::uint32_t domain = 0;     // DDS domain of --source dds
+  unsigned state_decimation = 1;
+  double status_rate_hz = 10.0;
+  bool duration_given = false;
   std::string reference = "step";
   std::string interpolation = "hold";
   double duration_s = 5.0;
@@ -106,10 +115,23 @@ int run(const Arguments& args) {
   std::unique_ptr<rt::Controller> controller;
   auto channels = std::make_unique<rt::ControllerChannels>();
   std::unique_ptr<rt::ReferenceSource> reference;
+  std::unique_ptr<rt::DdsComms> comms;
+  const bool use_dds = args.source == "dds";
+  if (use_dds && args.free_run) {
+    std::fprintf(stderr, "skillsynth-rt: --free-run needs --source reference\n");
+    return kExitBadInput;
+  }
   try {
     hardware = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
     controller = std::make_unique<rt::Controller>(config, controller_options);
     reference = std::make_unique<rt::ReferenceSource>(config, ref_options, *channels);
+    if (use_dds) {
+      rt::DdsCommsOptions comms_options;
+      comms_options.domain_id = args.domain;
+      comms_options.state_decimation = args.state_decimation;
+      comms_options.status_rate_hz = args.status_rate_hz;
+      comms = std::make_unique<rt::DdsComms>(*channels, config, comms_options);
+    }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "skillsynth-rt: %s: %s\n", args.robot.c_str(), e.what());
     return kExitBadInput;
@@ -172,7 +194,9 @@ int run(const Arguments& args) {
                  "skillsynth-rt: warning: running WITHOUT real-time guarantees "
                  "(--allow-non-rt); latency figures are not those of an RT box\n");
   }
-  if (!args.free_run) {
+  if (use_dds) {
+    comms->start();  // non-RT thread; throws naming the DDS call that failed
+  } else if (!args.free_run) {
     reference->start();
   }
 
@@ -183,11 +207,15 @@ int run(const Arguments& args) {
     if (executive->waitForEnd(std::chrono::milliseconds(50))) {
       break;
     }
-    if (!args.free_run && std::chrono::steady_clock::now() >= t_end) {
+    const bool until_signal = use_dds && !args.duration_given;
+    if (!args.free_run && !until_signal && std::chrono::steady_clock::now() >= t_end) {
       break;
     }
   }
   executive->stop();
+  if (comms) {
+    comms->stop();
+  }
   reference->stop();
   hardware->stop();
   dma_hold.release();
@@ -196,12 +224,17 @@ int run(const Arguments& args) {
   report.robot = config.name;
   report.robot_file = args.robot;
   report.hal = args.hal;
-  report.reference = args.reference;
+  report.reference = use_dds ? "dds" : args.reference;
   report.interpolation = args.interpolation;
   report.rt_ok = setup.allOk();
   report.rt_steps = setup.steps;
   report.setpoints_sent = reference->setpointsSent();
   report.setpoints_rejected = reference->setpointsRejected();
+  if (comms) {
+    const rt::DdsCommsCounters c = comms->counters();
+    report.setpoints_sent = c.setpoints_received;
+    report.setpoints_rejected = c.setpoints_rejected;
+  }
   rt::fillFromExecutive(report, *executive, controller->status(), config);
 
   try {
@@ -237,6 +270,19 @@ int main(int argc, char** argv) {
   app.add_option("--hal", args.hal, "hardware backend: mock (daq, can: not built in this build)")
       ->capture_default_str()
       ->check(CLI::IsMember({"mock", "daq", "can"}));
+  app.add_option("--source", args.source,
+                 "setpoint source: dds (the comms thread on --domain) or reference (built-in)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dds", "reference"}));
+  app.add_option("--domain", args.domain, "DDS domain id of --source dds")->capture_default_str();
+  app.add_option("--state-decimation", args.state_decimation,
+                 "--source dds: publish every N-th cycle's JointState")
+      ->capture_default_str()
+      ->check(CLI::Range(1U, 100000U));
+  app.add_option("--status-rate", args.status_rate_hz,
+                 "--source dds: periodic ControllerStatus rate, Hz (plus on every change)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 1000.0));
   app.add_option("--reference", args.reference,
                  "built-in setpoint stream at 30 Hz: step (on every joint) or sine")
       ->capture_default_str()
@@ -244,7 +290,9 @@ int main(int argc, char** argv) {
   app.add_option("--interpolation", args.interpolation, "setpoint interpolation: hold or linear")
       ->capture_default_str()
       ->check(CLI::IsMember({"hold", "linear"}));
-  app.add_option("--duration", args.duration_s, "run time, s (simulated time with --free-run)")
+  app.add_option("--duration", args.duration_s,
+                 "run time, s (simulated time with --free-run; --source dds: until SIGINT/SIGTERM "
+                 "when not given)")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 1e6));
   app.add_option("--report", args.report_path, "write the run report as JSON to FILE");
@@ -279,6 +327,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
+  args.duration_given = app.count("--duration") > 0;
   try {
     return run(args);
   } catch (const std::exception& e) {

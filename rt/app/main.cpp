@@ -50,7 +50,7 @@ struct Arguments {
   std::string robot = "config/gifu_hand.yaml";
   std::string hal = "mock";
   std::string source = "dds";  // dds | reference
-  std::uint32_t domain = 0;     // DDS domain of --source dds
+  std::uint32_t domain = 0;    // DDS domain of --source dds
   unsigned state_decimation = 1;
   double status_rate_hz = 10.0;
   bool duration_given = false;

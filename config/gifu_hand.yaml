@@ -176,3 +176,38 @@ couplings:
   - {joint: middle_dist, actuator: middle_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: ring_dist, actuator: ring_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: little_dist, actuator: little_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
+
+# Host kinematics (host/kinematics/kinematics_config.hpp; the HAL loader skips this key).
+# Hand frame: origin at the wrist end of the palm, x towards the fingertips, y towards
+# the thumb, z out of the back of the hand. Finger frame: origin on the abduction and
+# proximal flexion axes, x along the straight finger, z dorsal; f_abd turns about z,
+# f_prox/f_mid/f_dist flex about the turned y axis (positive curls towards the palm),
+# f_dist = coupling_ratio * f_mid. Lengths m, angles rad.
+# NOMINAL: Oztop et al. give the structure (thumb 4 DOF, fingers 3 DOF with the distal
+# joint coupled) and the table resolution, not the dimensions. Link lengths and finger
+# bases below are those of a roughly human-sized hand (Gifu Hand III is about human
+# size); joint ranges are the nominal HAL limits above. Replace from the datasheet.
+kinematics:
+  model: gifu_hand
+  finger:                          # shared by index, middle, ring, little (one IK table)
+    links_m: [0.050, 0.030, 0.025] # NOMINAL proximal, middle, distal
+    coupling_ratio: 1.0            # NOMINAL, = couplings above
+    abd_range_rad: [-0.35, 0.35]   # NOMINAL, = actuator limits above
+    prox_range_rad: [-0.17, 1.57]
+    mid_range_rad: [-0.17, 1.57]
+    table: {abduction_bins: 70, flexion_bins: 90}   # Oztop et al.: 567 000 entries
+  fingers:                         # NOMINAL bases in the hand frame
+    - {name: index, base: {xyz_m: [0.095, 0.028, 0.0], rpy_rad: [0, 0, 0.08]}}
+    - {name: middle, base: {xyz_m: [0.100, 0.008, 0.0], rpy_rad: [0, 0, 0.0]}}
+    - {name: ring, base: {xyz_m: [0.095, -0.012, 0.0], rpy_rad: [0, 0, -0.08]}}
+    - {name: little, base: {xyz_m: [0.085, -0.032, 0.0], rpy_rad: [0, 0, -0.16]}}
+  thumb:
+    # NOMINAL: the base sits on the palm's thumb side, turned so thumb_j1 rolls the thumb
+    # about an axis along the palm (opposition); thumb_j2..j4 flex in one plane.
+    # Standard DH: A_i = Rz(q_i + theta_offset) Tz(d) Tx(a) Rx(alpha).
+    base: {xyz_m: [0.030, 0.035, -0.010], rpy_rad: [0, 1.5707963267948966, 0]}
+    joints:
+      - {name: thumb_j1, d_m: 0.0, a_m: 0.0, alpha_rad: 1.5707963267948966, range_rad: [-0.17, 1.57]}
+      - {name: thumb_j2, d_m: 0.0, a_m: 0.045, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}
+      - {name: thumb_j3, d_m: 0.0, a_m: 0.030, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}
+      - {name: thumb_j4, d_m: 0.0, a_m: 0.025, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}

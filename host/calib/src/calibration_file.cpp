@@ -1,0 +1,94 @@
+#include "skillsynth/host/calib/calibration_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <iomanip>
+#include <sstream>
+
+#include "skillsynth/host/calib/numeric_csv.hpp"
+#include "skillsynth/host/input_error.hpp"
+
+namespace skillsynth::host::calib {
+
+PointPairs readPointPairs(const std::string& path, bool with_g) {
+  const NumericCsv csv = readNumericCsv(path);
+  PointPairs pairs;
+  const Eigen::Index n = csv.values.rows();
+  pairs.h_mm.resize(n, 3);
+  pairs.g_mm.resize(with_g ? n : 0, 3);
+  const char* const h_names[3] = {"hx", "hy", "hz"};
+  const char* const g_names[3] = {"gx", "gy", "gz"};
+  for (int k = 0; k < 3; ++k) {
+    pairs.h_mm.col(k) = csv.values.col(csv.require(h_names[k]));
+    if (with_g) {
+      pairs.g_mm.col(k) = csv.values.col(csv.require(g_names[k]));
+    }
+  }
+  pairs.lines = csv.lines;
+  if (n == 0) {
+    throw InputError(locate(path, 0, "no data rows"));
+  }
+  return pairs;
+}
+
+std::string formatCalibrationYaml(const FitResult& fit, const std::string& pairs_file) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "# skillsynth calibrate: [g 1] = [h 1] M (row vectors, mm), fitted from " << pairs_file
+      << "\n";
+  out << "model: " << modelName(fit.model) << "\n";
+  out << "m:\n";
+  for (int r = 0; r < 4; ++r) {
+    out << "  - [" << fit.m(r, 0) << ", " << fit.m(r, 1) << ", " << fit.m(r, 2) << ", "
+        << fit.m(r, 3) << "]\n";
+  }
+  out << std::setprecision(6);
+  out << "scale: " << fit.scale << "\n";
+  out << "points: " << fit.residuals_mm.size() << "\n";
+  out << "rms_mm: " << fit.rms_mm << "\n";
+  out << "max_mm: " << fit.max_mm << "\n";
+  out << "condition_h: " << fit.condition_h << "\n";
+  out << "residuals_mm: [";
+  for (std::size_t i = 0; i < fit.residuals_mm.size(); ++i) {
+    out << (i ? ", " : "") << fit.residuals_mm[i];
+  }
+  out << "]\n";
+  return out.str();
+}
+
+Eigen::Matrix4d readCalibrationYaml(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(locate(path, 0, "cannot read the file"));
+  } catch (const YAML::Exception& e) {
+    throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
+  }
+  const YAML::Node m = root["m"];
+  if (!m || !m.IsSequence() || m.size() != 4) {
+    throw InputError(locate(path, m ? static_cast<std::size_t>(m.Mark().line + 1) : 0,
+                            "'m' must be 4 rows of 4 numbers"));
+  }
+  Eigen::Matrix4d out;
+  for (std::size_t r = 0; r < 4; ++r) {
+    if (!m[r].IsSequence() || m[r].size() != 4) {
+      throw InputError(locate(path, static_cast<std::size_t>(m[r].Mark().line + 1),
+                              "'m' row must have 4 numbers"));
+    }
+    for (std::size_t c = 0; c < 4; ++c) {
+      try {
+        out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = m[r][c].as<double>();
+      } catch (const YAML::Exception&) {
+        throw InputError(locate(path, static_cast<std::size_t>(m[r][c].Mark().line + 1),
+                                "'m' entry is not a number"));
+      }
+    }
+  }
+  if (!out.allFinite()) {
+    throw InputError(locate(path, 0, "'m' has non-finite entries"));
+  }
+  return out;
+}
+
+}  // namespace skillsynth::host::calib

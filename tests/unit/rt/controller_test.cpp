@@ -94,7 +94,7 @@ TEST(ControllerTest, DisabledOutputsExactlyZeroWhateverTheStream) {
   ControllerBench bench;
   start(bench);
   for (int k = 0; k < 50; ++k) {
-    bench.offer(1.0, -1.0, kSource + k * 20 * kMs);
+    bench.offer(1.0, -1.0, kSource + kMs * 20 * k);
     bench.setPosition(0, 0.001 * k);
     bench.cycle();
     ASSERT_EQ(bench.state(), SafetyState::kDisabled);
@@ -152,7 +152,7 @@ TEST(ControllerTest, EnableIntoARunningStreamRampsFromTheMeasuredPosition) {
   double largest0 = 0.0;
   for (int k = 1; k <= 300; ++k) {
     if (k % 10 == 0) {
-      bench.offer(0.8, 0.4, kSource + k * 2 * kMs);  // keep the stream alive
+      bench.offer(0.8, 0.4, kSource + kMs * 2 * k);  // keep the stream alive
     }
     bench.cycle();
     ASSERT_EQ(bench.state(), SafetyState::kEnabled) << k;
@@ -185,7 +185,7 @@ TEST(ControllerTest, AStreamThatStartsLaterRampsFromThenWithoutAJump) {
   EXPECT_EQ(bench.sample().reference_rad[0], held);  // ramp starts now, at 0
   for (int k = 1; k <= 125; ++k) {                   // 250 ms: half the ramp
     if (k % 20 == 0) {
-      bench.offer(0.6, 0.0, kSource + k * 2 * kMs);
+      bench.offer(0.6, 0.0, kSource + kMs * 2 * k);
     }
     bench.cycle();
   }
@@ -220,7 +220,7 @@ TEST(ControllerTest, WatchdogGoesToHoldInTheCycleTheSetpointIsTooOld) {
   EXPECT_NE(bench.outputs().output[0], 0.0);
   // A fresh stream does not leave HOLD by itself ...
   for (int k = 0; k < 50; ++k) {
-    bench.offer(0.5, 0.0, kSource + (k + 1) * 20 * kMs);
+    bench.offer(0.5, 0.0, kSource + kMs * 20 * (k + 1));
     bench.cycle();
     ASSERT_EQ(bench.state(), SafetyState::kHold);
   }
@@ -229,7 +229,7 @@ TEST(ControllerTest, WatchdogGoesToHoldInTheCycleTheSetpointIsTooOld) {
   bench.cycle();
   EXPECT_EQ(bench.state(), SafetyState::kEnabled);
   EXPECT_EQ(bench.sample().reference_rad[0], bench.sample().position_rad[0]);
-  bench.offer(0.5, 0.0, kSource + 51 * 20 * kMs);
+  bench.offer(0.5, 0.0, kSource + kMs * 20 * 51);
   bench.cycle();
   EXPECT_GT(bench.sample().reference_rad[0], bench.sample().position_rad[0]);
   EXPECT_LT(bench.sample().reference_rad[0], 0.5);
@@ -507,7 +507,7 @@ TEST(ControllerFaults, StuckEncoderWhileCommandedAboveHalfTheLimit) {
   int k = 0;
   for (; k < 400 && bench.state() == SafetyState::kEnabled; ++k) {
     if (k % 20 == 0) {
-      bench.offer(1.0, 0.0, kSource + k * 2 * kMs);
+      bench.offer(1.0, 0.0, kSource + kMs * 2 * k);
     }
     bench.cycle();
     if (first_above < 0 && std::fabs(bench.sample().command_a[0]) > 1.0) {
@@ -531,7 +531,7 @@ TEST(ControllerFaults, AMovingEncoderIsNotStuck) {
   const std::uint32_t base = bench.counts(0);
   for (int k = 0; k < 400; ++k) {
     if (k % 20 == 0) {
-      bench.offer(1.0, 0.0, kSource + k * 2 * kMs);
+      bench.offer(1.0, 0.0, kSource + kMs * 2 * k);
     }
     bench.setCounts(0, base + static_cast<std::uint32_t>(k % 2));  // dithers by one count
     bench.cycle();

@@ -83,9 +83,9 @@ TEST(FaultMonitorTest, StuckEncoderAfterItsTimeWhileCommanded) {
   m.counts_changed = false;
   // 0.2 s after the last move = 100 cycles of 2 ms.
   for (int k = 1; k < 100; ++k) {
-    ASSERT_EQ(monitor.checkJoint(0, m, true, k * 2 * kMs), FaultCode::kNone) << k;
+    ASSERT_EQ(monitor.checkJoint(0, m, true, kMs * 2 * k), FaultCode::kNone) << k;
   }
-  EXPECT_EQ(monitor.checkJoint(0, m, true, 100 * 2 * kMs), FaultCode::kEncoderStuck);
+  EXPECT_EQ(monitor.checkJoint(0, m, true, kMs * 2 * 100), FaultCode::kEncoderStuck);
 }
 
 TEST(FaultMonitorTest, StuckNeedsCommandAndArming) {
@@ -94,17 +94,17 @@ TEST(FaultMonitorTest, StuckNeedsCommandAndArming) {
   m.counts_changed = false;
   m.command_a = 1.0;  // not above half the 2 A limit
   for (int k = 0; k <= 300; ++k) {
-    ASSERT_EQ(monitor.checkJoint(0, m, true, k * 2 * kMs), FaultCode::kNone) << k;
+    ASSERT_EQ(monitor.checkJoint(0, m, true, kMs * 2 * k), FaultCode::kNone) << k;
   }
   m.command_a = -1.5;  // above, but outputs are off
   for (int k = 301; k <= 600; ++k) {
-    ASSERT_EQ(monitor.checkJoint(0, m, false, k * 2 * kMs), FaultCode::kNone) << k;
+    ASSERT_EQ(monitor.checkJoint(0, m, false, kMs * 2 * k), FaultCode::kNone) << k;
   }
   // Armed from cycle 601: 0.2 s after the last cycle it did not hold (600).
   for (int k = 601; k < 700; ++k) {
-    ASSERT_EQ(monitor.checkJoint(0, m, true, k * 2 * kMs), FaultCode::kNone) << k;
+    ASSERT_EQ(monitor.checkJoint(0, m, true, kMs * 2 * k), FaultCode::kNone) << k;
   }
-  EXPECT_EQ(monitor.checkJoint(0, m, true, 700 * 2 * kMs), FaultCode::kEncoderStuck);
+  EXPECT_EQ(monitor.checkJoint(0, m, true, kMs * 2 * 700), FaultCode::kEncoderStuck);
 }
 
 TEST(FaultMonitorTest, ExplicitStuckCurrentAndTimerReset) {
@@ -115,11 +115,11 @@ TEST(FaultMonitorTest, ExplicitStuckCurrentAndTimerReset) {
   m.counts_changed = false;
   m.command_a = 0.3;
   for (int k = 0; k < 100; ++k) {
-    ASSERT_EQ(monitor.checkJoint(1, m, true, k * 2 * kMs), FaultCode::kNone) << k;
+    ASSERT_EQ(monitor.checkJoint(1, m, true, kMs * 2 * k), FaultCode::kNone) << k;
   }
   monitor.resetTimers();
-  EXPECT_EQ(monitor.checkJoint(1, m, true, 100 * 2 * kMs), FaultCode::kNone);
-  EXPECT_EQ(monitor.checkJoint(1, m, true, 200 * 2 * kMs), FaultCode::kEncoderStuck);
+  EXPECT_EQ(monitor.checkJoint(1, m, true, kMs * 2 * 100), FaultCode::kNone);
+  EXPECT_EQ(monitor.checkJoint(1, m, true, kMs * 2 * 200), FaultCode::kEncoderStuck);
 }
 
 TEST(FaultMonitorTest, OverrunsPastTheConsecutiveLimit) {

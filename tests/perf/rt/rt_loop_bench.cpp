@@ -66,7 +66,7 @@ std::int64_t enable(const hal::RobotConfig& config, Controller& controller,
   return now;
 }
 
-void BM_ControllerCycle16(benchmark::State& bench) {
+void BM_ControllerCycle16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
   hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
   hw.start();
@@ -94,7 +94,7 @@ void BM_ControllerCycle16(benchmark::State& bench) {
 }
 BENCHMARK(BM_ControllerCycle16);
 
-void BM_FullCycleMock16(benchmark::State& bench) {
+void BM_FullCycleMock16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
   hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
   hw.start();
@@ -141,7 +141,7 @@ void feed(void* context, std::uint64_t cycle, std::int64_t now_ns) noexcept {
   }
 }
 
-void BM_ExecutiveCycleMock16(benchmark::State& bench) {
+void BM_ExecutiveCycleMock16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
   hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
   hw.start();

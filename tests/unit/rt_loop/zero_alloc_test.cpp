@@ -25,6 +25,7 @@
 #include "skillsynth/rt/rt_setup.hpp"
 
 // ---- The interposed allocator: glibc's own entry points underneath.
+// NOLINTBEGIN(bugprone-reserved-identifier,readability-identifier-naming): glibc's names
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void __libc_free(void* ptr);
@@ -32,6 +33,7 @@ void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* ptr, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
+// NOLINTEND(bugprone-reserved-identifier,readability-identifier-naming)
 
 namespace {
 // constinit primitives in the executable's static TLS: reading them from

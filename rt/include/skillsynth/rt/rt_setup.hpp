@@ -34,16 +34,16 @@ struct RtStepResult {
 };
 
 struct RtSetupOptions {
-  int priority = 80;                              ///< SCHED_FIFO priority of the RT thread
-  int cpu = -1;                                   ///< CPU of the RT thread; -1 = no affinity
-  std::size_t stack_prefault_bytes = 256 * 1024;  ///< stack touched in the RT thread
+  int priority = 80;  ///< SCHED_FIFO priority of the RT thread
+  int cpu = -1;       ///< CPU of the RT thread; -1 = no affinity
+  std::size_t stack_prefault_bytes = std::size_t{256} * 1024;  ///< stack touched in the RT thread
   bool lock_memory = true;
   bool hold_cpu_dma_latency = true;
 };
 
 /// The outcome of every step taken, in order.
 struct RtSetupReport {
-  std::vector<RtStepResult> steps;
+  std::vector<RtStepResult> steps{};
 
   /// True when no step was refused.
   [[nodiscard]] bool allOk() const noexcept;

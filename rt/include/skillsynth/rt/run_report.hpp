@@ -34,7 +34,7 @@ struct RunReport {
   std::int64_t period_ns = 0;
   double duration_s = 0.0;  ///< control time from the first to the last cycle
   bool rt_ok = false;       ///< every RT set-up step succeeded
-  std::vector<RtStepResult> rt_steps;
+  std::vector<RtStepResult> rt_steps{};
 
   // Timing.
   ExecutiveStats stats;
@@ -52,7 +52,7 @@ struct RunReport {
 
   // Tracking error over the ENABLED cycles (interpolated reference - measured).
   std::uint64_t tracking_samples = 0;
-  std::vector<JointTrackingReport> tracking;
+  std::vector<JointTrackingReport> tracking{};
 };
 
 /// Fills the timing, tracking and supervisor parts from an ended executive

@@ -1,0 +1,70 @@
+#include "skillsynth/host/traj/gaussian_fit.hpp"
+
+#include <Eigen/SVD>
+#include <limits>
+#include <stdexcept>
+
+namespace skillsynth::host::traj {
+
+GaussianBasis GaussianBasis::uniform(Eigen::Index kernels, double sigma2_s2, double duration_s) {
+  if (kernels < 1 || !(sigma2_s2 > 0.0) || !(duration_s > 0.0)) {
+    throw std::invalid_argument("Gaussian basis needs kernels >= 1, sigma^2 > 0 and T > 0");
+  }
+  GaussianBasis basis;
+  basis.sigma2_s2 = sigma2_s2;
+  basis.centers_s.resize(kernels);
+  for (Eigen::Index k = 1; k <= kernels; ++k) {
+    basis.centers_s[k - 1] = static_cast<double>(k) / static_cast<double>(kernels) * duration_s;
+  }
+  return basis;
+}
+
+Eigen::MatrixXd GaussianBasis::design(const Eigen::VectorXd& t_s) const {
+  Eigen::MatrixXd k(t_s.size(), centers_s.size());
+  const double inv_sigma2 = 1.0 / sigma2_s2;
+  for (Eigen::Index c = 0; c < centers_s.size(); ++c) {
+    k.col(c) = (-(t_s.array() - centers_s[c]).square() * inv_sigma2).exp().matrix();
+  }
+  return k;
+}
+
+double GaussianFit::conditionNumber() const {
+  if (singular_values.size() == 0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double smallest = singular_values[singular_values.size() - 1];
+  return smallest > 0.0 ? singular_values[0] / smallest : std::numeric_limits<double>::infinity();
+}
+
+Eigen::MatrixXd GaussianFit::evaluate(const Eigen::VectorXd& t_s) const {
+  return basis.design(t_s) * weights;
+}
+
+GaussianFit fitGaussians(const GaussianBasis& basis, const Eigen::VectorXd& t_s,
+                         const Eigen::MatrixXd& a, double rcond) {
+  if (t_s.size() == 0 || t_s.size() != a.rows() || basis.size() == 0) {
+    throw std::invalid_argument("fitGaussians: " + std::to_string(t_s.size()) + " times for " +
+                                std::to_string(a.rows()) + " samples, " +
+                                std::to_string(basis.size()) + " kernels");
+  }
+  const Eigen::MatrixXd k = basis.design(t_s);
+  // Divide-and-conquer SVD: the kernels overlap heavily (sigma = 0.32 s against
+  // a spacing of T/N), so K is numerically rank-deficient and QR-based least
+  // squares would amplify noise along the near-null directions.
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(k, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  GaussianFit fit;
+  fit.basis = basis;
+  fit.singular_values = svd.singularValues();
+  const double cutoff = rcond * (fit.singular_values.size() > 0 ? fit.singular_values[0] : 0.0);
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(fit.singular_values.size());
+  for (Eigen::Index s = 0; s < fit.singular_values.size(); ++s) {
+    if (fit.singular_values[s] >= cutoff && fit.singular_values[s] > 0.0) {
+      inv[s] = 1.0 / fit.singular_values[s];
+      ++fit.rank;
+    }
+  }
+  fit.weights = svd.matrixV() * (inv.asDiagonal() * (svd.matrixU().transpose() * a));
+  return fit;
+}
+
+}  // namespace skillsynth::host::traj

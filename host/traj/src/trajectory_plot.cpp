@@ -1,0 +1,252 @@
+#include "skillsynth/host/traj/trajectory_plot.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+extern char** environ;
+
+namespace skillsynth::host::traj {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::array<PlotPanel, 5> kPanelOrder = {PlotPanel::kAbduction, PlotPanel::kDistal,
+                                                  PlotPanel::kProximal, PlotPanel::kThumb,
+                                                  PlotPanel::kOther};
+
+const char* panelTitle(PlotPanel p) {
+  switch (p) {
+    case PlotPanel::kAbduction:
+      return "abduction";
+    case PlotPanel::kDistal:
+      return "distal (f\\\\_mid, couples the distal two joints)";
+    case PlotPanel::kProximal:
+      return "proximal (f\\\\_prox)";
+    case PlotPanel::kThumb:
+      return "thumb";
+    case PlotPanel::kOther:
+      return "other joints";
+  }
+  return "";
+}
+
+bool contains(const std::string& s, const char* part) {
+  return s.find(part) != std::string::npos;
+}
+
+// gnuplot single-quoted string: a quote is written twice.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) {
+    out += c;
+    if (c == '\'') {
+      out += '\'';
+    }
+  }
+  return out + "'";
+}
+
+std::string escapeTitle(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '_') {
+      out += "\\\\_";  // gnuplot's enhanced text: '_' is a subscript
+    } else if (c == '\'') {
+      out += "''";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+double deg(double rad) {
+  return rad * 180.0 / 3.14159265358979323846;
+}
+
+void writeOrThrow(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) {
+    throw std::runtime_error(path.string() + ": cannot write plot data");
+  }
+}
+
+}  // namespace
+
+PlotPanel plotPanelOf(const std::string& column) {
+  if (column.rfind("thumb", 0) == 0) {
+    return PlotPanel::kThumb;
+  }
+  if (contains(column, "_abd")) {
+    return PlotPanel::kAbduction;
+  }
+  if (contains(column, "_mid") || contains(column, "_dist")) {
+    return PlotPanel::kDistal;
+  }
+  if (contains(column, "_prox")) {
+    return PlotPanel::kProximal;
+  }
+  return PlotPanel::kOther;
+}
+
+std::string writePlotFiles(const PreparedRecording& prepared, const std::string& title,
+                           const std::string& data_dir, const std::string& png_path) {
+  const Recording& in = prepared.input;
+  const PreparedTrajectory& tr = prepared.trajectory;
+  const Eigen::MatrixXd in_rad = valuesRad(in);
+  const fs::path dir{data_dir};
+  const double t0 = in.t_s.front();
+
+  // One data block per file: time then every joint in degrees.
+  std::ostringstream original;
+  original.precision(10);
+  for (Eigen::Index i = 0; i < in_rad.rows(); ++i) {
+    original << in.t_s[static_cast<std::size_t>(i)] - t0;
+    for (Eigen::Index j = 0; j < in_rad.cols(); ++j) {
+      original << ' ' << deg(in_rad(i, j));
+    }
+    original << '\n';
+  }
+  writeOrThrow(dir / "original.dat", original.str());
+  std::ostringstream out;
+  out.precision(10);
+  for (Eigen::Index m = 0; m < tr.values_rad.rows(); ++m) {
+    out << tr.t_s[m];
+    for (Eigen::Index j = 0; j < tr.values_rad.cols(); ++j) {
+      out << ' ' << deg(tr.values_rad(m, j));
+    }
+    out << '\n';
+  }
+  writeOrThrow(dir / "prepared.dat", out.str());
+  // Kicks: original time and value, output time and value, joint column (1-based).
+  std::ostringstream kicks;
+  kicks.precision(10);
+  for (const PlacedKick& pk : tr.kicks) {
+    const Eigen::Index m = std::min<Eigen::Index>(pk.output_sample, tr.values_rad.rows() - 1);
+    kicks << in.t_s[static_cast<std::size_t>(pk.kick.sample)] - t0 << ' ' << deg(pk.kick.at_rad)
+          << ' ' << tr.t_s[m] << ' ' << deg(tr.values_rad(m, pk.kick.joint)) << ' '
+          << pk.kick.joint + 1 << '\n';
+  }
+  writeOrThrow(dir / "kicks.dat", kicks.str().empty() ? std::string("# none\n") : kicks.str());
+
+  std::vector<std::vector<Eigen::Index>> panels(kPanelOrder.size());
+  for (std::size_t j = 0; j < in.columns.size(); ++j) {
+    panels[static_cast<std::size_t>(plotPanelOf(in.columns[j]))].push_back(
+        static_cast<Eigen::Index>(j));
+  }
+  std::size_t used = 0;
+  for (const auto& p : panels) {
+    used += p.empty() ? 0U : 1U;
+  }
+
+  std::ostringstream s;
+  s << "set terminal pngcairo size 1400," << 70 + 330 * used << " font 'sans,10'\n"
+    << "set output " << quoted(png_path) << "\n"
+    << "set multiplot layout " << used << ",1 title '" << escapeTitle(title) << "'\n"
+    << "set grid\nset key outside right top\nset xlabel 'time [s]'\nset ylabel 'angle [deg]'\n"
+    << "set arrow 1 from " << tr.duration_s << ", graph 0 to " << tr.duration_s
+    << ", graph 1 nohead dt 3 lc rgb 'gray40'\n"
+    << "set label 1 'crop' at " << tr.duration_s << ", graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
+    << "cd " << quoted(dir.string()) << "\n";
+  static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#d62728", "#2ca02c",
+                                                         "#9467bd", "#ff7f0e", "#8c564b"};
+  const bool have_kicks = !tr.kicks.empty();
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    if (panels[p].empty()) {
+      continue;
+    }
+    s << "set title '" << panelTitle(kPanelOrder[p])
+      << ": original (dashed, input time) vs prepared (solid, output time)'\n"
+      << "plot ";
+    bool first = true;
+    for (std::size_t c = 0; c < panels[p].size(); ++c) {
+      const Eigen::Index j = panels[p][c];
+      const std::string name = escapeTitle(jointName(in.columns[static_cast<std::size_t>(j)]));
+      const char* color = kColors[c % kColors.size()];
+      s << (first ? "" : ", \\\n     ") << "'original.dat' using 1:" << j + 2
+        << " with lines dt 2 lw 1 lc rgb '" << color << "' notitle, \\\n"
+        << "     'prepared.dat' using 1:" << j + 2 << " with lines lw 2 lc rgb '" << color
+        << "' title '" << name << "'";
+      first = false;
+    }
+    if (have_kicks) {
+      // Kicks of this panel's joints only: other rows map to 1/0 (no point).
+      std::string test;
+      for (const Eigen::Index j : panels[p]) {
+        test += (test.empty() ? "" : " || ") + std::string("$5==") + std::to_string(j + 1);
+      }
+      s << ", \\\n     'kicks.dat' using 1:((" << test
+        << ") ? $2 : 1/0) with points pt 6 ps 3 lw 2 lc rgb 'black' title 'kick (original)'"
+        << ", \\\n     'kicks.dat' using 3:((" << test
+        << ") ? $4 : 1/0) with points pt 6 ps 3 lw 2 lc rgb 'red' title 'kick (prepared)'";
+    }
+    s << "\n";
+  }
+  s << "unset multiplot\nset output\n";
+  const std::string script = s.str();
+  writeOrThrow(dir / "plot.gp", script);
+  return script;
+}
+
+void plotPreparedRecording(const PreparedRecording& prepared, const std::string& title,
+                           const std::string& png_path) {
+  std::string dir_template = (fs::temp_directory_path() / "skillsynth-plot-XXXXXX").string();
+  if (::mkdtemp(dir_template.data()) == nullptr) {
+    throw std::runtime_error(std::string("cannot create a temporary directory: ") +
+                             std::strerror(errno));
+  }
+  const fs::path data_dir{dir_template};
+  const fs::path target = fs::absolute(png_path);
+  const fs::path tmp_png = target.parent_path() / ("." + target.filename().string() + ".tmp." +
+                                                   std::to_string(::getpid()));
+  const auto cleanup = [&] {
+    std::error_code ec;
+    fs::remove_all(data_dir, ec);
+    fs::remove(tmp_png, ec);
+  };
+  try {
+    (void)writePlotFiles(prepared, title, data_dir.string(), tmp_png.string());
+    const std::string script = (data_dir / "plot.gp").string();
+    std::array<char*, 3> argv = {const_cast<char*>("gnuplot"), const_cast<char*>(script.c_str()),
+                                 nullptr};
+    pid_t pid = 0;
+    const int rc = ::posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv.data(), environ);
+    if (rc != 0) {
+      throw std::runtime_error(std::string("cannot run gnuplot (install gnuplot-nox): ") +
+                               std::strerror(rc));
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR) {
+        throw std::runtime_error(std::string("waiting for gnuplot: ") + std::strerror(errno));
+      }
+    }
+    // posix_spawnp reports a missing program as exit status 127 of the child.
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(tmp_png)) {
+      throw std::runtime_error(WIFEXITED(status) && WEXITSTATUS(status) == 127
+                                   ? std::string("cannot run gnuplot (install gnuplot-nox)")
+                                   : "gnuplot failed drawing " + png_path + " (status " +
+                                         std::to_string(status) + ")");
+    }
+    fs::rename(tmp_png, target);
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  cleanup();
+}
+
+}  // namespace skillsynth::host::traj

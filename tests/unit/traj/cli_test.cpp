@@ -1,0 +1,158 @@
+// End to end through the built `skillsynth` binary: synth-demo | prepare.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "skillsynth/host/recording.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("SKILLSYNTH_BINARY_DIR");
+    ASSERT_NE(bin, nullptr) << "SKILLSYNTH_BINARY_DIR not set (run through ctest)";
+    exe_ = (fs::path(bin) / "host" / "cli" / "skillsynth").string();
+    ASSERT_TRUE(fs::exists(exe_)) << exe_;
+    dir_ = fs::temp_directory_path() /
+           ("skillsynth_traj_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Run run(const std::string& args) const {
+    const std::string err_file = (dir_ / "stderr.txt").string();
+    const std::string cmd = "'" + exe_ + "' " + args + " 2>'" + err_file + "'";
+    Run r;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (p == nullptr) {
+      return r;
+    }
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
+      r.out.append(buf, n);
+    }
+    const int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream e(err_file);
+    std::stringstream s;
+    s << e.rdbuf();
+    r.err = s.str();
+    return r;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string exe_;
+  fs::path dir_;
+};
+
+TEST_F(CliTest, SynthDemoThenPrepareLoopedAtTwoPointFive) {
+  const Run demo = run("synth-demo -o " + path("demo.csv") + " --seed 3");
+  ASSERT_EQ(demo.status, 0) << demo.err;
+  const Run prep = run("prepare " + path("demo.csv") + " -o " + path("fast.csv") +
+                       " --speedup 2.5 --loop --json --kicks-out " + path("kicks.csv"));
+  ASSERT_EQ(prep.status, 0) << prep.err;
+  const auto j = nlohmann::json::parse(prep.out);
+  EXPECT_EQ(j["input_samples"], 256);
+  EXPECT_NEAR(j["input_rate_hz"].get<double>(), 30.0, 1e-9);
+  const double t = j["duration_s"];
+  EXPECT_GT(t, 7.3);
+  EXPECT_LE(t, 7.5 + 1e-9);
+  const double out_s = j["output_duration_s"];
+  EXPECT_LE(out_s, t / 2.5 + 1e-9);
+  EXPECT_GT(out_s, t / 2.5 - 1.0 / 30.0);
+  EXPECT_EQ(j["kicks"].size(), 3U);
+  EXPECT_EQ(j["kicks"][0]["joint"], "index_prox_deg");
+  EXPECT_EQ(j["kicks"][0]["input_sample"], 60);
+  EXPECT_EQ(j["kicks"][0]["output_sample"], 24);
+  EXPECT_EQ(j["joints"].size(), 16U);
+  EXPECT_EQ(j["kernels"], 60);
+  EXPECT_GT(j["condition_number"].get<double>(), 1.0);
+  // The per-cycle change at the kick survived: the prepared file has it.
+  const auto in = skillsynth::host::readRecording(path("demo.csv"));
+  const auto out = skillsynth::host::readRecording(path("fast.csv"));
+  EXPECT_EQ(out.columns, in.columns);
+  EXPECT_EQ(out.sampleCount(), static_cast<std::size_t>(j["output_samples"].get<int>()));
+  EXPECT_NEAR(out.values(24, 5) - out.values(23, 5), in.values(60, 5) - in.values(59, 5), 1e-9);
+  EXPECT_TRUE(fs::exists(path("kicks.csv")));
+  EXPECT_EQ(out.comments.front().rfind("SYNTHETIC", 0), 0U);
+}
+
+TEST_F(CliTest, TextSummaryNamesTheFigures) {
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const Run prep = run("prepare " + path("demo.csv") + " -o " + path("out.csv"));
+  ASSERT_EQ(prep.status, 0) << prep.err;
+  for (const char* part :
+       {"T = ", "duration", "N = 60", "sigma^2 = 0.1", "alpha = 1", "cond(K)", "rms residual",
+        "max change before", "largest per-cycle change", "index_prox_deg"}) {
+    EXPECT_NE(prep.out.find(part), std::string::npos) << part << "\n" << prep.out;
+  }
+}
+
+TEST_F(CliTest, BadInputExitsTwoWithFileAndLineAndWritesNothing) {
+  {
+    std::ofstream f(path("bad.csv"));
+    f << "# c\nt,a_deg\n0,1\n0.033,2\n0.066,inf\n";
+  }
+  const Run r = run("prepare " + path("bad.csv") + " -o " + path("out.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(path("bad.csv") + ":5: column 'a_deg': 'inf' is not finite"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(path("out.csv")));
+  {
+    std::ofstream f(path("gap.csv"));
+    f << "t,a_deg\n0,1\n0.1,2\n0.2,3\n0.4,4\n0.5,5\n";
+  }
+  const Run g = run("prepare " + path("gap.csv") + " -o " + path("out.csv"));
+  EXPECT_EQ(g.status, 2);
+  EXPECT_NE(g.err.find(path("gap.csv") + ":5: non-uniform sample rate"), std::string::npos)
+      << g.err;
+  EXPECT_FALSE(fs::exists(path("out.csv")));
+  EXPECT_EQ(run("prepare " + path("gap.csv") + " -o " + path("out.csv") + " --resample").status, 0);
+  EXPECT_TRUE(fs::exists(path("out.csv")));
+  EXPECT_EQ(run("prepare " + path("gap.csv") + " -o " + path("o2.csv") + " --speedup 0").status, 2);
+  EXPECT_EQ(run("prepare " + path("missing.csv") + " -o " + path("o2.csv")).status, 2);
+  EXPECT_FALSE(fs::exists(path("o2.csv")));
+}
+
+TEST_F(CliTest, PlotWritesAPng) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const Run r = run("prepare " + path("demo.csv") + " -o " + path("out.csv") +
+                    " --speedup 2.5 --plot " + path("fig.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream png(path("fig.png"), std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_GT(fs::file_size(path("fig.png")), 20000U);
+  // Nothing but the outputs is left beside them.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    files += e.path().filename().string()[0] == '.' ? 100 : 1;
+  }
+  EXPECT_EQ(files, 4);  // demo.csv, out.csv, fig.png, stderr.txt
+}
+
+}  // namespace

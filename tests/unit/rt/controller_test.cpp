@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -345,6 +346,100 @@ TEST(ControllerTest, LinearInterpolationThroughTheController) {
   bench.cycles(3);
   EXPECT_EQ(bench.sample().reference_rad[0], 0.34);
 }
+
+// --- Every command in every state, through the whole Controller: the state
+// after the next cycle, zero outputs exactly where the table says, the ack.
+
+struct CommandRow {
+  SafetyState from;
+  CommandKind command;
+  SafetyState to;
+};
+
+constexpr SafetyState kI = SafetyState::kInit;
+constexpr SafetyState kD = SafetyState::kDisabled;
+constexpr SafetyState kE = SafetyState::kEnabled;
+constexpr SafetyState kH = SafetyState::kHold;
+constexpr SafetyState kF = SafetyState::kFault;
+constexpr SafetyState kX = SafetyState::kEstop;
+
+class ControllerCommandTest : public ::testing::TestWithParam<CommandRow> {};
+
+// Brings a fresh bench into `state`, with non-zero outputs in ENABLED/HOLD.
+void driveTo(ControllerBench& bench, SafetyState state) {
+  if (state == kI) {
+    bench.cycle(hal::HalStatus::kNotStarted);
+    return;
+  }
+  if (state == kE || state == kH) {
+    enableWithOutput(bench);
+    if (state == kH) {
+      bench.command(CommandKind::kHold);
+      bench.cycle();
+      bench.setPosition(0, 0.0);  // away from the held position
+      bench.cycle();
+    }
+    return;
+  }
+  start(bench);
+  if (state == kF) {
+    bench.setAdcCode(0, 0);
+    bench.cycle();
+    bench.setAdcCode(0, 32768);
+  } else if (state == kX) {
+    bench.command(CommandKind::kEstop);
+    bench.cycle();
+  }
+}
+
+TEST_P(ControllerCommandTest, FollowsTheTable) {
+  const CommandRow row = GetParam();
+  ControllerBench bench;
+  driveTo(bench, row.from);
+  ASSERT_EQ(bench.state(), row.from);
+  bench.command(row.command);
+  EXPECT_EQ(bench.status().last_command_sequence, bench.commandSequence());
+  // INIT stays INIT only while no valid read arrives.
+  bench.cycle(row.from == kI ? hal::HalStatus::kNotStarted : hal::HalStatus::kOk);
+  EXPECT_EQ(bench.state(), row.to);
+  EXPECT_EQ(bench.sample().state, row.to);
+  const bool active = row.to == kE || row.to == kH;
+  if (!active) {
+    EXPECT_TRUE(bench.outputsZero());
+    return;
+  }
+  // Active: a displacement from the reference drives the outputs.
+  bench.setPosition(0, 0.005);
+  bench.cycle();
+  EXPECT_EQ(bench.state(), row.to);
+  EXPECT_NE(bench.outputs().output[0], 0.0);
+}
+
+std::string commandRowName(const ::testing::TestParamInfo<CommandRow>& param_info) {
+  static constexpr std::array<const char*, 5> kNames{"enable", "disable", "hold", "estop", "reset"};
+  return "in_" + std::string(toString(param_info.param.from)) + "_" +
+         kNames[static_cast<std::size_t>(param_info.param.command)];
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllStatesAllCommands, ControllerCommandTest,
+    ::testing::Values(
+        CommandRow{kI, CommandKind::kEnable, kI}, CommandRow{kI, CommandKind::kDisable, kI},
+        CommandRow{kI, CommandKind::kHold, kI}, CommandRow{kI, CommandKind::kEstop, kX},
+        CommandRow{kI, CommandKind::kReset, kI}, CommandRow{kD, CommandKind::kEnable, kE},
+        CommandRow{kD, CommandKind::kDisable, kD}, CommandRow{kD, CommandKind::kHold, kD},
+        CommandRow{kD, CommandKind::kEstop, kX}, CommandRow{kD, CommandKind::kReset, kD},
+        CommandRow{kE, CommandKind::kEnable, kE}, CommandRow{kE, CommandKind::kDisable, kD},
+        CommandRow{kE, CommandKind::kHold, kH}, CommandRow{kE, CommandKind::kEstop, kX},
+        CommandRow{kE, CommandKind::kReset, kE}, CommandRow{kH, CommandKind::kEnable, kE},
+        CommandRow{kH, CommandKind::kDisable, kD}, CommandRow{kH, CommandKind::kHold, kH},
+        CommandRow{kH, CommandKind::kEstop, kX}, CommandRow{kH, CommandKind::kReset, kH},
+        CommandRow{kF, CommandKind::kEnable, kF}, CommandRow{kF, CommandKind::kDisable, kF},
+        CommandRow{kF, CommandKind::kHold, kF}, CommandRow{kF, CommandKind::kEstop, kX},
+        CommandRow{kF, CommandKind::kReset, kD}, CommandRow{kX, CommandKind::kEnable, kX},
+        CommandRow{kX, CommandKind::kDisable, kX}, CommandRow{kX, CommandKind::kHold, kX},
+        CommandRow{kX, CommandKind::kEstop, kX}, CommandRow{kX, CommandKind::kReset, kD}),
+    commandRowName);
 
 // --- Faults: FAULT with zero outputs in the very cycle, latched until reset.
 

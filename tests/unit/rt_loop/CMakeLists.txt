@@ -5,6 +5,10 @@ skillsynth_add_gtest(rt_loop_test LABEL unit
           reference_source_test.cpp rt_setup_test.cpp
   LIBS skillsynth_rt_loop)
 
+skillsynth_add_gtest(rt_executive_test LABEL unit
+  SOURCES cyclic_executive_test.cpp
+  LIBS skillsynth_rt_loop skillsynth_hal_mock)
+
 # Fixed memory, proven (issue 2): interposed allocator + RUSAGE_THREAD faults
 # over 100 000 cycles. Not under sanitizers: they interpose malloc themselves.
 if(NOT SKILLSYNTH_SANITIZE)

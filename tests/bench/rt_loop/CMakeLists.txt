@@ -2,3 +2,10 @@
 skillsynth_add_gtest(rt_bench_test LABEL bench
   SOURCES step_response_test.cpp sine_tracking_test.cpp watchdog_test.cpp fault_test.cpp
   LIBS skillsynth_rt_loop skillsynth_hal_mock)
+
+# skillsynth-rt as a process on the mock (report, histogram, exit codes).
+skillsynth_add_gtest(rt_cli_test LABEL bench
+  SOURCES skillsynth_rt_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(rt_cli_test skillsynth-rt)
+target_compile_definitions(rt_cli_test PRIVATE SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>")

@@ -1,0 +1,109 @@
+// skillsynth-rt as a process on the mock HAL: a free-running run writes a
+// report and a histogram, and bad input exits 2 with a message.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+// The build passes the program's path (SKILLSYNTH_RT_BINARY, a generator
+// expression), so the test runs the binary of its own build tree.
+std::string binary() {
+  return SKILLSYNTH_RT_BINARY;
+}
+
+struct ProcessResult {
+  int status = -1;
+  std::string err;
+};
+
+ProcessResult run(const std::string& args) {
+  const std::filesystem::path err_file =
+      std::filesystem::temp_directory_path() /
+      ("skillsynth_rt_cli_test." + std::to_string(::getpid()) + ".err");
+  const std::string cmd = binary() + " " + args + " >/dev/null 2>" + err_file.string();
+  const int raw = std::system(cmd.c_str());
+  ProcessResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return r;
+}
+
+std::string sourceArg() {
+  // With the DDS comms thread built in, the built-in reference is --source reference.
+  const std::filesystem::path help =
+      std::filesystem::temp_directory_path() /
+      ("skillsynth_rt_cli_help." + std::to_string(::getpid()) + ".txt");
+  const std::string cmd = binary() + " --help >" + help.string() + " 2>&1";
+  (void)std::system(cmd.c_str());
+  std::ifstream in(help);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return text.find("--source") != std::string::npos ? "--source reference " : "";
+}
+
+TEST(SkillsynthRtCli, FreeRunSineReportsTrackingAndTiming) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string report =
+      (dir / ("skillsynth_rt_cli_test." + std::to_string(::getpid()) + ".json")).string();
+  const std::string hist =
+      (dir / ("skillsynth_rt_cli_test." + std::to_string(::getpid()) + ".hist")).string();
+  const ProcessResult r = run("--robot config/gifu_hand.yaml --hal mock " + sourceArg() +
+                              "--reference sine --interpolation linear --duration 4 --free-run "
+                              "--allow-non-rt --report " +
+                              report + " --histogram " + hist);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("cycles").get<std::uint64_t>(), 2000U);
+  EXPECT_EQ(j.at("clock"), "free_run");
+  EXPECT_EQ(j.at("safety_state"), "ENABLED");
+  EXPECT_EQ(j.at("fault"), "none");
+  EXPECT_EQ(j.at("rt_thread_minor_faults").get<std::int64_t>(), 0);
+  ASSERT_EQ(j.at("tracking").size(), 16U);
+  const nlohmann::json& thumb = j.at("tracking").at(0);
+  EXPECT_EQ(thumb.at("joint"), "thumb_j1");
+  // Against the interpolated reference the PD lag alone: well under a degree
+  // RMS for a 0.2 rad, 0.5 Hz sine (the bench sine test states the bound).
+  EXPECT_GT(thumb.at("rms_rad").get<double>(), 0.0);
+  EXPECT_LT(thumb.at("rms_deg").get<double>(), 1.0);
+  EXPECT_NEAR(thumb.at("rms_deg").get<double>(), thumb.at("rms_rad").get<double>() * 57.29578,
+              1e-6);
+  EXPECT_GT(j.at("compute").at("count").get<std::uint64_t>(), 0U);
+  EXPECT_EQ(j.at("wakeup").at("count").get<std::uint64_t>(), 0U) << "no sleep in free run";
+  EXPECT_GE(j.at("setpoints_sent").get<std::uint64_t>(), 119U);  // 30 Hz over 4 s
+  std::ifstream h(hist);
+  std::string first;
+  std::getline(h, first);
+  EXPECT_EQ(first, "# Histogram");
+  std::remove(report.c_str());
+  std::remove(hist.c_str());
+}
+
+TEST(SkillsynthRtCli, BadInputExitsTwoWithAMessage) {
+  ProcessResult r = run("--hal daq --allow-non-rt");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not built in this build"), std::string::npos) << r.err;
+  r = run("--reference square");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--reference"), std::string::npos) << r.err;
+  r = run("--duration 0");
+  EXPECT_EQ(r.status, 2);
+  r = run("--robot /nonexistent/robot.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/nonexistent/robot.yaml"), std::string::npos) << r.err;
+}
+
+TEST(SkillsynthRtCli, HelpExitsZero) {
+  EXPECT_EQ(run("--help").status, 0);
+}
+
+}  // namespace

@@ -98,9 +98,10 @@ struct Controller::Impl {
   // Setpoint stream.
   bool offer_pending = false;    // offered since the last cycle
   bool pending_is_hold = false;  // ... and it was an operator hold
-  Setpoint pending_meta{};       // sequence and stamp of the pending offer
-  bool has_offer = false;        // any setpoint ever offered
-  std::int64_t offered_ns = 0;   // RT time of the newest offer
+  std::uint64_t pending_sequence = 0;
+  std::int64_t pending_stamp_ns = 0;
+  bool has_offer = false;       // any setpoint ever offered
+  std::int64_t offered_ns = 0;  // RT time of the newest offer
   std::uint64_t in_force_sequence = 0;
   std::int64_t in_force_stamp_ns = 0;
   std::int64_t in_force_applied_ns = 0;
@@ -184,8 +185,8 @@ void Controller::Impl::takeSetpoint(std::int64_t now_ns) noexcept {
   }
   offer_pending = false;
   ++setpoints_applied;
-  in_force_sequence = pending_meta.sequence;
-  in_force_stamp_ns = pending_meta.stamp_ns;
+  in_force_sequence = pending_sequence;
+  in_force_stamp_ns = pending_stamp_ns;
   in_force_applied_ns = now_ns;
   if (supervisor.state() == SafetyState::kEnabled) {
     stream_active = true;
@@ -284,8 +285,8 @@ void Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) no
   d.offered_ns = now_ns;
   d.offer_pending = true;
   d.pending_is_hold = setpoint.mode == SetpointMode::kHold;
-  d.pending_meta.sequence = setpoint.sequence;
-  d.pending_meta.stamp_ns = setpoint.stamp_ns;
+  d.pending_sequence = setpoint.sequence;
+  d.pending_stamp_ns = setpoint.stamp_ns;
   if (!d.pending_is_hold) {
     d.interpolator.push(setpoint, now_ns);
   }

@@ -1,0 +1,163 @@
+// `skillsynth calibrate`: fit the human-to-robot fingertip map M from point
+// pairs (H M = G), or apply a fitted M to points.
+//
+//   skillsynth calibrate --pairs pairs.csv [--model affine|rigid] [--scale] -o calib.yaml [--json]
+//   skillsynth calibrate --apply calib.yaml --points points.csv [-o out.csv] [--json]
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "command_registry.hpp"
+#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/host/calib/calibration_file.hpp"
+#include "skillsynth/host/calib/point_fit.hpp"
+#include "skillsynth/host/input_error.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+namespace calib = skillsynth::host::calib;
+using skillsynth::host::InputError;
+
+struct CalibrateOptions {
+  std::string pairs;
+  std::string model = "affine";
+  bool scale = false;
+  std::string output;
+  std::string apply;
+  std::string points;
+  bool json = false;
+};
+
+/// Names the offending rows by file line.
+[[noreturn]] void rethrowWithLines(const calib::DegenerateSetError& e, const std::string& file,
+                                   const std::vector<std::size_t>& lines) {
+  std::string where = file;
+  if (!e.rows().empty()) {
+    where.clear();
+    for (const std::size_t row : e.rows()) {
+      where += (where.empty() ? "" : ", ") + file + ":" + std::to_string(lines.at(row));
+    }
+  }
+  throw InputError(where + ": " + e.what());
+}
+
+int runFit(const CalibrateOptions& o) {
+  if (o.output.empty()) {
+    throw InputError("calibrate: --pairs needs -o calib.yaml");
+  }
+  calib::FitOptions options;
+  if (o.model == "rigid") {
+    options.model = calib::FitModel::kRigid;
+  } else if (o.model != "affine") {
+    throw InputError("--model: expected affine or rigid, got '" + o.model + "'");
+  }
+  if (o.scale && options.model != calib::FitModel::kRigid) {
+    throw InputError("--scale applies to --model rigid");
+  }
+  options.with_scale = o.scale;
+  const calib::PointPairs pairs = calib::readPointPairs(o.pairs);
+  calib::FitResult fit;
+  try {
+    fit = calib::fitCalibration(pairs.h_mm, pairs.g_mm, options);
+  } catch (const calib::DegenerateSetError& e) {
+    rethrowWithLines(e, o.pairs, pairs.lines);
+  }
+  for (const auto& w : fit.warnings) {
+    std::cerr << "skillsynth calibrate: warning: " << w << "\n";
+  }
+  host::writeFileAtomically(o.output, calib::formatCalibrationYaml(fit, o.pairs));
+  if (o.json) {
+    nlohmann::json j;
+    j["model"] = calib::modelName(fit.model);
+    j["m"] = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) {
+      j["m"].push_back({fit.m(r, 0), fit.m(r, 1), fit.m(r, 2), fit.m(r, 3)});
+    }
+    j["scale"] = fit.scale;
+    j["points"] = fit.residuals_mm.size();
+    j["rms_mm"] = fit.rms_mm;
+    j["max_mm"] = fit.max_mm;
+    j["residuals_mm"] = fit.residuals_mm;
+    j["condition_h"] = fit.condition_h;
+    j["warnings"] = fit.warnings;
+    j["output"] = o.output;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "model " << calib::modelName(fit.model) << ", " << fit.residuals_mm.size()
+              << " pairs from " << o.pairs << "\n";
+    std::cout << "M ([g 1] = [h 1] M, mm):\n" << fit.m << "\n";
+    if (fit.model == calib::FitModel::kRigid) {
+      std::cout << "scale " << fit.scale << "\n";
+    }
+    std::cout << "RMS " << fit.rms_mm << " mm, max " << fit.max_mm << " mm, cond(H) "
+              << fit.condition_h << "\n";
+    for (std::size_t i = 0; i < fit.residuals_mm.size(); ++i) {
+      std::cout << "  " << o.pairs << ":" << pairs.lines[i] << "  residual " << fit.residuals_mm[i]
+                << " mm\n";
+    }
+    std::cout << "wrote " << o.output << "\n";
+  }
+  return kExitOk;
+}
+
+int runApply(const CalibrateOptions& o) {
+  if (o.points.empty()) {
+    throw InputError("calibrate: --apply needs --points FILE.csv");
+  }
+  const Eigen::Matrix4d m = calib::readCalibrationYaml(o.apply);
+  const calib::PointPairs points = calib::readPointPairs(o.points, false);
+  const Eigen::MatrixX3d g = calib::applyCalibration(m, points.h_mm);
+  std::ostringstream csv;
+  csv.precision(12);
+  csv << "hx,hy,hz,gx,gy,gz\n";
+  for (Eigen::Index i = 0; i < g.rows(); ++i) {
+    csv << points.h_mm(i, 0) << "," << points.h_mm(i, 1) << "," << points.h_mm(i, 2) << ","
+        << g(i, 0) << "," << g(i, 1) << "," << g(i, 2) << "\n";
+  }
+  if (!o.output.empty()) {
+    host::writeFileAtomically(o.output, csv.str());
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["g_mm"] = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < g.rows(); ++i) {
+      j["g_mm"].push_back({g(i, 0), g(i, 1), g(i, 2)});
+    }
+    if (!o.output.empty()) {
+      j["output"] = o.output;
+    }
+    std::cout << j.dump() << "\n";
+  } else if (o.output.empty()) {
+    std::cout << csv.str();
+  } else {
+    std::cout << "wrote " << g.rows() << " points to " << o.output << "\n";
+  }
+  return kExitOk;
+}
+
+const CommandRegistration kRegistration{
+    "calibrate", "Fit the human-to-robot fingertip map M (H M = G) or apply it",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<CalibrateOptions>();
+      sub.add_option("--pairs", o->pairs, "CSV with columns hx,hy,hz,gx,gy,gz (mm)");
+      sub.add_option("--model", o->model, "affine (12 parameters) or rigid (Umeyama)")
+          ->check(CLI::IsMember({"affine", "rigid"}));
+      sub.add_flag("--scale", o->scale, "rigid model: also fit a uniform scale");
+      sub.add_option("-o,--output", o->output, "calibration YAML (--pairs) or CSV (--apply)");
+      sub.add_option("--apply", o->apply, "calibration YAML to apply");
+      sub.add_option("--points", o->points, "CSV with columns hx,hy,hz (mm) to map");
+      sub.add_flag("--json", o->json, "print one JSON object on standard output");
+      return [o]() -> int {
+        if (o->pairs.empty() == o->apply.empty()) {
+          throw InputError("calibrate: give either --pairs FILE.csv or --apply calib.yaml");
+        }
+        return o->pairs.empty() ? runApply(*o) : runFit(*o);
+      };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

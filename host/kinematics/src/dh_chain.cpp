@@ -20,7 +20,25 @@ DhChain::DhChain(std::vector<DhJoint> joints, const Pose& T_world_base, const Po
     }
     lower_[i] = j.min_rad;
     upper_[i] = j.max_rad;
+    cos_alpha_.push_back(std::cos(j.alpha_rad));
+    sin_alpha_.push_back(std::sin(j.alpha_rad));
   }
+}
+
+Pose DhChain::link(int i, double q_rad) const {
+  const auto k = static_cast<std::size_t>(i);
+  const DhJoint& joint = joints_[k];
+  const double theta = q_rad + joint.theta_offset_rad;
+  const double ct = std::cos(theta);
+  const double st = std::sin(theta);
+  const double ca = cos_alpha_[k];
+  const double sa = sin_alpha_[k];
+  Pose out = Pose::Identity();
+  out.matrix() << ct, -st * ca, st * sa, joint.a_m * ct,  //
+      st, ct * ca, -ct * sa, joint.a_m * st,              //
+      0.0, sa, ca, joint.d_m,                             //
+      0.0, 0.0, 0.0, 1.0;
+  return out;
 }
 
 Pose DhChain::linkTransform(const DhJoint& joint, double q_rad) {
@@ -40,7 +58,7 @@ Pose DhChain::linkTransform(const DhJoint& joint, double q_rad) {
 Pose DhChain::forward(const JointVector& q) const {
   Pose pose = base_;
   for (int i = 0; i < dof(); ++i) {
-    pose = pose * linkTransform(joints_[static_cast<std::size_t>(i)], q[i]);
+    pose = pose * link(i, q[i]);
   }
   return pose * tool_;
 }
@@ -56,7 +74,7 @@ void DhChain::forwardWithJacobian(const JointVector& q, Pose& T_world_tool,
   for (int i = 0; i < n; ++i) {
     axis[i] = pose.linear().col(2);
     origin[i] = pose.translation();
-    pose = pose * linkTransform(joints_[static_cast<std::size_t>(i)], q[i]);
+    pose = pose * link(i, q[i]);
   }
   T_world_tool = pose * tool_;
   const Eigen::Vector3d tip = T_world_tool.translation();

@@ -18,13 +18,14 @@ bool near(double value, double expected) {
   return std::abs(value - expected) < 1e-9;
 }
 
-/// Standard DH link transform with the given parameters (theta includes offset).
-Pose link(double theta, double d, double a, double alpha) {
-  DhJoint j;
-  j.d_m = d;
-  j.a_m = a;
-  j.alpha_rad = alpha;
-  return DhChain::linkTransform(j, theta);
+/// Standard DH link transform from the cosine and sine of theta and alpha.
+Pose dhLink(double ct, double st, double ca, double sa, double a, double d) {
+  Pose link = Pose::Identity();
+  link.matrix() << ct, -st * ca, st * sa, a * ct,  //
+      st, ct * ca, -ct * sa, a * st,               //
+      0.0, sa, ca, d,                              //
+      0.0, 0.0, 0.0, 1.0;
+  return link;
 }
 
 }  // namespace
@@ -55,6 +56,8 @@ UrKinematics::UrKinematics(const DhChain& chain) : chain_(&chain) {
 }
 
 UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_rad) const {
+  // Trigonometric calls dominate the cost, so sines and cosines are carried
+  // along instead of recomputed from the angles wherever they are known.
   UrSolutions out;
   const Pose t06 = base_inverse_ * target * tool_inverse_;
   const Eigen::Vector3d p06 = t06.translation();
@@ -75,32 +78,45 @@ UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_r
     const double c1 = std::cos(q1);
     // z6 . z1 = cos q5 (q2..q4 turn about z1, so they do not change it).
     const double c5 = std::clamp(z6.x() * s1 - z6.y() * c1, -1.0, 1.0);
-    const double q5a = std::acos(c5);
-    for (const double q5 : {q5a, -q5a}) {
-      const double s5 = std::sin(q5);
-      // z1 expressed in frame 6 is (s5 c6, -s5 s6, c5).
+    const double s5_abs = std::sqrt(std::max(0.0, 1.0 - c5 * c5));
+    // z1 expressed in frame 6 is (s5 c6, -s5 s6, c5).
+    const Eigen::Vector3d z1_in_6 = t06.linear().transpose() * Eigen::Vector3d(s1, -c1, 0.0);
+    // T16 = A1^-1 T06, with A1 = Rz(q1) Tz(d1) Rx(pi/2).
+    const Pose t16 = dhLink(c1, s1, 0.0, 1.0, 0.0, d1_).inverse() * t06;
+    const double q5a = std::atan2(s5_abs, c5);
+    for (const double sign5 : {1.0, -1.0}) {
+      const double s5 = sign5 * s5_abs;
+      double c6 = std::cos(q6_when_singular_rad);
+      double s6 = std::sin(q6_when_singular_rad);
       double q6 = q6_when_singular_rad;
-      if (std::abs(s5) > 1e-10) {
-        const Eigen::Vector3d z1_in_6 = t06.linear().transpose() * Eigen::Vector3d(s1, -c1, 0.0);
-        q6 = std::atan2(-z1_in_6.y() / s5, z1_in_6.x() / s5);
+      if (s5_abs > 1e-10) {
+        c6 = z1_in_6.x() / s5;
+        s6 = -z1_in_6.y() / s5;
+        q6 = std::atan2(s6, c6);
+        const double n = std::hypot(c6, s6);
+        c6 /= n;
+        s6 /= n;
       }
       // Frame 4 in frame 1: a planar 2R arm (a2, a3) in the x-y plane of frame 1.
-      const Pose t14 = link(q1, d1_, 0.0, kPi / 2).inverse() * t06 *
-                       link(q6, d6_, 0.0, 0.0).inverse() * link(q5, d5_, 0.0, -kPi / 2).inverse();
+      const Pose t14 = t16 * dhLink(c6, s6, 1.0, 0.0, 0.0, d6_).inverse() *
+                       dhLink(c5, s5, 0.0, -1.0, 0.0, d5_).inverse();
       const double x = t14.translation().x();
       const double y = t14.translation().y();
       const double c3 = (x * x + y * y - a2_ * a2_ - a3_ * a3_) / (2.0 * a2_ * a3_);
       if (std::abs(c3) > 1.0 + 1e-9) {
         continue;  // elbow cannot reach
       }
-      const double q3a = std::acos(std::clamp(c3, -1.0, 1.0));
-      for (const double q3 : {q3a, -q3a}) {
-        const double q2 =
-            std::atan2(y, x) - std::atan2(a3_ * std::sin(q3), a2_ + a3_ * std::cos(q3));
-        // R14 = Rz(q2 + q3 + q4) Rx(pi/2): the first column gives q2 + q3 + q4.
-        const double q234 = std::atan2(t14.linear()(1, 0), t14.linear()(0, 0));
+      const double c3c = std::clamp(c3, -1.0, 1.0);
+      const double s3_abs = std::sqrt(std::max(0.0, 1.0 - c3c * c3c));
+      const double q3a = std::atan2(s3_abs, c3c);
+      const double reach_angle = std::atan2(y, x);
+      // R14 = Rz(q2 + q3 + q4) Rx(pi/2): the first column gives q2 + q3 + q4.
+      const double q234 = std::atan2(t14.linear()(1, 0), t14.linear()(0, 0));
+      for (const double sign3 : {1.0, -1.0}) {
+        const double q3 = sign3 * q3a;
+        const double q2 = reach_angle - std::atan2(a3_ * sign3 * s3_abs, a2_ + a3_ * c3c);
         UrJoints q;
-        q << q1, wrap(q2), wrap(q3), wrap(q234 - q2 - q3), wrap(q5), wrap(q6);
+        q << q1, wrap(q2), wrap(q3), wrap(q234 - q2 - q3), wrap(sign5 * q5a), wrap(q6);
         out.q[static_cast<std::size_t>(out.count++)] = q;
         if (q3a < 1e-12) {
           break;  // elbow straight: the two branches coincide

@@ -58,7 +58,12 @@ class DhChain {
   [[nodiscard]] static Pose linkTransform(const DhJoint& joint, double q_rad);
 
  private:
+  /// Link transform of joint i with its cached alpha cosine and sine.
+  [[nodiscard]] Pose link(int i, double q_rad) const;
+
   std::vector<DhJoint> joints_;
+  std::vector<double> cos_alpha_;  // cached: FK runs in every solver iteration
+  std::vector<double> sin_alpha_;
   Pose base_ = Pose::Identity();
   Pose tool_ = Pose::Identity();
   JointVector lower_;

@@ -1,5 +1,6 @@
 #include "skillsynth/host/traj/gaussian_fit.hpp"
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <limits>
 #include <stdexcept>
@@ -48,13 +49,33 @@ GaussianFit fitGaussians(const GaussianBasis& basis, const Eigen::VectorXd& t_s,
                                 std::to_string(basis.size()) + " kernels");
   }
   const Eigen::MatrixXd k = basis.design(t_s);
-  // Divide-and-conquer SVD: the kernels overlap heavily (sigma = 0.32 s against
-  // a spacing of T/N), so K is numerically rank-deficient and QR-based least
-  // squares would amplify noise along the near-null directions.
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(k, Eigen::ComputeThinU | Eigen::ComputeThinV);
   GaussianFit fit;
   fit.basis = basis;
-  fit.singular_values = svd.singularValues();
+  // Pseudo-inverse from the SVD, pinv(K) = V S^+ U^T. The kernels overlap
+  // (sigma = 0.32 s against a spacing of T/N), so K can be numerically
+  // rank-deficient; the SVD lets the cut-off drop the directions that would
+  // only amplify noise. A tall K (the usual case, samples >> kernels) is first
+  // reduced by Householder QR, K = Q R, and R (N x N) is decomposed: the
+  // singular values and V are K's, U = Q U_R, and U^T A = U_R^T (Q^T A). This
+  // is LAPACK's own route for tall matrices and costs a third of decomposing K.
+  const Eigen::Index n_kernels = basis.size();
+  Eigen::MatrixXd ut_a;
+  Eigen::MatrixXd v;
+  if (k.rows() >= n_kernels) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(k);
+    const Eigen::MatrixXd r =
+        qr.matrixQR().topRows(n_kernels).triangularView<Eigen::Upper>().toDenseMatrix();
+    const Eigen::MatrixXd qt_a = (qr.householderQ().transpose() * a).topRows(n_kernels);
+    const Eigen::BDCSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    fit.singular_values = svd.singularValues();
+    ut_a = svd.matrixU().transpose() * qt_a;
+    v = svd.matrixV();
+  } else {
+    const Eigen::BDCSVD<Eigen::MatrixXd> svd(k, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    fit.singular_values = svd.singularValues();
+    ut_a = svd.matrixU().transpose() * a;
+    v = svd.matrixV();
+  }
   const double cutoff = rcond * (fit.singular_values.size() > 0 ? fit.singular_values[0] : 0.0);
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(fit.singular_values.size());
   for (Eigen::Index s = 0; s < fit.singular_values.size(); ++s) {
@@ -63,7 +84,8 @@ GaussianFit fitGaussians(const GaussianBasis& basis, const Eigen::VectorXd& t_s,
       ++fit.rank;
     }
   }
-  fit.weights = svd.matrixV() * (inv.asDiagonal() * (svd.matrixU().transpose() * a));
+  fit.weights = v * (inv.asDiagonal() * ut_a);
+  fit.fitted = k * fit.weights;
   return fit;
 }
 

@@ -102,7 +102,7 @@ PreparedTrajectory prepareTrajectory(const Eigen::VectorXd& t_s, const Eigen::Ma
     out.fit = fitGaussians(basis, tt, a);
     out.values_rad = out.fit->evaluate(warped);
     out.rms_residual_rad =
-        ((out.fit->evaluate(tt) - a).array().square().colwise().mean().sqrt()).matrix().transpose();
+        ((out.fit->fitted - a).array().square().colwise().mean().sqrt()).matrix().transpose();
   } else {
     out.values_rad = interpolateRaw(a, out.input_rate_hz, warped);
     out.rms_residual_rad = Eigen::VectorXd::Zero(a.cols());

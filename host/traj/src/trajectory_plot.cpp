@@ -31,9 +31,9 @@ const char* panelTitle(PlotPanel p) {
     case PlotPanel::kAbduction:
       return "abduction";
     case PlotPanel::kDistal:
-      return "distal (f\\\\_mid, couples the distal two joints)";
+      return "distal (f_mid, drives the coupled distal two joints)";
     case PlotPanel::kProximal:
-      return "proximal (f\\\\_prox)";
+      return "proximal (f_prox)";
     case PlotPanel::kThumb:
       return "thumb";
     case PlotPanel::kOther:
@@ -58,18 +58,10 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 
+// Titles go in single quotes with enhanced text off, so joint names keep
+// their underscores; only the quote needs escaping.
 std::string escapeTitle(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '_') {
-      out += "\\\\_";  // gnuplot's enhanced text: '_' is a subscript
-    } else if (c == '\'') {
-      out += "''";
-    } else {
-      out += c;
-    }
-  }
-  return out;
+  return quoted(s);
 }
 
 double deg(double rad) {
@@ -153,9 +145,9 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
   }
 
   std::ostringstream s;
-  s << "set terminal pngcairo size 1400," << 70 + 330 * used << " font 'sans,10'\n"
+  s << "set terminal pngcairo size 1400," << 70 + 330 * used << " noenhanced font 'sans,10'\n"
     << "set output " << quoted(png_path) << "\n"
-    << "set multiplot layout " << used << ",1 title '" << escapeTitle(title) << "'\n"
+    << "set multiplot layout " << used << ",1 title " << escapeTitle(title) << "\n"
     << "set grid\nset key outside right top\nset xlabel 'time [s]'\nset ylabel 'angle [deg]'\n"
     << "set arrow 1 from " << tr.duration_s << ", graph 0 to " << tr.duration_s
     << ", graph 1 nohead dt 3 lc rgb 'gray40'\n"
@@ -169,7 +161,7 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
       continue;
     }
     s << "set title '" << panelTitle(kPanelOrder[p])
-      << ": original (dashed, input time) vs prepared (solid, output time)'\n"
+      << ": original (thin, input time) vs prepared (thick, output time)'\n"
       << "plot ";
     bool first = true;
     for (std::size_t c = 0; c < panels[p].size(); ++c) {
@@ -177,9 +169,9 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
       const std::string name = escapeTitle(jointName(in.columns[static_cast<std::size_t>(j)]));
       const char* color = kColors[c % kColors.size()];
       s << (first ? "" : ", \\\n     ") << "'original.dat' using 1:" << j + 2
-        << " with lines dt 2 lw 1 lc rgb '" << color << "' notitle, \\\n"
+        << " with lines lw 1 lc rgb '#60" << (color + 1) << "' notitle, \\\n"
         << "     'prepared.dat' using 1:" << j + 2 << " with lines lw 2 lc rgb '" << color
-        << "' title '" << name << "'";
+        << "' title " << name;
       first = false;
     }
     if (have_kicks) {

@@ -31,6 +31,7 @@ struct GaussianFit {
   Eigen::MatrixXd weights;          ///< W, kernels x joints, in A's unit
   Eigen::VectorXd singular_values;  ///< of K, descending
   Eigen::Index rank = 0;            ///< singular values kept in pinv(K)
+  Eigen::MatrixXd fitted;           ///< K W: theta~ at the fitted sample times
 
   /// sigma_max / sigma_min of K (infinity if sigma_min is 0): how close the
   /// overlapping kernels are to linear dependence.

@@ -140,6 +140,10 @@ int run(const Arguments& args) {
   rt::ExecutiveOptions exec_options;
   exec_options.mode = args.free_run ? rt::ClockMode::kFreeRun : rt::ClockMode::kRealTime;
   exec_options.period_ns = config.period_ns;
+  // The mock plant advances exactly one period per write, whatever the wall
+  // clock did: the controller must see the same grid, or wake-up jitter on a
+  // loaded machine differentiates into false velocity-limit faults.
+  exec_options.control_time = rt::ControlTime::kDeadline;
   exec_options.status_every_cycles = args.status_every;
   exec_options.rt.priority = config.rt_priority;
   exec_options.rt.cpu = config.cpu;

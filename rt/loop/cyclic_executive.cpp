@@ -171,7 +171,7 @@ void CyclicExecutive::runCycle() noexcept {
   if (real_time) {
     sleepUntil(deadline_ns);
     wake_ns = monotonicNs();
-    now_ns = wake_ns;
+    now_ns = options_.control_time == ControlTime::kDeadline ? deadline_ns : wake_ns;
     wakeup_.record(wake_ns - deadline_ns, cycle);
   } else {
     wake_ns = monotonicNs();

@@ -206,3 +206,27 @@ TEST(CyclicExecutive, RealTimeModeSleepsToDeadlinesAndRecordsEveryWakeUp) {
 
 }  // namespace
 }  // namespace skillsynth::rt
+
+namespace skillsynth::rt {
+namespace {
+
+TEST(CyclicExecutive, DeadlineControlTimeKeepsTheControllerOnThePeriodGrid) {
+  ExecutiveOptions o;
+  o.mode = ClockMode::kRealTime;
+  o.control_time = ControlTime::kDeadline;
+  o.max_cycles = 15;
+  o.rt_thread_setup = false;
+  Loop loop(o);
+  (void)loop.executive->start(true);
+  ASSERT_TRUE(loop.executive->waitForEnd(std::chrono::seconds(30)));
+  loop.executive->stop();
+  const ExecutiveStats& s = loop.executive->stats();
+  ASSERT_EQ(s.cycles, 15U);
+  // Wake-ups are late by something; the controller's time is not.
+  EXPECT_EQ((s.last_cycle_ns - s.first_cycle_ns) % loop.config.period_ns, 0);
+  EXPECT_EQ((loop.executive->lastState().stamp_ns - s.first_cycle_ns) % loop.config.period_ns, 0);
+  EXPECT_GT(loop.executive->wakeupLatency().maxNs(), 0U);
+}
+
+}  // namespace
+}  // namespace skillsynth::rt

@@ -43,6 +43,19 @@ enum class ClockMode : std::uint8_t {
   kFreeRun = 1,   ///< no sleep; simulated time advances one period per cycle
 };
 
+/// The time the controller is given in real-time mode (its `now_ns`: the
+/// clock of velocity estimation, setpoint age and the state stamps).
+enum class ControlTime : std::uint8_t {
+  /// CLOCK_MONOTONIC at wake-up: the inputs are sampled right after, so a
+  /// plant that moves in real time (real hardware) is differentiated over the
+  /// real interval.
+  kWake = 0,
+  /// The cycle's deadline (period grid, skipped periods included): for a
+  /// plant whose own time advances exactly one period per cycle (the bench
+  /// mock), so wake-up jitter cannot fake velocity spikes.
+  kDeadline = 1,
+};
+
 /// Optional calls into the owner, made on the RT thread. Plain function
 /// pointers (no std::function: nothing to allocate); each must be noexcept,
 /// non-blocking and allocation-free like the cycle itself.
@@ -58,7 +71,8 @@ struct LoopHooks {
 
 struct ExecutiveOptions {
   ClockMode mode = ClockMode::kRealTime;
-  std::int64_t period_ns = 2'000'000;      ///< loop period (config period_ns)
+  std::int64_t period_ns = 2'000'000;             ///< loop period (config period_ns)
+  ControlTime control_time = ControlTime::kWake;  ///< real-time mode only (free run: simulated)
   std::uint64_t max_cycles = 0;            ///< stop after this many cycles; 0 = until requestStop()
   std::uint32_t status_every_cycles = 10;  ///< StatusSnapshot decimation (>= 1)
   /// Free-run only: simulated time of cycle 0, ns; negative = CLOCK_MONOTONIC at loop start.

@@ -9,9 +9,17 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
+/// Wraps to (-pi, pi]. The angles here lie within a few turns, so two
+/// conditional steps replace std::remainder (which costs more than the trig).
 double wrap(double angle) {
-  angle = std::remainder(angle, 2.0 * kPi);
-  return angle <= -kPi ? angle + 2.0 * kPi : angle;
+  for (int k = 0; k < 2; ++k) {
+    if (angle > kPi) {
+      angle -= 2.0 * kPi;
+    } else if (angle <= -kPi) {
+      angle += 2.0 * kPi;
+    }
+  }
+  return angle;
 }
 
 bool near(double value, double expected) {

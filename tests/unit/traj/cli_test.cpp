@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CommandResult {
   int status = -1;
   std::string out;
   std::string err;
@@ -27,8 +27,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const char* bin = std::getenv("SKILLSYNTH_BINARY_DIR");
-    ASSERT_NE(bin, nullptr) << "SKILLSYNTH_BINARY_DIR not set (run through ctest)";
-    exe_ = (fs::path(bin) / "host" / "cli" / "skillsynth").string();
+    exe_ = bin != nullptr ? (fs::path(bin) / "host" / "cli" / "skillsynth").string()
+                          : std::string(SKILLSYNTH_CLI_PATH);
     ASSERT_TRUE(fs::exists(exe_)) << exe_;
     dir_ = fs::temp_directory_path() /
            ("skillsynth_traj_cli_" + std::to_string(::getpid()) + "_" +
@@ -38,10 +38,10 @@ class CliTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Run run(const std::string& args) const {
+  CommandResult run(const std::string& args) const {
     const std::string err_file = (dir_ / "stderr.txt").string();
     const std::string cmd = "'" + exe_ + "' " + args + " 2>'" + err_file + "'";
-    Run r;
+    CommandResult r;
     FILE* p = ::popen(cmd.c_str(), "r");
     if (p == nullptr) {
       return r;
@@ -65,10 +65,10 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, SynthDemoThenPrepareLoopedAtTwoPointFive) {
-  const Run demo = run("synth-demo -o " + path("demo.csv") + " --seed 3");
+  const CommandResult demo = run("synth-demo -o " + path("demo.csv") + " --seed 3");
   ASSERT_EQ(demo.status, 0) << demo.err;
-  const Run prep = run("prepare " + path("demo.csv") + " -o " + path("fast.csv") +
-                       " --speedup 2.5 --loop --json --kicks-out " + path("kicks.csv"));
+  const CommandResult prep = run("prepare " + path("demo.csv") + " -o " + path("fast.csv") +
+                                 " --speedup 2.5 --loop --json --kicks-out " + path("kicks.csv"));
   ASSERT_EQ(prep.status, 0) << prep.err;
   const auto j = nlohmann::json::parse(prep.out);
   EXPECT_EQ(j["input_samples"], 256);
@@ -98,7 +98,7 @@ TEST_F(CliTest, SynthDemoThenPrepareLoopedAtTwoPointFive) {
 
 TEST_F(CliTest, TextSummaryNamesTheFigures) {
   ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
-  const Run prep = run("prepare " + path("demo.csv") + " -o " + path("out.csv"));
+  const CommandResult prep = run("prepare " + path("demo.csv") + " -o " + path("out.csv"));
   ASSERT_EQ(prep.status, 0) << prep.err;
   for (const char* part :
        {"T = ", "duration", "N = 60", "sigma^2 = 0.1", "alpha = 1", "cond(K)", "rms residual",
@@ -112,7 +112,7 @@ TEST_F(CliTest, BadInputExitsTwoWithFileAndLineAndWritesNothing) {
     std::ofstream f(path("bad.csv"));
     f << "# c\nt,a_deg\n0,1\n0.033,2\n0.066,inf\n";
   }
-  const Run r = run("prepare " + path("bad.csv") + " -o " + path("out.csv"));
+  const CommandResult r = run("prepare " + path("bad.csv") + " -o " + path("out.csv"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(path("bad.csv") + ":5: column 'a_deg': 'inf' is not finite"),
             std::string::npos)
@@ -122,7 +122,7 @@ TEST_F(CliTest, BadInputExitsTwoWithFileAndLineAndWritesNothing) {
     std::ofstream f(path("gap.csv"));
     f << "t,a_deg\n0,1\n0.1,2\n0.2,3\n0.4,4\n0.5,5\n";
   }
-  const Run g = run("prepare " + path("gap.csv") + " -o " + path("out.csv"));
+  const CommandResult g = run("prepare " + path("gap.csv") + " -o " + path("out.csv"));
   EXPECT_EQ(g.status, 2);
   EXPECT_NE(g.err.find(path("gap.csv") + ":5: non-uniform sample rate"), std::string::npos)
       << g.err;
@@ -139,8 +139,8 @@ TEST_F(CliTest, PlotWritesAPng) {
     GTEST_SKIP() << "gnuplot not installed";
   }
   ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
-  const Run r = run("prepare " + path("demo.csv") + " -o " + path("out.csv") +
-                    " --speedup 2.5 --plot " + path("fig.png"));
+  const CommandResult r = run("prepare " + path("demo.csv") + " -o " + path("out.csv") +
+                              " --speedup 2.5 --plot " + path("fig.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream png(path("fig.png"), std::ios::binary);
   char magic[8] = {};

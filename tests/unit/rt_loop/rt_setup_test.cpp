@@ -55,15 +55,26 @@ TEST(RtSetup, InvalidPriorityIsRefusedWithTheErrnoText) {
 
 TEST(RtSetup, AffinitySkippedWithoutCpuAndPinsWithOne) {
   EXPECT_TRUE(setCpuAffinity(-1).skipped);
+  // The highest CPU this process may use (a container's cpuset may exclude 0).
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  int target = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &allowed)) {
+      target = c;
+    }
+  }
+  ASSERT_GE(target, 0);
   RtStepResult r;
   int cpu = -1;
   std::thread t([&] {
-    r = setCpuAffinity(0);
+    r = setCpuAffinity(target);
     cpu = sched_getcpu();
   });
   t.join();
   ASSERT_TRUE(r.ok) << r.detail;
-  EXPECT_EQ(cpu, 0);
+  EXPECT_EQ(cpu, target);
 }
 
 TEST(RtSetup, KernelCheckNamesWhatItFound) {

@@ -1,0 +1,340 @@
+// Two real processes over loopback DDS: skillsynth-rt (--hal mock --source
+// dds) and a host peer (this test's participant, or the `skillsynth` binary).
+// Every wait is on a condition with a bound; no test sleeps for an event.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "dds_fixture.hpp"
+#include "skillsynth/host/dds/state_stats.hpp"
+
+namespace skillsynth::test {
+namespace {
+
+constexpr auto kAckTimeout = std::chrono::seconds(10);
+
+bool allZero(const dds::State& s) {
+  for (std::uint32_t j = 0; j < s.joint_count; ++j) {
+    if (s.command_a[j] != 0.0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST_F(DdsFixture, SetpointsArriveInOrderAndAreTracked) {
+  startController(111);
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  startStreaming(100.0);
+  // The enable ramp is 0.5 s; then 2 s of tracking.
+  const std::int64_t track_from_ns =
+      dds::monotonicNs() + static_cast<std::int64_t>((config_.safety.enable_ramp_s + 0.5) * 1e9);
+  ASSERT_TRUE(
+      waitState([&](const dds::State& s) { return s.stamp_ns > track_from_ns + 2'000'000'000; },
+                std::chrono::seconds(20)));
+  stopStreaming();
+  const auto st = states();
+  std::map<std::uint64_t, std::vector<double>> sent;
+  {
+    const std::lock_guard<std::mutex> lock(sent_mutex_);
+    sent = sent_;
+  }
+  ASSERT_GT(sent.size(), 200U);
+
+  std::uint64_t last_seq = 0;
+  std::uint64_t last_cycle = 0;
+  std::set<std::uint64_t> applied;
+  dds::StateStats stats;
+  for (const auto& s : st) {
+    EXPECT_GT(s.cycle, last_cycle) << "state samples out of cycle order";
+    last_cycle = s.cycle;
+    EXPECT_GE(s.setpoint_sequence, last_seq)
+        << "setpoint in force went backwards at cycle " << s.cycle;
+    last_seq = s.setpoint_sequence;
+    if (s.setpoint_sequence == 0) {
+      continue;
+    }
+    ASSERT_TRUE(sent.count(s.setpoint_sequence))
+        << "applied a setpoint never sent: " << s.setpoint_sequence;
+    applied.insert(s.setpoint_sequence);
+    if (s.stamp_ns > track_from_ns && s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
+      stats.add(s);
+      // Zero-order hold: after the ramp the reference is the setpoint sent.
+      const auto& q = sent.at(s.setpoint_sequence);
+      for (std::size_t j = 0; j < jointCount(); ++j) {
+        ASSERT_NEAR(s.reference_rad[j], q[j], 1e-12) << "joint " << j << " cycle " << s.cycle;
+      }
+    }
+  }
+  // A 500 Hz loop applies nearly every setpoint of a 100 Hz stream; a late
+  // cycle on a loaded machine lets the mailbox replace one (newest wins).
+  EXPECT_GE(static_cast<double>(applied.size()), 0.85 * static_cast<double>(sent.size()));
+  ASSERT_GT(stats.trackingSamples(), 500U);
+  EXPECT_LT(stats.trackingRmsRad(), 0.05) << "tracking RMS " << stats.trackingRmsRad() << " rad";
+  const auto status = waitStatus([](const dds::Status&) { return true; }, kAckTimeout);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->setpoints_rejected, 0U);
+  EXPECT_EQ(status->safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+  std::cerr << "applied " << applied.size() << "/" << sent.size() << " setpoints, tracking RMS "
+            << stats.trackingRmsRad() << " rad, max " << stats.trackingMaxRad() << " rad\n";
+}
+
+TEST_F(DdsFixture, InvalidSetpointsAreRejectedAndCounted) {
+  startController(112);
+  const std::size_t n = jointCount();
+  std::vector<double> mid(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    mid[j] = midRad(j);
+  }
+  // Sends one sample and waits until the controller has accounted for it
+  // (best-effort KEEP_LAST 1: the next one must not overwrite it unseen).
+  std::uint64_t received = 0;
+  const auto sendAndWait = [&](const dds::Setpoint& sp) {
+    setpoint_writer_->write(sp);
+    const auto s = waitStatus(
+        [&](const dds::Status& st) { return st.setpoints_received > received; }, kAckTimeout);
+    EXPECT_TRUE(s.has_value()) << "setpoint " << sp.sequence_number << " never accounted";
+    received = s ? s->setpoints_received : received + 1;
+    return s;
+  };
+  ASSERT_TRUE(sendAndWait(makeSetpoint(10, mid)));  // valid
+
+  auto nan = makeSetpoint(11, mid);
+  nan.position_rad[3] = std::numeric_limits<double>::quiet_NaN();
+  auto s = sendAndWait(nan);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->rejected_non_finite, 1U);
+  EXPECT_STREQ(s->last_rejection, "not_finite");
+
+  auto wrong_count = makeSetpoint(12, std::vector<double>(mid.begin(), mid.end() - 1));
+  s = sendAndWait(wrong_count);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->rejected_joint_count, 1U);
+
+  auto out_of_limit = makeSetpoint(13, mid);
+  out_of_limit.position_rad[5] = config_.actuators[5].limits.position_max_rad + 0.1;
+  s = sendAndWait(out_of_limit);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->rejected_limit, 1U);
+
+  s = sendAndWait(makeSetpoint(5, mid));  // older than the accepted 10
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->rejected_sequence, 1U);
+  EXPECT_STREQ(s->last_rejection, "stale_sequence");
+
+  s = sendAndWait(makeSetpoint(14, mid));  // valid again
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->setpoints_received, 6U);
+  EXPECT_EQ(s->setpoints_rejected, 4U);
+  EXPECT_EQ(s->rejected_other, 0U);
+
+  // None of the rejected ones ever reached the loop.
+  ASSERT_TRUE(waitState([](const dds::State& st) { return st.setpoint_sequence == 14; },
+                        std::chrono::seconds(5)));
+  for (const auto& st : states()) {
+    EXPECT_TRUE(st.setpoint_sequence == 0 || st.setpoint_sequence == 10 ||
+                st.setpoint_sequence == 14)
+        << "cycle " << st.cycle << " applied setpoint " << st.setpoint_sequence;
+  }
+}
+
+TEST_F(DdsFixture, EstopFromAnotherProcessZeroesOutputsWithinOneCycle) {
+  startController(113);
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  startStreaming(100.0);
+  // Tracking a moving reference: the outputs are busy.
+  const std::int64_t busy_after_ns =
+      dds::monotonicNs() + static_cast<std::int64_t>((config_.safety.enable_ramp_s + 0.3) * 1e9);
+  ASSERT_TRUE(
+      waitState([&](const dds::State& s) { return s.stamp_ns > busy_after_ns && !allZero(s); },
+                std::chrono::seconds(20)));
+
+  ChildProcess estop(
+      {cli_binary_, "command", "estop", "--domain", std::to_string(domain_id_), "--json"},
+      logPath("estop"));
+  const auto rc = estop.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << "skillsynth command estop failed, see " << logPath("estop");
+  const auto status = waitStatus(
+      [](const dds::Status& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_ESTOP; },
+      kAckTimeout);
+  ASSERT_TRUE(status);
+  const std::int64_t arrived_ns = status->last_command_received_ns;
+  ASSERT_GT(arrived_ns, 0);
+  ASSERT_TRUE(waitState([&](const dds::State& s) { return s.stamp_ns > arrived_ns + 20'000'000; },
+                        std::chrono::seconds(5)));
+  stopStreaming();
+
+  // c0: the first cycle stamped after the command reached the command ring.
+  // Cycle c0 may have popped the ring just before; cycle c0 + 1 cannot have.
+  const auto st = states();
+  std::optional<std::uint64_t> c0;
+  bool busy_before = false;
+  for (const auto& s : st) {
+    if (s.stamp_ns <= arrived_ns) {
+      busy_before = busy_before || !allZero(s);
+      continue;
+    }
+    if (!c0) {
+      c0 = s.cycle;
+    }
+    if (s.cycle >= *c0 + 1) {
+      EXPECT_TRUE(allZero(s)) << "cycle " << s.cycle << " (c0 " << *c0 << ") still drives outputs";
+      EXPECT_EQ(s.safety_state, skillsynth_proto_SAFETY_STATE_ESTOP) << "cycle " << s.cycle;
+    }
+  }
+  EXPECT_TRUE(busy_before) << "outputs were already zero before the estop: the test proves nothing";
+  ASSERT_TRUE(c0.has_value());
+  // Where the outputs actually went to zero, for the log.
+  for (const auto& s : st) {
+    if (s.stamp_ns > arrived_ns - 4'000'000 && allZero(s)) {
+      std::cerr << "estop arrived at cycle ~" << *c0 << ", outputs zero from cycle " << s.cycle
+                << " (" << static_cast<double>(s.stamp_ns - arrived_ns) * 1e-3
+                << " us after arrival)\n";
+      break;
+    }
+  }
+}
+
+/// A 30 Hz recording CSV of the test sine on the robot's actuators, `seconds` long.
+std::string writeSineCsv(const std::string& path,
+                         const std::function<std::vector<double>(double)>& q, std::size_t n_joints,
+                         const hal::RobotConfig& config, double seconds) {
+  std::ofstream out(path);
+  out << "# test sine for the DDS integration tests\nt";
+  for (std::size_t j = 0; j < n_joints; ++j) {
+    out << "," << config.actuators[j].name << "_rad";
+  }
+  out << "\n";
+  out.precision(17);
+  for (int i = 0; i <= static_cast<int>(seconds * 30.0); ++i) {
+    const double t = i / 30.0;
+    out << t;
+    for (double v : q(t)) {
+      out << "," << v;
+    }
+    out << "\n";
+  }
+  return path;
+}
+
+TEST_F(DdsFixture, KillingTheHostPutsTheControllerInHoldWithinTheWatchdogTimeout) {
+  startController(114);
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  const std::string csv = writeSineCsv(
+      logPath("sine") + ".csv", [this](double t) { return sinePositions(t); }, jointCount(),
+      config_, 4.0);
+  ChildProcess play({cli_binary_, "play", csv, "--loop", "--domain", std::to_string(domain_id_)},
+                    logPath("play"));
+  // The stream is in force once an applied setpoint shows in the state.
+  ASSERT_TRUE(waitState(
+      [](const dds::State& s) {
+        return s.setpoint_sequence != 0 && s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED;
+      },
+      std::chrono::seconds(20)))
+      << "play never drove the controller, see " << logPath("play");
+  const std::int64_t started_ns = dds::monotonicNs();
+  ASSERT_TRUE(waitState([&](const dds::State& s) { return s.stamp_ns > started_ns + 500'000'000; },
+                        std::chrono::seconds(10)));
+  play.signal(SIGKILL);
+  ASSERT_TRUE(play.wait(std::chrono::seconds(5)).has_value());
+  const auto hold = waitStatus(
+      [](const dds::Status& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_HOLD; },
+      std::chrono::seconds(5));
+  ASSERT_TRUE(hold) << "no HOLD after the host died";
+
+  // In the state stream: the first HOLD cycle and the last setpoint applied before it.
+  const auto st = states();
+  const dds::State* before = nullptr;
+  const dds::State* first_hold = nullptr;
+  for (const auto& s : st) {
+    if (s.safety_state == skillsynth_proto_SAFETY_STATE_HOLD) {
+      first_hold = &s;
+      break;
+    }
+    before = &s;
+  }
+  ASSERT_NE(first_hold, nullptr);
+  ASSERT_NE(before, nullptr);
+  const std::int64_t timeout_ns =
+      static_cast<std::int64_t>(config_.safety.setpoint_timeout_s * 1e9);
+  const std::int64_t applied_ns = first_hold->setpoint_applied_ns;
+  ASSERT_GT(applied_ns, 0);
+  const std::int64_t hold_after_ns = first_hold->stamp_ns - applied_ns;
+  // The watchdog fires at the first cycle past the timeout: not before it, and
+  // the cycle before was still within it (the stamps are the cycles' HAL
+  // reads, a few microseconds after their control time: 0.5 ms slack).
+  constexpr std::int64_t kStampSlackNs = 500'000;
+  EXPECT_GT(hold_after_ns, timeout_ns - kStampSlackNs);
+  EXPECT_LE(before->stamp_ns - applied_ns, timeout_ns + kStampSlackNs);
+  const std::int64_t period_ns = config_.period_ns;
+  // In control time the watchdog is exact; report what the clock saw.
+  std::cerr << "HOLD " << static_cast<double>(hold_after_ns) * 1e-6
+            << " ms after the last setpoint was applied (timeout "
+            << static_cast<double>(timeout_ns) * 1e-6 << " ms, period "
+            << static_cast<double>(period_ns) * 1e-6 << " ms)\n";
+  EXPECT_LE(hold_after_ns, timeout_ns + period_ns + kStampSlackNs)
+      << "HOLD later than the watchdog timeout plus one cycle";
+}
+
+TEST_F(DdsFixture, LateJoiningMonitorSeesTheCurrentStatus) {
+  startController(115);
+  const auto acked = command(skillsynth_proto_COMMAND_ENABLE);
+  ASSERT_TRUE(acked.acknowledged);
+
+  // A reader created now gets the last status at once (transient-local): its
+  // first sample was published before the reader existed.
+  const std::int64_t joined_ns = dds::monotonicNs();
+  dds::Reader<dds::Status> late(*host_);
+  const auto first = dds::waitForStatus(late, "", std::chrono::seconds(5));
+  ASSERT_TRUE(first);
+  EXPECT_LT(first->stamp_ns, joined_ns) << "the late joiner waited for a new publication";
+  EXPECT_EQ(first->safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+  EXPECT_EQ(first->last_command_sequence, acked.sequence);
+
+  // And a separate process: `skillsynth status --json`.
+  const std::string out_path = logPath("status");
+  ChildProcess status(
+      {cli_binary_, "status", "--json", "--domain", std::to_string(domain_id_), "--timeout", "5"},
+      out_path);
+  const auto rc = status.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value());
+  ASSERT_EQ(*rc, 0);
+  std::ifstream in(out_path);
+  std::string line;
+  nlohmann::json j;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.front() == '{') {
+      j = nlohmann::json::parse(line);
+    }
+  }
+  ASSERT_TRUE(j.is_object()) << "no JSON in " << out_path;
+  EXPECT_EQ(j["state"], "ENABLED");
+  EXPECT_EQ(j["robot"], config_.name);
+  EXPECT_EQ(j["joints"].size(), jointCount());
+  EXPECT_EQ(j["joints"][0], config_.actuators[0].name);
+}
+
+TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
+  source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
+  binary_dir_ = envOr("SKILLSYNTH_BINARY_DIR", "build");
+  const std::string uri =
+      "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  ChildProcess status(
+      {binary_dir_ + "/host/cli/skillsynth", "status", "--domain", "116", "--timeout", "0.5"},
+      logPath("status"));
+  const auto rc = status.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 1);
+}
+
+}  // namespace
+}  // namespace skillsynth::test

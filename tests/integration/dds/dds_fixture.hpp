@@ -38,13 +38,24 @@ inline std::string envOr(const char* name, const std::string& fallback) {
   return v != nullptr && *v != '\0' ? std::string(v) : fallback;
 }
 
+/// The build tree: SKILLSYNTH_BINARY_DIR, or else three levels above this
+/// test program (<build>/tests/integration/dds/dds_integration_test).
+inline std::string binaryDir() {
+  const std::string env = envOr("SKILLSYNTH_BINARY_DIR", "");
+  if (!env.empty()) {
+    return env;
+  }
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+  return exe.parent_path().parent_path().parent_path().parent_path().string();
+}
+
 class DdsFixture : public ::testing::Test {
  protected:
   /// Each test passes its own domain id, so parallel ctest runs never meet.
   void startController(std::uint32_t domain, const std::vector<std::string>& extra = {}) {
     domain_id_ = domain;
     source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
-    binary_dir_ = envOr("SKILLSYNTH_BINARY_DIR", "build");
+    binary_dir_ = binaryDir();
     const std::string uri =
         "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
     ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);

@@ -30,7 +30,7 @@ bool allZero(const dds::State& s) {
 }
 
 TEST_F(DdsFixture, SetpointsArriveInOrderAndAreTracked) {
-  startController(111);
+  ASSERT_NO_FATAL_FAILURE(startController(111));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
   startStreaming(100.0);
   // The enable ramp is 0.5 s; then 2 s of tracking.
@@ -87,7 +87,7 @@ TEST_F(DdsFixture, SetpointsArriveInOrderAndAreTracked) {
 }
 
 TEST_F(DdsFixture, InvalidSetpointsAreRejectedAndCounted) {
-  startController(112);
+  ASSERT_NO_FATAL_FAILURE(startController(112));
   const std::size_t n = jointCount();
   std::vector<double> mid(n);
   for (std::size_t j = 0; j < n; ++j) {
@@ -146,7 +146,7 @@ TEST_F(DdsFixture, InvalidSetpointsAreRejectedAndCounted) {
 }
 
 TEST_F(DdsFixture, EstopFromAnotherProcessZeroesOutputsWithinOneCycle) {
-  startController(113);
+  ASSERT_NO_FATAL_FAILURE(startController(113));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
   startStreaming(100.0);
   // Tracking a moving reference: the outputs are busy.
@@ -226,7 +226,7 @@ std::string writeSineCsv(const std::string& path,
 }
 
 TEST_F(DdsFixture, KillingTheHostPutsTheControllerInHoldWithinTheWatchdogTimeout) {
-  startController(114);
+  ASSERT_NO_FATAL_FAILURE(startController(114));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
   const std::string csv = writeSineCsv(
       logPath("sine") + ".csv", [this](double t) { return sinePositions(t); }, jointCount(),
@@ -285,7 +285,7 @@ TEST_F(DdsFixture, KillingTheHostPutsTheControllerInHoldWithinTheWatchdogTimeout
 }
 
 TEST_F(DdsFixture, LateJoiningMonitorSeesTheCurrentStatus) {
-  startController(115);
+  ASSERT_NO_FATAL_FAILURE(startController(115));
   const auto acked = command(skillsynth_proto_COMMAND_ENABLE);
   ASSERT_TRUE(acked.acknowledged);
 
@@ -324,7 +324,7 @@ TEST_F(DdsFixture, LateJoiningMonitorSeesTheCurrentStatus) {
 
 TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
-  binary_dir_ = envOr("SKILLSYNTH_BINARY_DIR", "build");
+  binary_dir_ = binaryDir();
   const std::string uri =
       "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);

@@ -107,7 +107,8 @@ SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
     for (Eigen::Index j = 0; j < joints; ++j) {
       const auto& shape = kShapes[static_cast<std::size_t>(j)];
       // The balls travel across the hand: each finger lags the one before.
-      const double lag = 0.6 * static_cast<double>(j / 3);
+      const Eigen::Index finger = j < 4 ? 0 : 1 + (j - 4) / 3;  // thumb, index, ..., little
+      const double lag = 0.6 * static_cast<double>(finger);
       double v = shape.base_deg;
       for (std::size_t h = 0; h < 3; ++h) {
         v += envelope * amp[static_cast<std::size_t>(j)][h] *

@@ -188,7 +188,7 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
     s << "\n";
   }
   s << "unset multiplot\nset output\n";
-  const std::string script = s.str();
+  std::string script = s.str();
   writeOrThrow(dir / "plot.gp", script);
   return script;
 }

@@ -183,7 +183,8 @@ int runPlay(const PlayOptions& o) {
     msg.stamp_ns = host::dds::monotonicNs();
     writer.write(msg);
     ++sent;
-    if (msg.stamp_ns - last_progress_ns > 200'000'000) {
+    // In place 5 times a second on a terminal; a line a second into a log.
+    if (msg.stamp_ns - last_progress_ns > (tty ? 200'000'000 : 1'000'000'000)) {
       last_progress_ns = msg.stamp_ns;
       std::fprintf(stderr, "%splay %s: t %.2f / %.2f s  loop %llu  sent %llu%s", tty ? "\r" : "",
                    o.file.c_str(), t_local_s, span_s, static_cast<unsigned long long>(loops + 1),

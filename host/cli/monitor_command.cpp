@@ -102,6 +102,12 @@ int runMonitor(const MonitorOptions& o) {
   std::int64_t first_stamp_ns = 0;
   std::size_t csv_rows = 0;
 
+  // The status names the joints (CSV header, table); it is transient-local,
+  // so a running controller answers at once.
+  status = host::dds::waitForStatus(status_reader, o.robot, std::chrono::seconds(2));
+  if (status) {
+    names = host::dds::jointNamesOf(*status);
+  }
   const std::int64_t start_ns = host::dds::monotonicNs();
   const auto refresh_ns = static_cast<std::int64_t>(1e9 / o.refresh_hz);
   std::int64_t next_refresh_ns = start_ns;

@@ -153,6 +153,7 @@ int runPlay(const PlayOptions& o) {
       host::dds::monotonicNs() + static_cast<std::int64_t>(o.start_delay_s * 1e9);
   std::uint64_t sent = 0;
   std::uint64_t loops = 0;
+  std::uint64_t passes = 0;  // passes through the file begun
   std::int64_t last_progress_ns = 0;
   for (std::uint64_t k = 0;; ++k) {
     // The k-th publication: its time (from t0) and its place in the recording.
@@ -183,6 +184,7 @@ int runPlay(const PlayOptions& o) {
     msg.stamp_ns = host::dds::monotonicNs();
     writer.write(msg);
     ++sent;
+    passes = loops + 1;
     // In place 5 times a second on a terminal; a line a second into a log.
     if (msg.stamp_ns - last_progress_ns > (tty ? 200'000'000 : 1'000'000'000)) {
       last_progress_ns = msg.stamp_ns;
@@ -205,7 +207,7 @@ int runPlay(const PlayOptions& o) {
     std::cout << nlohmann::json{{"file", o.file},
                                 {"setpoints_sent", sent},
                                 {"duration_s", elapsed_s},
-                                {"loops", sent == 0 ? 0 : loops + 1},
+                                {"loops", passes},
                                 {"interrupted", was_interrupted},
                                 {"joints", order.size()}}
                      .dump()

@@ -22,18 +22,34 @@ double wrap(double angle) {
   return angle;
 }
 
-bool near(double value, double expected) {
-  return std::abs(value - expected) < 1e-9;
+/// Moves `angle` by whole turns to lie nearest `seed`, then into [lo, hi]
+/// (limits already widened by the tolerance); false when no turn fits. The
+/// solver's angles are in (-pi, pi] and seeds are usually within a turn or
+/// two of them, so a step replaces the division and rounding.
+inline bool fitAngle(double& angle, double seed, double lo, double hi) {
+  constexpr double kTurn = 2.0 * kPi;
+  double best = angle;
+  const double diff = seed - best;
+  if (diff > kPi) {
+    best += diff < 3.0 * kPi ? kTurn : kTurn * std::round(diff / kTurn);
+  } else if (diff < -kPi) {
+    best -= diff > -3.0 * kPi ? kTurn : -kTurn * std::round(diff / kTurn);
+  }
+  if (best > hi) {
+    best -= kTurn * std::ceil((best - hi) / kTurn);
+  }
+  if (best < lo) {
+    best += kTurn * std::ceil((lo - best) / kTurn);
+  }
+  if (best < lo || best > hi) {
+    return false;
+  }
+  angle = best;
+  return true;
 }
 
-/// Standard DH link transform from the cosine and sine of theta and alpha.
-Pose dhLink(double ct, double st, double ca, double sa, double a, double d) {
-  Pose link = Pose::Identity();
-  link.matrix() << ct, -st * ca, st * sa, a * ct,  //
-      st, ct * ca, -ct * sa, a * st,               //
-      0.0, sa, ca, d,                              //
-      0.0, 0.0, 0.0, 1.0;
-  return link;
+bool near(double value, double expected) {
+  return std::abs(value - expected) < 1e-9;
 }
 
 }  // namespace
@@ -61,56 +77,119 @@ UrKinematics::UrKinematics(const DhChain& chain) : chain_(&chain) {
   d6_ = j[5].d_m;
   base_inverse_ = chain.base().inverse();
   tool_inverse_ = chain.tool().inverse();
+  plain_ = chain.base().matrix() == Eigen::Matrix4d::Identity() &&
+           chain.tool().matrix() == Eigen::Matrix4d::Identity();
+  for (std::size_t i = 0; i < 6; ++i) {
+    // Widened once here by the limit tolerance (1e-9 rad) instead of per test.
+    lower_[i] = chain.lower()[static_cast<int>(i)] - 1e-9;
+    upper_[i] = chain.upper()[static_cast<int>(i)] + 1e-9;
+  }
 }
 
 UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_rad) const {
-  // Trigonometric calls dominate the cost, so sines and cosines are carried
-  // along instead of recomputed from the angles wherever they are known.
+  // Cost is dominated by libm calls, so every sine and cosine that follows
+  // from a known vector is taken from it instead of from its angle, branch
+  // pairs share one atan2 (the second differs by a sign or by pi), and the
+  // link transforms are never formed: only the few entries the elbow needs
+  // are written out below. About 22 atan2 and 7 sqrt for 8 solutions.
   UrSolutions out;
-  const Pose t06 = base_inverse_ * target * tool_inverse_;
-  const Eigen::Vector3d p06 = t06.translation();
-  const Eigen::Vector3d z6 = t06.linear().col(2);
+  Eigen::Matrix3d r06;
+  Eigen::Vector3d p06;
+  if (plain_) {
+    r06 = target.linear();
+    p06 = target.translation();
+  } else {
+    const Pose t06 = base_inverse_ * target * tool_inverse_;
+    r06 = t06.linear();
+    p06 = t06.translation();
+  }
+  const Eigen::Vector3d x6 = r06.col(0);
+  const Eigen::Vector3d y6 = r06.col(1);
+  const Eigen::Vector3d z6 = r06.col(2);
   // Wrist centre (origin of frame 5) lies d6 behind the flange along z6. In
   // frame 1 its z coordinate is d4 whatever q2..q4 are, and z1 = (s1, -c1, 0):
-  // p05x s1 - p05y c1 = d4, so q1 = psi + asin(d4 / r) or psi + pi - asin(d4 / r).
-  const Eigen::Vector3d p05 = p06 - d6_ * z6;
-  const double r = std::hypot(p05.x(), p05.y());
-  if (r < std::abs(d4_) || r < 1e-12) {
+  // p05x s1 - p05y c1 = d4, so q1 = psi + phi or psi + pi - phi with
+  // sin(phi) = d4 / r, psi the azimuth of the wrist centre.
+  const double p05x = p06.x() - d6_ * z6.x();
+  const double p05y = p06.y() - d6_ * z6.y();
+  const double p05z = p06.z() - d6_ * z6.z();
+  const double r2 = p05x * p05x + p05y * p05y;
+  if (r2 < d4_ * d4_ || r2 < 1e-24) {
     return out;  // wrist centre inside the shoulder cylinder: unreachable
   }
-  const double psi = std::atan2(p05.y(), p05.x());
-  const double phi = std::asin(std::clamp(d4_ / r, -1.0, 1.0));
-  const std::array<double, 2> q1s{wrap(psi + phi), wrap(psi + kPi - phi)};
-  for (const double q1 : q1s) {
-    const double s1 = std::sin(q1);
-    const double c1 = std::cos(q1);
-    // z6 . z1 = cos q5 (q2..q4 turn about z1, so they do not change it).
+  const double inv_r = 1.0 / std::sqrt(r2);
+  const double c_psi = p05x * inv_r;
+  const double s_psi = p05y * inv_r;
+  const double s_phi = d4_ * inv_r;
+  const double c_phi = std::sqrt(std::max(0.0, 1.0 - s_phi * s_phi));
+  const double a_sq = a2_ * a2_ + a3_ * a3_;
+  const double inv_2a2a3 = 1.0 / (2.0 * a2_ * a3_);
+  for (const double branch1 : {1.0, -1.0}) {
+    // phi or pi - phi: same sine, opposite cosine.
+    const double c_phi_b = branch1 * c_phi;
+    const double s1 = s_psi * c_phi_b + c_psi * s_phi;
+    const double c1 = c_psi * c_phi_b - s_psi * s_phi;
+    double q1 = std::atan2(s1, c1);
+    if (q1 <= -kPi) {
+      q1 = kPi;
+    }
+    // z1 in frame 6 is (s5 c6, -s5 s6, c5): cos q5 = z6 . z1 (q2..q4 turn
+    // about z1), and |sin q5| and q6 come from its x, y components.
+    const double zx = x6.x() * s1 - x6.y() * c1;
+    const double zy = y6.x() * s1 - y6.y() * c1;
     const double c5 = std::clamp(z6.x() * s1 - z6.y() * c1, -1.0, 1.0);
-    const double s5_abs = std::sqrt(std::max(0.0, 1.0 - c5 * c5));
-    // z1 expressed in frame 6 is (s5 c6, -s5 s6, c5).
-    const Eigen::Vector3d z1_in_6 = t06.linear().transpose() * Eigen::Vector3d(s1, -c1, 0.0);
-    // T16 = A1^-1 T06, with A1 = Rz(q1) Tz(d1) Rx(pi/2).
-    const Pose t16 = dhLink(c1, s1, 0.0, 1.0, 0.0, d1_).inverse() * t06;
+    const double s5_abs = std::sqrt(zx * zx + zy * zy);
     const double q5a = std::atan2(s5_abs, c5);
+    const bool singular = !(s5_abs > 1e-10);
+    double c6p = 0.0;
+    double s6p = 0.0;
+    double q6p = 0.0;
+    if (singular) {
+      // Rare: only here does q6 come from an angle rather than a vector.
+      c6p = std::cos(q6_when_singular_rad);
+      s6p = std::sin(q6_when_singular_rad);
+      q6p = wrap(q6_when_singular_rad);
+    } else {
+      c6p = zx / s5_abs;
+      s6p = -zy / s5_abs;
+      q6p = std::atan2(s6p, c6p);
+    }
+    // R14 = Rz(q2 + q3 + q4) Rx(pi/2): its first column u (the x axis of
+    // frame 4, c5 (c6 x6 - s6 y6) - s5 z6 in frame 0) gives q2 + q3 + q4. The
+    // other wrist branch (s5, c6, s6 all negated) negates u: q234 + pi.
+    const double ux = c5 * (c6p * x6.x() - s6p * y6.x()) - s5_abs * z6.x();
+    const double uy = c5 * (c6p * x6.y() - s6p * y6.y()) - s5_abs * z6.y();
+    const double uz = c5 * (c6p * x6.z() - s6p * y6.z()) - s5_abs * z6.z();
+    const double q234p = std::atan2(uz, c1 * ux + s1 * uy);
+    // Shoulder frame 1 seen from frame 0 is Rz(q1) Tz(d1) Rx(pi/2): a vector v
+    // of frame 0 has frame-1 coordinates (c1 vx + s1 vy, vz, s1 vx - c1 vy).
     for (const double sign5 : {1.0, -1.0}) {
-      const double s5 = sign5 * s5_abs;
-      double c6 = std::cos(q6_when_singular_rad);
-      double s6 = std::sin(q6_when_singular_rad);
-      double q6 = q6_when_singular_rad;
-      if (s5_abs > 1e-10) {
-        c6 = z1_in_6.x() / s5;
-        s6 = -z1_in_6.y() / s5;
-        q6 = std::atan2(s6, c6);
-        const double n = std::hypot(c6, s6);
-        c6 /= n;
-        s6 /= n;
+      double c6 = c6p;
+      double s6 = s6p;
+      double q6 = q6p;
+      double q234 = q234p;
+      if (!singular && sign5 < 0.0) {
+        // s5 -> -s5 flips (c6, s6): q6 + pi.
+        c6 = -c6;
+        s6 = -s6;
+        q6 = q6 > 0.0 ? q6 - kPi : q6 + kPi;
+        q234 += kPi;
+      } else if (singular && sign5 < 0.0) {
+        // s5 -> -s5 with (c6, s6) kept: u changes, so its angle is recomputed.
+        const double vx = c5 * (c6 * x6.x() - s6 * y6.x()) + s5_abs * z6.x();
+        const double vy = c5 * (c6 * x6.y() - s6 * y6.y()) + s5_abs * z6.y();
+        const double vz = c5 * (c6 * x6.z() - s6 * y6.z()) + s5_abs * z6.z();
+        q234 = std::atan2(vz, c1 * vx + s1 * vy);
       }
+      // T14 = T16 (A5 A6)^-1. Its origin is the wrist centre moved by d5
+      // along s6 x6 + c6 y6 (frame 0); only its frame-1 x, y are needed.
+      const double ox = p05x + d5_ * (s6 * x6.x() + c6 * y6.x());
+      const double oy = p05y + d5_ * (s6 * x6.y() + c6 * y6.y());
+      const double oz = p05z + d5_ * (s6 * x6.z() + c6 * y6.z());
       // Frame 4 in frame 1: a planar 2R arm (a2, a3) in the x-y plane of frame 1.
-      const Pose t14 = t16 * dhLink(c6, s6, 1.0, 0.0, 0.0, d6_).inverse() *
-                       dhLink(c5, s5, 0.0, -1.0, 0.0, d5_).inverse();
-      const double x = t14.translation().x();
-      const double y = t14.translation().y();
-      const double c3 = (x * x + y * y - a2_ * a2_ - a3_ * a3_) / (2.0 * a2_ * a3_);
+      const double x = c1 * ox + s1 * oy;
+      const double y = oz - d1_;
+      const double c3 = (x * x + y * y - a_sq) * inv_2a2a3;
       if (std::abs(c3) > 1.0 + 1e-9) {
         continue;  // elbow cannot reach
       }
@@ -118,14 +197,22 @@ UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_r
       const double s3_abs = std::sqrt(std::max(0.0, 1.0 - c3c * c3c));
       const double q3a = std::atan2(s3_abs, c3c);
       const double reach_angle = std::atan2(y, x);
-      // R14 = Rz(q2 + q3 + q4) Rx(pi/2): the first column gives q2 + q3 + q4.
-      const double q234 = std::atan2(t14.linear()(1, 0), t14.linear()(0, 0));
+      // Elbow up and down differ only in the sign of s3, so of this angle.
+      const double elbow_angle = std::atan2(a3_ * s3_abs, a2_ + a3_ * c3c);
+      double q5 = sign5 * q5a;
+      if (q5 <= -kPi) {
+        q5 = kPi;
+      }
       for (const double sign3 : {1.0, -1.0}) {
         const double q3 = sign3 * q3a;
-        const double q2 = reach_angle - std::atan2(a3_ * sign3 * s3_abs, a2_ + a3_ * c3c);
-        UrJoints q;
-        q << q1, wrap(q2), wrap(q3), wrap(q234 - q2 - q3), wrap(sign5 * q5a), wrap(q6);
-        out.q[static_cast<std::size_t>(out.count++)] = q;
+        const double q2 = reach_angle - sign3 * elbow_angle;
+        UrJoints& q = out.q[static_cast<std::size_t>(out.count++)];
+        q[0] = q1;
+        q[1] = wrap(q2);
+        q[2] = q3;
+        q[3] = wrap(q234 - q2 - q3);
+        q[4] = q5;
+        q[5] = q6;
         if (q3a < 1e-12) {
           break;  // elbow straight: the two branches coincide
         }
@@ -139,40 +226,44 @@ UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_r
 }
 
 bool UrKinematics::fitToLimits(UrJoints& q, const UrJoints& seed) const {
-  const DhChain& chain = *chain_;
   for (int i = 0; i < 6; ++i) {
-    const double lo = chain.lower()[i];
-    const double hi = chain.upper()[i];
-    // Turn nearest the seed, then step towards the limits if it falls outside.
-    double best = q[i] + 2.0 * kPi * std::round((seed[i] - q[i]) / (2.0 * kPi));
-    if (best > hi + 1e-9) {
-      best -= 2.0 * kPi * std::ceil((best - hi - 1e-9) / (2.0 * kPi));
-    }
-    if (best < lo - 1e-9) {
-      best += 2.0 * kPi * std::ceil((lo - 1e-9 - best) / (2.0 * kPi));
-    }
-    if (best < lo - 1e-9 || best > hi + 1e-9) {
+    if (!fitJoint(q[i], seed[i], i)) {
       return false;
     }
-    q[i] = best;
   }
   return true;
 }
 
+bool UrKinematics::fitJoint(double& angle, double seed, int i) const {
+  const auto k = static_cast<std::size_t>(i);
+  return fitAngle(angle, seed, lower_[k], upper_[k]);
+}
+
 std::optional<UrJoints> UrKinematics::solveNearest(const Pose& target, const UrJoints& seed) const {
   const UrSolutions all = solveAll(target, seed[5]);
-  std::optional<UrJoints> best;
-  double best_distance = INFINITY;
+  int best_k = -1;
+  UrJoints best;
+  double best_sq = INFINITY;
   for (int k = 0; k < all.count; ++k) {
     UrJoints q = all.q[static_cast<std::size_t>(k)];
-    if (!fitToLimits(q, seed)) {
-      continue;
+    // Squared distance, given up as soon as it cannot beat the best so far.
+    double sq = 0.0;
+    bool ok = true;
+    for (int i = 0; i < 6 && ok; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      ok = fitAngle(q[i], seed[i], lower_[j], upper_[j]);
+      const double e = q[i] - seed[i];
+      sq += e * e;
+      ok = ok && sq < best_sq;
     }
-    const double distance = (q - seed).norm();
-    if (distance < best_distance) {
-      best_distance = distance;
+    if (ok) {
+      best_sq = sq;
       best = q;
+      best_k = k;
     }
+  }
+  if (best_k < 0) {
+    return std::nullopt;
   }
   return best;
 }

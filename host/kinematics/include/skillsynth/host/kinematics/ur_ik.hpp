@@ -42,6 +42,9 @@ class UrKinematics {
   [[nodiscard]] const DhChain& chain() const { return *chain_; }
 
  private:
+  /// fitToLimits for one joint.
+  [[nodiscard]] bool fitJoint(double& angle, double seed, int i) const;
+
   const DhChain* chain_;
   double d1_ = 0.0;
   double a2_ = 0.0;
@@ -51,6 +54,9 @@ class UrKinematics {
   double d6_ = 0.0;
   Pose base_inverse_ = Pose::Identity();
   Pose tool_inverse_ = Pose::Identity();
+  bool plain_ = false;  ///< base and tool are the identity: no transform per solve
+  std::array<double, 6> lower_{};
+  std::array<double, 6> upper_{};
 };
 
 }  // namespace skillsynth::host::kinematics

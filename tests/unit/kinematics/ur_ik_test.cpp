@@ -97,6 +97,29 @@ TEST_P(UrIkTest, SingularWristStillReproducesThePose) {
   }
 }
 
+TEST_P(UrIkTest, BaseAndToolTransformsAreHonoured) {
+  // The configs place base and tool at the identity, which the solver skips;
+  // this covers the path that maps the target into the DH frames first.
+  const DhChain moved(
+      robot_.chain.joints(),
+      poseFromRpy(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(0.1, 0.2, -0.3)),
+      poseFromRpy(Eigen::Vector3d(0.0, 0.01, 0.05), Eigen::Vector3d(0.0, 0.0, 0.5)));
+  const UrKinematics ur(moved);
+  UrJoints q;
+  q << 0.3, -1.2, 1.1, -0.4, 1.2, 0.5;
+  const Pose target = moved.forward(q);
+  const UrSolutions all = ur.solveAll(target);
+  ASSERT_EQ(all.count, 8);
+  double closest = INFINITY;
+  for (int k = 0; k < all.count; ++k) {
+    const Pose back = moved.forward(all.q[static_cast<std::size_t>(k)]);
+    EXPECT_LT((back.translation() - target.translation()).norm(), 1e-9);
+    EXPECT_LT(rotationDistance(back.linear(), target.linear()), 1e-9);
+    closest = std::min(closest, angleDistance(all.q[static_cast<std::size_t>(k)], q));
+  }
+  EXPECT_LT(closest, 1e-8);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllUrArms, UrIkTest,
                          ::testing::Values("ur3", "ur5", "ur10", "ur5e", "ur10e"));
 

@@ -7,10 +7,14 @@ add_library(skillsynth_host_traj STATIC
   src/kicks.cpp
   src/prepare.cpp
   src/prepare_recording.cpp
+  src/square_svd.cpp
   src/synth_demo.cpp
   src/trajectory_plot.cpp
   src/uniform_rate.cpp
 )
 target_include_directories(skillsynth_host_traj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skillsynth_host_traj PUBLIC skillsynth_host_common Eigen3::Eigen)
+# LAPACK's dgesvd for the fit's square SVD (reference LAPACK, liblapack-dev).
+find_package(LAPACK REQUIRED)
+target_link_libraries(skillsynth_host_traj PUBLIC skillsynth_host_common Eigen3::Eigen
+                      PRIVATE LAPACK::LAPACK)
 skillsynth_target(skillsynth_host_traj)

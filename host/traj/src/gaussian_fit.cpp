@@ -4,6 +4,9 @@
 #include <Eigen/SVD>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+
+#include "square_svd.hpp"
 
 namespace skillsynth::host::traj {
 
@@ -63,13 +66,14 @@ GaussianFit fitGaussians(const GaussianBasis& basis, const Eigen::VectorXd& t_s,
   Eigen::MatrixXd v;
   if (k.rows() >= n_kernels) {
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(k);
-    const Eigen::MatrixXd r =
-        qr.matrixQR().topRows(n_kernels).triangularView<Eigen::Upper>().toDenseMatrix();
-    const Eigen::MatrixXd qt_a = (qr.householderQ().transpose() * a).topRows(n_kernels);
-    const Eigen::BDCSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    fit.singular_values = svd.singularValues();
-    ut_a = svd.matrixU().transpose() * qt_a;
-    v = svd.matrixV();
+    const Eigen::MatrixXd r = qr.matrixQR().topRows(n_kernels).triangularView<Eigen::Upper>();
+    // Q^T A in place: the reflectors applied to a copy of A, no Q formed.
+    Eigen::MatrixXd qt_a = a;
+    qt_a.applyOnTheLeft(qr.householderQ().adjoint());
+    SquareSvd svd = squareSvd(r);
+    fit.singular_values = std::move(svd.singular_values);
+    ut_a.noalias() = svd.u.transpose() * qt_a.topRows(n_kernels);
+    v = std::move(svd.v);
   } else {
     const Eigen::BDCSVD<Eigen::MatrixXd> svd(k, Eigen::ComputeThinU | Eigen::ComputeThinV);
     fit.singular_values = svd.singularValues();

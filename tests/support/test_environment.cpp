@@ -1,0 +1,15 @@
+// Gives every test binary SKILLSYNTH_SOURCE_DIR and SKILLSYNTH_BINARY_DIR even
+// when it runs outside ctest (or ctest's environment lacks them): ctest's
+// per-test ENVIRONMENT cannot carry two variables through gtest_discover_tests.
+
+#include <cstdlib>
+
+namespace {
+
+const bool kEnvironmentSet = [] {
+  ::setenv("SKILLSYNTH_SOURCE_DIR", SKILLSYNTH_TEST_SOURCE_DIR, 0);
+  ::setenv("SKILLSYNTH_BINARY_DIR", SKILLSYNTH_TEST_BINARY_DIR, 0);
+  return true;
+}();
+
+}  // namespace

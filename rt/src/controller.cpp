@@ -90,7 +90,7 @@ struct Controller::Impl {
 
   // Measurements of the last cycle.
   bool sensors_valid = false;
-  std::int64_t last_read_ns = 0;  // RT time of the last valid read
+  std::int64_t last_read_ns = 0;  // sampling time of the last valid read
   hal::PerJoint<std::uint32_t> last_counts{};
   hal::PerJoint<JointMeasurement> measured{};
   hal::JointVector current_a{};
@@ -126,9 +126,14 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, std::int64_t now_
   const bool first = !sensors_valid;
   // The encoder difference spans the time since the previous valid read: one
   // period on time, more after a late cycle or skipped periods.
-  const std::int64_t elapsed_ns = now_ns - last_read_ns;
+  // Measured between the frames' sampling stamps when the HAL provides them:
+  // the wake-up jitter of the RT thread is not motion (a bench mock samples on
+  // its simulated clock, a board on CLOCK_MONOTONIC at the read).
+  const std::int64_t sample_ns =
+      sensors.stamp_ns != 0 ? static_cast<std::int64_t>(sensors.stamp_ns) : now_ns;
+  const std::int64_t elapsed_ns = sample_ns - last_read_ns;
   const double elapsed_s = elapsed_ns > 0 ? static_cast<double>(elapsed_ns) * 1e-9 : period_s;
-  last_read_ns = now_ns;
+  last_read_ns = sample_ns;
   for (std::uint32_t i = 0; i < joint_count; ++i) {
     const std::uint32_t counts = sensors.encoder_counts[i];
     JointMeasurement& m = measured[i];

@@ -275,7 +275,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"mock", "daq", "can"}));
   app.add_option("--source", args.source,
-                 "setpoint source: dds (the comms thread on --domain) or reference (built-in)")
+                 "setpoint source: dds (the comms thread on --domain) or reference (built-in; "
+                 "implied by --reference)")
       ->capture_default_str()
       ->check(CLI::IsMember({"dds", "reference"}));
   app.add_option("--domain", args.domain, "DDS domain id of --source dds")->capture_default_str();
@@ -332,6 +333,10 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   args.duration_given = app.count("--duration") > 0;
+  // Asking for a built-in reference without naming a source means that source.
+  if (app.count("--reference") > 0 && app.count("--source") == 0) {
+    args.source = "reference";
+  }
   try {
     return run(args);
   } catch (const std::exception& e) {

@@ -70,9 +70,9 @@ GaussianFit fitGaussians(const GaussianBasis& basis, const Eigen::VectorXd& t_s,
     // Q^T A in place: the reflectors applied to a copy of A, no Q formed.
     Eigen::MatrixXd qt_a = a;
     qt_a.applyOnTheLeft(qr.householderQ().adjoint());
-    SquareSvd svd = squareSvd(r);
+    ut_a = qt_a.topRows(n_kernels);
+    SquareSvd svd = squareSvdApplied(r, ut_a);
     fit.singular_values = std::move(svd.singular_values);
-    ut_a.noalias() = svd.u.transpose() * qt_a.topRows(n_kernels);
     v = std::move(svd.v);
   } else {
     const Eigen::BDCSVD<Eigen::MatrixXd> svd(k, Eigen::ComputeThinU | Eigen::ComputeThinV);

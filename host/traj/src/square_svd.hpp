@@ -4,18 +4,21 @@
 
 namespace skillsynth::host::traj {
 
-/// Thin SVD of a square matrix, m = U diag(s) V^T, singular values descending.
+/// SVD of a square matrix m = U diag(s) V^T, singular values descending, with
+/// U applied rather than formed: the caller's C (n rows) becomes U^T C.
 struct SquareSvd {
   Eigen::VectorXd singular_values;
-  Eigen::MatrixXd u;
   Eigen::MatrixXd v;
 };
 
-/// LAPACK dgesvd (bidiagonal QR iteration) on an n x n matrix. For the
-/// Gaussian fit's R (60 x 60) it is about twice as fast as Eigen's BDCSVD,
-/// whose divide and conquer does not pay at this size, with the same singular
-/// values up to rounding. Throws std::runtime_error if LAPACK reports no
-/// convergence. Any thread (no shared state).
-SquareSvd squareSvd(const Eigen::MatrixXd& m);
+/// LAPACK on an n x n matrix: dgebrd (bidiagonal form), dormbr (its left
+/// reflectors onto C), dorgbr (right reflectors as V^T), dbdsqr (implicit
+/// QR iteration, rotations onto V^T and C). What dgesvd does, minus forming
+/// the n x n U, which the fit only needs as U^T C. For the Gaussian fit's R
+/// (60 x 60) Eigen's BDCSVD is far slower (divide and conquer does not pay at
+/// this size); the singular values agree up to rounding. Throws
+/// std::runtime_error if LAPACK reports an error or no convergence. Any
+/// thread (no shared state).
+SquareSvd squareSvdApplied(const Eigen::MatrixXd& m, Eigen::MatrixXd& c);
 
 }  // namespace skillsynth::host::traj

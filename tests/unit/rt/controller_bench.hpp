@@ -79,6 +79,16 @@ class ControllerBench {
     last_ns_ = now_ns_;
     now_ns_ += kPeriodNs;
   }
+  /// One cycle whose sensors were sampled at `sample_ns` (the HAL's stamp),
+  /// run at the current RT time; then the clock advances one period.
+  void cycleSampledAt(std::int64_t sample_ns) {
+    frame_.stamp_ns = static_cast<std::uint64_t>(sample_ns);
+    controller_.cycle(frame_, hal::HalStatus::kOk, false, now_ns_, outputs_, state_);
+    last_ns_ = now_ns_;
+    now_ns_ += kPeriodNs;
+  }
+  /// Moves the RT clock without a cycle (a late or early wake-up).
+  void shiftClock(std::int64_t ns) { now_ns_ += ns; }
   void cycles(int n) {
     for (int k = 0; k < n; ++k) {
       cycle();

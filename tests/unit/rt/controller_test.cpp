@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -714,6 +715,31 @@ TEST(ControllerTest, StateSampleAndStatusCarryTheSetpointInForce) {
   bench.setAdcCode(0, 32768 + 3277);
   bench.cycle();
   EXPECT_NEAR(bench.sample().current_a[0], 0.5 * (-10.0 + (32768 + 3277) * 20.0 / 65535.0), 1e-12);
+}
+
+// The velocity is differenced over the sensors' sampling stamps: an RT
+// thread that wakes late (here up to 1.5 ms, alternating) reads a plant that
+// was sampled on time, and must not see that jitter as motion.
+TEST(ControllerTest, VelocityFollowsTheSamplingStampsNotTheWakeUpTime) {
+  ControllerBench bench;
+  start(bench);
+  const double speed_rad_s = 1.0;
+  const std::int64_t t0 = bench.now();
+  double max_velocity = 0.0;
+  for (int k = 1; k <= 500; ++k) {
+    const std::int64_t sample_ns = t0 + k * kPeriodNs;
+    bench.setPosition(0, speed_rad_s * static_cast<double>(k * kPeriodNs) * 1e-9);
+    const std::int64_t late_ns = k % 2 == 0 ? 1'500'000 : 0;
+    bench.shiftClock(late_ns);
+    bench.cycleSampledAt(sample_ns);
+    bench.shiftClock(-late_ns);
+    if (k > 250) {
+      max_velocity = std::max(max_velocity, bench.sample().velocity_rad_s[0]);
+    }
+  }
+  // Encoder quantisation alone: well under 1 % at 1 rad/s after the filter.
+  EXPECT_NEAR(bench.sample().velocity_rad_s[0], speed_rad_s, 0.01);
+  EXPECT_LT(max_velocity, speed_rad_s * 1.01);
 }
 
 }  // namespace

@@ -19,8 +19,8 @@ enum class HalStatus : std::uint8_t {
 
 /// One cycle's raw inputs, per actuator.
 struct SensorFrame {
-  std::uint64_t stamp_ns = 0;             ///< CLOCK_MONOTONIC when the inputs were sampled
-  std::size_t actuator_count = 0;         ///< number of valid entries
+  std::uint64_t stamp_ns = 0;                ///< CLOCK_MONOTONIC when the inputs were sampled
+  std::size_t actuator_count = 0;            ///< number of valid entries
   PerJoint<std::uint32_t> encoder_counts{};  ///< raw counter value; wraps at the counter's bits
   PerJoint<std::int32_t> adc_codes{};        ///< raw A/D code of the motor current
 };

@@ -20,11 +20,11 @@ struct EncoderConfig {
 
 /// A/D channel measuring motor current (bipolar range, offset binary codes).
 struct AdcConfig {
-  unsigned bits = 16;         ///< code range 0 .. 2^bits - 1
-  double volts_min = -10.0;   ///< input voltage at code 0
-  double volts_max = 10.0;    ///< input voltage at the top code
-  double amps_per_volt = 1.0; ///< current sensor gain
-  double offset_a = 0.0;      ///< current reading at 0 V
+  unsigned bits = 16;          ///< code range 0 .. 2^bits - 1
+  double volts_min = -10.0;    ///< input voltage at code 0
+  double volts_max = 10.0;     ///< input voltage at the top code
+  double amps_per_volt = 1.0;  ///< current sensor gain
+  double offset_a = 0.0;       ///< current reading at 0 V
 };
 
 /// Output channel: current command (A) to DAC volts or drive units.
@@ -54,12 +54,12 @@ struct PlantConfig {
   double torque_constant_nm_per_a = 0.02;  ///< motor side
   double back_emf_v_s_per_rad = 0.02;      ///< motor side
   double winding_resistance_ohm = 5.0;
-  double rotor_inertia_kg_m2 = 1e-7;       ///< motor side
-  double link_inertia_kg_m2 = 1e-5;        ///< joint side, without coupled links
-  double viscous_nm_s_per_rad = 1e-3;      ///< joint side
-  double coulomb_nm = 1e-3;                ///< joint side
-  double amplifier_gain_v_per_v = 1.0;     ///< motor volts per output unit (voltage drive)
-  double adc_noise_a = 0.0;                ///< standard deviation of current noise
+  double rotor_inertia_kg_m2 = 1e-7;    ///< motor side
+  double link_inertia_kg_m2 = 1e-5;     ///< joint side, without coupled links
+  double viscous_nm_s_per_rad = 1e-3;   ///< joint side
+  double coulomb_nm = 1e-3;             ///< joint side
+  double amplifier_gain_v_per_v = 1.0;  ///< motor volts per output unit (voltage drive)
+  double adc_noise_a = 0.0;             ///< standard deviation of current noise
 };
 
 /// One actuated joint: the unit the PD loop controls.
@@ -84,27 +84,27 @@ struct CouplingConfig {
 
 /// Supervisor and loop timing.
 struct SafetyConfig {
-  double setpoint_timeout_s = 0.2;       ///< older setpoint => HOLD
-  unsigned overrun_fault_limit = 5;      ///< consecutive overruns => FAULT
-  double encoder_jump_rad = 0.5;         ///< per-cycle change above this => FAULT
-  double stuck_encoder_time_s = 0.2;     ///< no count change while commanded above ...
-  double stuck_encoder_current_a = 0.0;  ///< ... this current => FAULT (0 = half the limit)
-  double position_margin_rad = 0.05;     ///< beyond the position limit by this => FAULT
-  double enable_ramp_s = 0.5;            ///< after enable, blend from measured to stream
-  double hold_damping_a_s_per_rad = 0.0; ///< extra damping in HOLD (0 = use kd)
+  double setpoint_timeout_s = 0.2;        ///< older setpoint => HOLD
+  unsigned overrun_fault_limit = 5;       ///< consecutive overruns => FAULT
+  double encoder_jump_rad = 0.5;          ///< per-cycle change above this => FAULT
+  double stuck_encoder_time_s = 0.2;      ///< no count change while commanded above ...
+  double stuck_encoder_current_a = 0.0;   ///< ... this current => FAULT (0 = half the limit)
+  double position_margin_rad = 0.05;      ///< beyond the position limit by this => FAULT
+  double enable_ramp_s = 0.5;             ///< after enable, blend from measured to stream
+  double hold_damping_a_s_per_rad = 0.0;  ///< extra damping in HOLD (0 = use kd)
 };
 
 struct RobotConfig {
   std::string name;
-  std::string source_file;       ///< where it was loaded from, for messages
+  std::string source_file;  ///< where it was loaded from, for messages
   std::int64_t period_ns = 2'000'000;
-  int rt_priority = 80;          ///< SCHED_FIFO
-  int cpu = -1;                  ///< affinity; -1 = none
+  int rt_priority = 80;              ///< SCHED_FIFO
+  int cpu = -1;                      ///< affinity; -1 = none
   double velocity_filter_hz = 50.0;  ///< cut-off of the first-order velocity filter
   double max_overshoot_rad = 0.02;   ///< bound the step test checks against
   SafetyConfig safety;
   std::vector<ActuatorConfig> actuators;
-  std::vector<std::string> joints;   ///< kinematic joint names (actuators + coupled)
+  std::vector<std::string> joints;  ///< kinematic joint names (actuators + coupled)
   std::vector<CouplingConfig> couplings;
 };
 

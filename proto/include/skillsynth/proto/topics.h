@@ -23,11 +23,11 @@ extern "C" {
 
 /** Which QoS to build. */
 typedef enum skillsynth_qos_kind {
-  SKILLSYNTH_QOS_SETPOINT = 0,      /**< best-effort, KEEP_LAST 1, deadline */
-  SKILLSYNTH_QOS_STATE_WRITER = 1,  /**< best-effort, KEEP_LAST 1 */
-  SKILLSYNTH_QOS_STATE_READER = 2,  /**< best-effort, KEEP_LAST SKILLSYNTH_STATE_READER_DEPTH */
-  SKILLSYNTH_QOS_STATUS = 3,        /**< reliable, transient-local, KEEP_LAST 1 */
-  SKILLSYNTH_QOS_COMMAND = 4        /**< reliable, volatile, KEEP_ALL */
+  SKILLSYNTH_QOS_SETPOINT = 0,     /**< best-effort, KEEP_LAST 1, deadline */
+  SKILLSYNTH_QOS_STATE_WRITER = 1, /**< best-effort, KEEP_LAST 1 */
+  SKILLSYNTH_QOS_STATE_READER = 2, /**< best-effort, KEEP_LAST SKILLSYNTH_STATE_READER_DEPTH */
+  SKILLSYNTH_QOS_STATUS = 3,       /**< reliable, transient-local, KEEP_LAST 1 */
+  SKILLSYNTH_QOS_COMMAND = 4       /**< reliable, volatile, KEEP_ALL */
 } skillsynth_qos_kind;
 
 /** A new QoS object for `kind` (reader and writer alike); free with dds_delete_qos.

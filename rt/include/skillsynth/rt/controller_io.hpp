@@ -53,11 +53,11 @@ struct StateSample {
   SafetyState state = SafetyState::kInit;
   hal::JointVector position_rad{};
   hal::JointVector velocity_rad_s{};
-  hal::JointVector current_a{};        ///< measured motor current
-  hal::JointVector command_a{};        ///< commanded current (after saturation)
-  hal::JointVector reference_rad{};    ///< interpolated reference in force
-  std::uint64_t setpoint_sequence = 0; ///< sequence of the setpoint in force
-  std::int64_t setpoint_stamp_ns = 0;  ///< its source stamp
+  hal::JointVector current_a{};          ///< measured motor current
+  hal::JointVector command_a{};          ///< commanded current (after saturation)
+  hal::JointVector reference_rad{};      ///< interpolated reference in force
+  std::uint64_t setpoint_sequence = 0;   ///< sequence of the setpoint in force
+  std::int64_t setpoint_stamp_ns = 0;    ///< its source stamp
   std::int64_t setpoint_applied_ns = 0;  ///< CLOCK_MONOTONIC when the RT side first applied it
 };
 
@@ -73,7 +73,7 @@ struct StatusSnapshot {
   std::uint64_t cycles = 0;
   SafetyState state = SafetyState::kInit;
   FaultCode fault = FaultCode::kNone;
-  std::uint32_t fault_joint = 0;        ///< actuator index the fault concerns
+  std::uint32_t fault_joint = 0;  ///< actuator index the fault concerns
   std::uint64_t overruns = 0;
   std::uint64_t last_command_sequence = 0;  ///< acknowledgement of commands
   std::int64_t setpoint_age_ns = -1;        ///< -1: no stream yet
@@ -86,10 +86,10 @@ struct StatusSnapshot {
 /// The channels between one RT loop and its comms thread. Each has exactly one
 /// writer thread and one reader thread, named in the member's comment.
 struct ControllerChannels {
-  TripleBuffer<Setpoint> setpoints;        ///< comms writes, RT reads
-  SpscRing<Command, 16> commands;          ///< comms pushes, RT pops
-  SpscRing<StateSample, 1024> states;      ///< RT pushes, comms pops
-  TripleBuffer<StatusSnapshot> status;     ///< RT writes, comms reads
+  TripleBuffer<Setpoint> setpoints;     ///< comms writes, RT reads
+  SpscRing<Command, 16> commands;       ///< comms pushes, RT pops
+  SpscRing<StateSample, 1024> states;   ///< RT pushes, comms pops
+  TripleBuffer<StatusSnapshot> status;  ///< RT writes, comms reads
 };
 
 }  // namespace skillsynth::rt

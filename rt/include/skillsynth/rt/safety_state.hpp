@@ -24,35 +24,51 @@ enum class FaultCode : std::uint8_t {
   kEncoderJump = 4,
   kEncoderStuck = 5,
   kAdcSaturation = 6,
-  kOverruns = 7,     ///< consecutive overruns past the configured limit
-  kHalError = 8,     ///< the HAL reported an I/O error
-  kEstopCommand = 9, ///< estop from the operator
+  kOverruns = 7,      ///< consecutive overruns past the configured limit
+  kHalError = 8,      ///< the HAL reported an I/O error
+  kEstopCommand = 9,  ///< estop from the operator
 };
 
 [[nodiscard]] constexpr std::string_view toString(SafetyState s) noexcept {
   switch (s) {
-    case SafetyState::kInit: return "INIT";
-    case SafetyState::kDisabled: return "DISABLED";
-    case SafetyState::kEnabled: return "ENABLED";
-    case SafetyState::kHold: return "HOLD";
-    case SafetyState::kFault: return "FAULT";
-    case SafetyState::kEstop: return "ESTOP";
+    case SafetyState::kInit:
+      return "INIT";
+    case SafetyState::kDisabled:
+      return "DISABLED";
+    case SafetyState::kEnabled:
+      return "ENABLED";
+    case SafetyState::kHold:
+      return "HOLD";
+    case SafetyState::kFault:
+      return "FAULT";
+    case SafetyState::kEstop:
+      return "ESTOP";
   }
   return "UNKNOWN";
 }
 
 [[nodiscard]] constexpr std::string_view toString(FaultCode f) noexcept {
   switch (f) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kPositionLimit: return "position_limit";
-    case FaultCode::kVelocityLimit: return "velocity_limit";
-    case FaultCode::kCurrentLimit: return "current_limit";
-    case FaultCode::kEncoderJump: return "encoder_jump";
-    case FaultCode::kEncoderStuck: return "encoder_stuck";
-    case FaultCode::kAdcSaturation: return "adc_saturation";
-    case FaultCode::kOverruns: return "overruns";
-    case FaultCode::kHalError: return "hal_error";
-    case FaultCode::kEstopCommand: return "estop_command";
+    case FaultCode::kNone:
+      return "none";
+    case FaultCode::kPositionLimit:
+      return "position_limit";
+    case FaultCode::kVelocityLimit:
+      return "velocity_limit";
+    case FaultCode::kCurrentLimit:
+      return "current_limit";
+    case FaultCode::kEncoderJump:
+      return "encoder_jump";
+    case FaultCode::kEncoderStuck:
+      return "encoder_stuck";
+    case FaultCode::kAdcSaturation:
+      return "adc_saturation";
+    case FaultCode::kOverruns:
+      return "overruns";
+    case FaultCode::kHalError:
+      return "hal_error";
+    case FaultCode::kEstopCommand:
+      return "estop_command";
   }
   return "unknown";
 }

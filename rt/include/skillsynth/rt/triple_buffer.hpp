@@ -20,8 +20,8 @@ class TripleBuffer {
     slots_[back_] = value;
     // Swap the back slot with the middle one and mark it fresh; acq_rel
     // publishes our write and takes the slot the reader released.
-    const std::uint8_t prev = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh),
-                                               std::memory_order_acq_rel);
+    const std::uint8_t prev =
+        middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = prev & kIndexMask;
   }
 

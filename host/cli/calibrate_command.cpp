@@ -140,7 +140,7 @@ int runApply(const CalibrateOptions& o) {
 }
 
 const CommandRegistration kRegistration{
-    "calibrate", "Fit the human-to-robot fingertip map M (H M = G) or apply it",
+    "calibrate", "fit the human-to-robot fingertip map M (H M = G) or apply it",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<CalibrateOptions>();
       sub.add_option("--pairs", o->pairs, "CSV with columns hx,hy,hz,gx,gy,gz (mm)");

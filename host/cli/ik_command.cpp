@@ -228,7 +228,7 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
 }
 
 const CommandRegistration kRegistration{
-    "ik", "Inverse kinematics: one target or a whole trajectory (UR, iiwa/any chain, Gifu fingers)",
+    "ik", "inverse kinematics: one target or a whole trajectory (UR, iiwa/any chain, Gifu fingers)",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<IkOptions>();
       sub.add_option("--robot", o->robot, "robot description, e.g. config/ur5.yaml")->required();

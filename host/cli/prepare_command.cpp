@@ -194,7 +194,7 @@ int run(const PrepareCliOptions& o) {
 }
 
 const CommandRegistration kRegistration{
-    "prepare", "Crop, smooth (Gaussians, keeping the kicks), speed up and loop a recording",
+    "prepare", "crop, smooth (Gaussians, keeping the kicks), speed up and loop a recording",
     [](CLI::App& sub) {
       auto o = std::make_shared<PrepareCliOptions>();
       sub.add_option("input", o->input, "recording CSV (t, then <joint>_deg|_rad columns)")

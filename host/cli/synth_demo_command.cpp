@@ -57,7 +57,7 @@ int run(const SynthDemoOptions& o) {
 }
 
 const CommandRegistration kRegistration{
-    "synth-demo", "Write a synthetic ball-swap-like Gifu Hand recording (for demos and tests)",
+    "synth-demo", "write a synthetic ball-swap-like Gifu Hand recording (for demos and tests)",
     [](CLI::App& sub) {
       auto o = std::make_shared<SynthDemoOptions>();
       sub.add_option("-o,--output", o->output, "recording CSV to write")->required();

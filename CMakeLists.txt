@@ -8,6 +8,14 @@ set(CMAKE_C_STANDARD 11)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+# ccache, when installed, makes repeated and parallel-worktree builds cheap; the
+# cache lives outside the tree (CCACHE_DIR, default ~/.cache/ccache).
+find_program(SKILLSYNTH_CCACHE ccache)
+if(SKILLSYNTH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${SKILLSYNTH_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SKILLSYNTH_CCACHE})
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 #include "skillsynth/host/calib/numeric_csv.hpp"
@@ -10,8 +12,9 @@
 
 namespace skillsynth::host::calib {
 
-PointPairs readPointPairs(const std::string& path, bool with_g) {
-  const NumericCsv csv = readNumericCsv(path);
+namespace {
+
+PointPairs pointPairsFrom(const NumericCsv& csv, const std::string& path, bool with_g) {
   PointPairs pairs;
   const Eigen::Index n = csv.values.rows();
   pairs.h_mm.resize(n, 3);
@@ -29,6 +32,16 @@ PointPairs readPointPairs(const std::string& path, bool with_g) {
     throw InputError(locate(path, 0, "no data rows"));
   }
   return pairs;
+}
+
+}  // namespace
+
+PointPairs readPointPairs(const std::string& path, bool with_g) {
+  return pointPairsFrom(readNumericCsv(path), path, with_g);
+}
+
+PointPairs parsePointPairs(std::istream& in, const std::string& name, bool with_g) {
+  return pointPairsFrom(parseNumericCsv(in, name), name, with_g);
 }
 
 std::string formatCalibrationYaml(const FitResult& fit, const std::string& pairs_file) {
@@ -57,11 +70,18 @@ std::string formatCalibrationYaml(const FitResult& fit, const std::string& pairs
 }
 
 Eigen::Matrix4d readCalibrationYaml(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(locate(path, 0, "cannot read the file"));
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parseCalibrationYaml(text, path);
+}
+
+Eigen::Matrix4d parseCalibrationYaml(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(locate(path, 0, "cannot read the file"));
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
   }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -21,11 +22,19 @@ struct PointPairs {
 /// Reads hx,hy,hz,gx,gy,gz. When `with_g` is false only hx,hy,hz are needed.
 [[nodiscard]] PointPairs readPointPairs(const std::string& path, bool with_g = true);
 
+/// Same as readPointPairs, from a stream; `name` stands for the file in messages.
+[[nodiscard]] PointPairs parsePointPairs(std::istream& in, const std::string& name,
+                                         bool with_g = true);
+
 /// The calibration YAML text for a fit (M row by row, the model, residuals).
 [[nodiscard]] std::string formatCalibrationYaml(const FitResult& fit,
                                                 const std::string& pairs_file);
 
 /// M from a calibration YAML written by formatCalibrationYaml.
 [[nodiscard]] Eigen::Matrix4d readCalibrationYaml(const std::string& path);
+
+/// Same as readCalibrationYaml, from the YAML text; `name` stands for the file in messages.
+[[nodiscard]] Eigen::Matrix4d parseCalibrationYaml(const std::string& text,
+                                                   const std::string& name);
 
 }  // namespace skillsynth::host::calib

@@ -85,6 +85,12 @@ Eigen::Matrix4d parseCalibrationYaml(const std::string& text, const std::string&
   } catch (const YAML::Exception& e) {
     throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
   }
+  // Indexing a scalar or a sequence throws YAML::BadSubscript: check the shape first.
+  if (!root.IsMap()) {
+    throw InputError(
+        locate(path, root.Mark().is_null() ? 0 : static_cast<std::size_t>(root.Mark().line + 1),
+               "expected a mapping with 'm' (4 rows of 4 numbers)"));
+  }
   const YAML::Node m = root["m"];
   if (!m || !m.IsSequence() || m.size() != 4) {
     throw InputError(locate(path, m ? static_cast<std::size_t>(m.Mark().line + 1) : 0,

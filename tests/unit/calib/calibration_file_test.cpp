@@ -70,5 +70,20 @@ TEST(CalibrationFile, YamlRoundTripsM) {
   }
 }
 
+// Found by tests/fuzz calibration_yaml: a document that is not a mapping
+// escaped as YAML::BadSubscript ("operator[] call on a scalar") instead of
+// an InputError naming the file, so `calibrate --apply` did not exit 2.
+TEST(CalibrationFile, YamlThatIsNotAMappingIsInputError) {
+  for (const std::string text : {"just a scalar\n", "- [1, 0, 0, 0]\n", "", "~\n"}) {
+    try {
+      (void)parseCalibrationYaml(text, "calib.yaml");
+      FAIL() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("calib.yaml", 0), 0U) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'m'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace skillsynth::host::calib

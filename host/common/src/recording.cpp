@@ -42,6 +42,18 @@ std::vector<std::string_view> splitFields(std::string_view line) {
   }
 }
 
+// A control character in a name cannot be written back (a carriage return
+// ends the line for other readers) nor shown in a message.
+bool hasControlCharacter(std::string_view s) {
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      return true;
+    }
+  }
+  return false;
+}
+
 bool endsWith(std::string_view s, std::string_view suffix) {
   return s.size() > suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
@@ -169,6 +181,11 @@ Recording parseRecording(std::istream& in, const std::string& name) {
                                       std::string(fields[k]) +
                                       "' must be a joint name ending in _deg or _rad"));
         }
+        if (hasControlCharacter(fields[k])) {
+          throw InputError(locate(
+              name, line_no,
+              "header: column " + std::to_string(k + 1) + " has a control character in its name"));
+        }
         rec.columns.emplace_back(fields[k]);
       }
       // A column twice, or the same joint in two units, is ambiguous.
@@ -238,7 +255,7 @@ std::string formatRecording(const Recording& rec) {
                                 std::to_string(rows) + " x " + std::to_string(rec.columns.size()));
   }
   for (const auto& c : rec.columns) {
-    if (!hasAngleSuffix(c) || c.find_first_of(",\n\r") != std::string::npos) {
+    if (!hasAngleSuffix(c) || c.find(',') != std::string::npos || hasControlCharacter(c)) {
       throw std::invalid_argument("bad column name '" + c + "'");
     }
   }

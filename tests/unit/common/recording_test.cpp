@@ -93,6 +93,11 @@ TEST(Recording, RefusesMalformedInputWithFileAndLine) {
   expectRefused("# c\nt,a_deg,b_mm\n0,1,2\n", 2, "'b_mm' must be a joint name ending in _deg");
   expectRefused("t,a_deg,a_deg\n", 1, "joint 'a' appears twice");
   expectRefused("t,a_deg,a_rad\n", 1, "joint 'a' appears twice");
+  // Found by tests/fuzz recording_csv: a carriage return inside a name was
+  // read, and the writer then refused the recording (std::invalid_argument
+  // "bad column name" from `skillsynth prepare` instead of a file:line error).
+  expectRefused("# c\nt,thumb_\rj1_deg\n0,1\n", 2, "column 2 has a control character");
+  expectRefused("t,a_deg,b\tc_rad\n0,1,2\n", 1, "column 3 has a control character");
   expectRefused("t,a_deg,b_deg\n0,1,2\n1,2\n", 3, "expected 3 columns");
   expectRefused("t,a_deg,b_deg\n0,1,2\n1,2,3,4\n", 3, "found 4");
   expectRefused("t,a_deg\n0,1\n1,x\n", 3, "'x' is not a number");

@@ -10,8 +10,12 @@ void SetpointInterpolator::push(const Setpoint& setpoint, std::int64_t arrival_n
   arrival_ns_ = arrival_ns;
   segment_ns_ = 0;
   if (count_ > 0) {
-    const std::int64_t interval_ns = setpoint.stamp_ns - previous_.stamp_ns;
-    if (interval_ns > 0 && interval_ns <= max_segment_ns_) {
+    // Stamps come from the host: two may be up to 2^64 apart, so the
+    // difference can overflow; such a pair is no segment.
+    std::int64_t interval_ns = 0;
+    const bool overflow =
+        __builtin_sub_overflow(setpoint.stamp_ns, previous_.stamp_ns, &interval_ns);
+    if (!overflow && interval_ns > 0 && interval_ns <= max_segment_ns_) {
       segment_ns_ = interval_ns;
     }
   }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace skillsynth::rt {
@@ -182,6 +183,22 @@ TEST(SetpointInterpolatorTest, InterruptedOrDisorderedStampsStep) {
   EXPECT_DOUBLE_EQ(sampleAt(interp, 2104 * kMs)[0].position_rad, 0.8);
   interp.clear();
   EXPECT_FALSE(interp.hasSetpoint());
+}
+
+// Found by tests/fuzz dds_sample: stamps are the source's word, so two of them
+// may be 2^63 apart (another host's clock, a corrupt sample). Their
+// difference overflowed int64 (UB; wrapped, it looked like a 10 ms segment
+// and the reference crawled from a stamp "after" the next one).
+TEST(SetpointInterpolatorTest, StampsTooFarApartForInt64Step) {
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  SetpointInterpolator interp(InterpolationMode::kLinear, 2, kMaxSegmentNs);
+  interp.push(makeSetpoint(1, kMax, 0.0, 0.0), 0);
+  // kMin + 10 ms - 1 - kMax wraps to +10 ms.
+  interp.push(makeSetpoint(2, kMin + 10 * kMs - 1, 0.5, 0.0), 2 * kMs);
+  EXPECT_EQ(sampleAt(interp, 7 * kMs)[0].position_rad, 0.5);
+  interp.push(makeSetpoint(3, kMax, 0.25, 0.0), 4 * kMs);
+  EXPECT_EQ(sampleAt(interp, 5 * kMs)[0].position_rad, 0.25);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ set(SKILLSYNTH_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SkillsynthWarnings)
+include(SkillsynthFuzz)
 include(SkillsynthTesting)
 
 find_package(Threads REQUIRED)

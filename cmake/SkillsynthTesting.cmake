@@ -16,6 +16,7 @@ function(skillsynth_add_gtest name)
     SKILLSYNTH_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SKILLSYNTH_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   skillsynth_target(${name})
+  set_property(GLOBAL APPEND PROPERTY SKILLSYNTH_TESTS_${ARG_LABEL} ${name})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
@@ -35,4 +36,19 @@ function(skillsynth_add_benchmark name)
   add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.001
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name}.smoke PROPERTIES LABELS perf TIMEOUT 300)
+endfunction()
+
+# skillsynth_label_targets(<label>...)
+# A target `skillsynth_tests_<label>` per label that builds exactly the test
+# executables of that label (and, through their dependencies, the programs
+# they run), so a sanitizer build compiles only what its labels need. Call
+# after every tier's add_subdirectory.
+function(skillsynth_label_targets)
+  foreach(label ${ARGN})
+    get_property(tests GLOBAL PROPERTY SKILLSYNTH_TESTS_${label})
+    add_custom_target(skillsynth_tests_${label})
+    if(tests)
+      add_dependencies(skillsynth_tests_${label} ${tests})
+    endif()
+  endforeach()
 endfunction()

@@ -9,6 +9,8 @@ endfunction()
 
 if(SKILLSYNTH_SANITIZE)
   string(REPLACE ";" "," _san "${SKILLSYNTH_SANITIZE}")
-  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer)
+  # -fno-sanitize-recover: a UBSan finding ends the test (a failure), instead
+  # of a line in the log that a passing run hides.
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
 endif()

@@ -1,6 +1,12 @@
 # Test tiers (ctest labels): unit, bench (closed loop on HAL mocks), integration
-# (real processes over DDS, CAN), rtvm (inside the PREEMPT_RT VM), perf (benchmarks, built, not run).
-foreach(tier unit bench integration rtvm fuzz)
+# (real processes over DDS, CAN), rtvm (inside the PREEMPT_RT VM), fuzz (libFuzzer,
+# bounded runs; only with SKILLSYNTH_FUZZ), perf (benchmarks, built, not run).
+if(SKILLSYNTH_FUZZ)
+  # The clang fuzz build compiles the fuzzers and the libraries they link, nothing else.
+  add_subdirectory(fuzz)
+  return()
+endif()
+foreach(tier unit bench integration rtvm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/CMakeLists.txt)
     add_subdirectory(${tier})
   endif()
@@ -8,3 +14,4 @@ endforeach()
 if(SKILLSYNTH_BUILD_PERF AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perf/CMakeLists.txt)
   add_subdirectory(perf)
 endif()
+skillsynth_label_targets(unit bench integration rtvm)

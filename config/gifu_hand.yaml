@@ -187,6 +187,29 @@ couplings:
 # joint coupled) and the table resolution, not the dimensions. Link lengths and finger
 # bases below are those of a roughly human-sized hand (Gifu Hand III is about human
 # size); joint ranges are the nominal HAL limits above. Replace from the datasheet.
+# CAN set-up when the hand is wired over CAN instead of the DAQ boards
+# (skillsynth-rt --hal can): packed frames, four joints per frame as
+# little-endian int16, so four command frames (0x210..0x213, DAC volts at
+# command_scale per LSB: 10 V / 32767) and four position feedback frames
+# (0x310..0x313, one encoder count per LSB: 2 pi / (512 * 100) rad) per cycle:
+# worst-case 0.54 of a 1 Mbit/s bus every 2 ms. Current feedback frames would
+# add four more (0.81, above max_bus_load), so on classic CAN the currents are
+# not sent (current_base_id: 0) and read as 0 A. Ids NOMINAL: the hand
+# controller's.
+can:
+  max_bus_load: 0.7
+  buses:
+    - {name: hand, interface: can0, bitrate: 1000000}
+  packed:
+    bus: hand
+    command_base_id: 0x210
+    feedback_base_id: 0x310
+    current_base_id: 0
+    command_scale: 3.0518509475997192e-4   # 10 / 32767 V per LSB
+    position_scale_rad: 1.227184630308513e-4  # 2 pi / 51200
+    current_scale_a: 1.0e-4
+    feedback_timeout_cycles: 3
+
 kinematics:
   model: gifu_hand
   finger:                          # shared by index, middle, ring, little (one IK table)

@@ -127,6 +127,36 @@ actuators:
 
 joints: [shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3]
 
+# CAN set-up (drivers/can): six CiA 402 drives in cyclic synchronous torque
+# mode (6060h = 10), the base/shoulder/elbow on one bus and the wrists on a
+# second, because all six on one 1 Mbit/s bus need a worst-case 0.725 of it
+# every 2 ms cycle (SYNC + 6 RPDO1 + 6 TPDO1 with worst-case bit stuffing),
+# above max_bus_load; split, each bus carries 0.378. Node ids NOMINAL: set them
+# to the drives' configured ids. Targets: 6071h target torque in per mille of
+# rated torque (the output section above); feedback: 6064h position actual in
+# encoder counts (encoder section), 6078h current actual in per mille.
+can:
+  max_bus_load: 0.7
+  buses:
+    - {name: arm_a, interface: can0, bitrate: 1000000}
+    - {name: arm_b, interface: can1, bitrate: 1000000}
+  cia402:
+    mode: torque
+    controller_node_id: 127       # the controller's heartbeat (0x77F)
+    controller_heartbeat_s: 0.02  # sent by the RT loop every 10 cycles
+    consumer_heartbeat_s: 0.05    # 1016h: a drive without it for 50 ms faults and stops
+    drive_heartbeat_s: 0.1        # 1017h of every drive
+    feedback_timeout_cycles: 3    # TPDO1 missing 3 cycles (6 ms) => HAL fault
+    sdo_timeout_s: 0.1
+    state_timeout_s: 0.5
+    drives:
+      - {actuator: shoulder_pan, node_id: 1, bus: arm_a}
+      - {actuator: shoulder_lift, node_id: 2, bus: arm_a}
+      - {actuator: elbow, node_id: 3, bus: arm_a}
+      - {actuator: wrist_1, node_id: 4, bus: arm_b}
+      - {actuator: wrist_2, node_id: 5, bus: arm_b}
+      - {actuator: wrist_3, node_id: 6, bus: arm_b}
+
 kinematics:
   model: ur   # closed-form IK (host/kinematics/ur_ik.hpp); numerical IK works too
   source: "Universal Robots' published DH table: 'DH parameters for calculations of kinematics and dynamics', https://www.universal-robots.com/articles/ur/application-installation/dh-parameters-for-calculations-of-kinematics-and-dynamics/"

@@ -379,7 +379,8 @@ void checkEveryJointIsDriven(const YamlContext& ctx, const MapView& root,
 std::vector<std::string_view> rootKeys() {
   std::vector<std::string_view> keys = keysOf(kRobotScalarFields);
   keys.insert(keys.end(),
-              {"safety", "actuator_defaults", "actuators", "joints", "couplings", "kinematics"});
+              {"safety", "actuator_defaults", "actuators", "joints", "couplings", "kinematics",
+                    "can"});
   return keys;
 }
 
@@ -413,7 +414,8 @@ RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
   robot.joints = readJoints(ctx, root, robot.actuators);
   robot.couplings = readCouplings(ctx, root, robot.actuators, robot.joints);
   checkEveryJointIsDriven(ctx, root, robot);
-  // `kinematics:` is accepted as a key and left to the host kinematics code.
+  // `kinematics:` is accepted as a key and left to the host kinematics code,
+  // `can:` to drivers/can (can_config_loader.hpp).
   return robot;
 }
 

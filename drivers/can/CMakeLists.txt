@@ -1,0 +1,19 @@
+# skillsynth_can: the CanBus interface with its SocketCAN and virtual
+# backends, the CANopen (CiA 301/402) and packed-frame codecs, bus load, the
+# `can:` section of a robot description, and the HardwareInterface backends.
+add_library(skillsynth_can STATIC
+  src/bus_error.cpp
+  src/bus_load.cpp
+  src/can_bus.cpp
+  src/bus_load_report.cpp
+  src/can_config_loader.cpp
+  src/cia301.cpp
+  src/cia402.cpp
+  src/packed_frames.cpp
+  src/pdo_codec.cpp
+  src/socketcan/socketcan_bus.cpp
+  src/virtual/virtual_can_network.cpp
+)
+target_include_directories(skillsynth_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skillsynth_can PUBLIC skillsynth_hal PRIVATE yaml-cpp)
+skillsynth_target(skillsynth_can)

@@ -6,9 +6,16 @@
 // (--source reference) for --duration seconds, and reports timing,
 // supervisor state and tracking.
 //
+// --hal can runs the CAN backend of the description's `can:` section (CiA
+// 402 drives or a packed-frame hand) on its SocketCAN interfaces, or with
+// --can-sim on in-process virtual buses with the drives emulated on the
+// bench plant. --check-config validates the description and its bus set-up
+// and prints each bus's worst-case load without touching hardware.
+//
 // Exit status: 0 success; 1 the run failed (RT set-up refused without
-// --allow-non-rt, a fault was reached, the HAL did not start); 2 bad usage or
-// bad input (arguments, robot description).
+// --allow-non-rt, a fault was reached, the HAL did not start, a CAN
+// interface does not exist); 2 bad usage or bad input (arguments, robot
+// description, a bus above max_bus_load).
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -18,8 +25,14 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "skillsynth/can/bus_load_report.hpp"
+#include "skillsynth/can/can_backend.hpp"
+#include "skillsynth/can/can_config_loader.hpp"
+#include "skillsynth/can/sim/virtual_can_rig.hpp"
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
@@ -36,6 +49,7 @@ namespace {
 
 namespace rt = skillsynth::rt;
 namespace hal = skillsynth::hal;
+namespace can = skillsynth::can;
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
@@ -68,7 +82,73 @@ struct Arguments {
   double sine_amplitude_rad = 0.2;
   double sine_hz = 0.5;
   std::uint32_t status_every = 10;
+  bool check_config = false;
+  bool can_sim = false;
+  std::vector<std::string> can_interfaces;
 };
+
+// --check-config: the description and, when it has one, its CAN set-up with
+// each bus's worst-case load; nothing is opened.
+int checkConfig(const Arguments& args) {
+  nlohmann::json out;
+  out["robot_file"] = args.robot;
+  try {
+    const hal::RobotConfig config = hal::loadRobotConfig(args.robot);
+    out["robot"] = config.name;
+    out["actuators"] = config.actuators.size();
+    out["period_s"] = static_cast<double>(config.period_ns) * 1e-9;
+    std::fprintf(stderr, "%s: %s, %zu actuators, %g ms period\n", args.robot.c_str(),
+                 config.name.c_str(), config.actuators.size(),
+                 static_cast<double>(config.period_ns) * 1e-6);
+    out["can"] = nullptr;
+    try {
+      const can::CanConfig c = can::loadCanConfig(args.robot, config);
+      nlohmann::json buses = nlohmann::json::array();
+      for (const can::BusLoadReport& r : can::busLoadReports(c, config)) {
+        nlohmann::json b;
+        b["name"] = r.bus;
+        b["interface"] = r.interface;
+        b["bitrate_bit_s"] = r.timing.bitrate_bit_s;
+        b["data_bitrate_bit_s"] = r.timing.data_bitrate_bit_s;
+        b["bits_per_cycle"] = r.load.bits_per_cycle;
+        b["time_per_cycle_s"] = r.load.time_per_cycle_s;
+        b["load"] = r.load.load;
+        nlohmann::json frames = nlohmann::json::array();
+        for (const can::FrameLoadEntry& f : r.frames) {
+          frames.push_back({{"what", f.what},
+                            {"bytes", f.len},
+                            {"count", f.count},
+                            {"every_cycles", f.every_cycles},
+                            {"worst_case_bits", can::classicFrameBits(f.len, f.extended)}});
+        }
+        b["frames"] = frames;
+        buses.push_back(b);
+        std::fprintf(stderr, "  %s\n", can::describe(r).c_str());
+      }
+      out["can"] = {{"profile", c.has_cia402 ? "cia402" : "packed"},
+                    {"max_bus_load", c.max_bus_load},
+                    {"buses", buses}};
+    } catch (const hal::ConfigError& e) {
+      if (e.field() != "can" || e.problem().rfind("missing", 0) != 0 || args.hal == "can") {
+        throw;
+      }
+      std::fprintf(stderr, "  no CAN set-up (no can: section)\n");
+    }
+  } catch (const hal::ConfigError& e) {
+    std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
+    out["ok"] = false;
+    out["error"] = e.what();
+    if (args.json) {
+      std::cout << out.dump() << "\n";
+    }
+    return kExitBadInput;
+  }
+  out["ok"] = true;
+  if (args.json) {
+    std::cout << out.dump() << "\n";
+  }
+  return 0;
+}
 
 void printSteps(const rt::RtSetupReport& report) {
   for (const rt::RtStepResult& s : report.steps) {
@@ -87,12 +167,19 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
     return kExitBadInput;
   }
-  if (args.hal != "mock") {
+  if (args.hal == "daq") {
     std::fprintf(stderr,
-                 "skillsynth-rt: --hal %s: not built in this build (only the bench mock, "
-                 "--hal mock, is available)\n",
-                 args.hal.c_str());
+                 "skillsynth-rt: --hal daq: not built in this build (--hal mock or --hal can)\n");
     return kExitBadInput;
+  }
+  can::CanConfig can_config;
+  if (args.hal == "can") {
+    try {
+      can_config = can::loadCanConfig(args.robot, config);
+    } catch (const hal::ConfigError& e) {
+      std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
+      return kExitBadInput;
+    }
   }
   if (args.priority >= 0) {
     config.rt_priority = args.priority;
@@ -111,7 +198,10 @@ int run(const Arguments& args) {
                                                                     : rt::InterpolationMode::kHold;
 
   // Everything the loop touches is allocated here, before the RT thread exists.
-  std::unique_ptr<hal::mock::MockHardware> hardware;
+  std::unique_ptr<hal::mock::MockHardware> mock;
+  std::unique_ptr<can::CanBackend> can_backend;
+  std::unique_ptr<can::sim::VirtualCanRig> can_rig;
+  hal::HardwareInterface* hardware = nullptr;
   std::unique_ptr<rt::Controller> controller;
   auto channels = std::make_unique<rt::ControllerChannels>();
   std::unique_ptr<rt::ReferenceSource> reference;
@@ -122,7 +212,16 @@ int run(const Arguments& args) {
     return kExitBadInput;
   }
   try {
-    hardware = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+    if (args.hal == "mock") {
+      mock = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+      hardware = mock.get();
+    } else if (args.can_sim) {
+      can_rig = std::make_unique<can::sim::VirtualCanRig>(config, can_config);
+      hardware = &can_rig->hardware();
+    } else {
+      can_backend = can::CanBackend::openSocketCan(config, can_config, args.can_interfaces);
+      hardware = &can_backend->hardware();
+    }
     controller = std::make_unique<rt::Controller>(config, controller_options);
     reference = std::make_unique<rt::ReferenceSource>(config, ref_options, *channels);
     if (use_dds) {
@@ -135,14 +234,24 @@ int run(const Arguments& args) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "skillsynth-rt: %s: %s\n", args.robot.c_str(), e.what());
     return kExitBadInput;
+  } catch (const std::runtime_error& e) {  // a CAN interface that cannot be opened
+    std::fprintf(stderr, "skillsynth-rt: hal %s: %s\n", args.hal.c_str(), e.what());
+    return kExitFailed;
   }
+  const auto canFaultReport = [&]() -> std::string {
+    if (can_rig) {
+      return can_rig->backend().faultReport();
+    }
+    return can_backend ? can_backend->faultReport() : std::string();
+  };
 
   rt::ExecutiveOptions exec_options;
   exec_options.mode = args.free_run ? rt::ClockMode::kFreeRun : rt::ClockMode::kRealTime;
   exec_options.period_ns = config.period_ns;
   // The mock plant advances exactly one period per write, whatever the wall
   // clock did: the controller must see the same grid, or wake-up jitter on a
-  // loaded machine differentiates into false velocity-limit faults.
+  // loaded machine differentiates into false velocity-limit faults. The CAN
+  // drives sample on SYNC, which goes out on the same grid.
   exec_options.control_time = rt::ControlTime::kDeadline;
   exec_options.status_every_cycles = args.status_every;
   exec_options.rt.priority = config.rt_priority;
@@ -260,6 +369,9 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: the run ended in %s (%s)\n",
                  std::string(rt::toString(report.state)).c_str(),
                  std::string(rt::toString(report.fault)).c_str());
+    if (const std::string r = canFaultReport(); !r.empty()) {
+      std::fprintf(stderr, "skillsynth-rt: hal can: %s\n", r.c_str());
+    }
     return kExitFailed;
   }
   return 0;
@@ -271,7 +383,9 @@ int main(int argc, char** argv) {
   Arguments args;
   CLI::App app{"skillsynth-rt: the real-time PD loop of skillsynth, on a robot or a bench mock"};
   app.add_option("--robot", args.robot, "robot description (YAML)")->capture_default_str();
-  app.add_option("--hal", args.hal, "hardware backend: mock (daq, can: not built in this build)")
+  app.add_option("--hal", args.hal,
+                 "hardware backend: mock, or can (the description's can: section; daq: not built "
+                 "in this build)")
       ->capture_default_str()
       ->check(CLI::IsMember({"mock", "daq", "can"}));
   app.add_option("--source", args.source,
@@ -319,6 +433,14 @@ int main(int argc, char** argv) {
   app.add_option("--sine-hz", args.sine_hz, "sine frequency, Hz")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  app.add_flag("--check-config", args.check_config,
+               "validate the robot description and its CAN set-up, print each bus's worst-case "
+               "load (--json: as one object), touch no hardware");
+  app.add_flag("--can-sim", args.can_sim,
+               "--hal can: in-process virtual buses with the drives emulated on the bench plant");
+  app.add_option("--can-iface", args.can_interfaces,
+                 "--hal can: SocketCAN interface per configured bus, in order (default: the "
+                 "description's)");
   app.add_option("--status-every", args.status_every, "status snapshot every N cycles")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
@@ -336,6 +458,13 @@ int main(int argc, char** argv) {
   // Asking for a built-in reference without naming a source means that source.
   if (app.count("--reference") > 0 && app.count("--source") == 0) {
     args.source = "reference";
+  }
+  if (args.check_config) {
+    return checkConfig(args);
+  }
+  if (args.hal != "can" && (args.can_sim || !args.can_interfaces.empty())) {
+    std::fprintf(stderr, "skillsynth-rt: --can-sim and --can-iface need --hal can\n");
+    return kExitBadInput;
   }
   try {
     return run(args);

@@ -56,7 +56,7 @@ std::string describe(const BusLoadReport& r) {
   s << "bus " << r.bus << " (" << r.interface << "): worst-case load "
     << std::round(r.load.load * 1000.0) / 1000.0 << ", "
     << std::round(r.load.bits_per_cycle * 10.0) / 10.0 << " bits per " << r.timing.period_s * 1e3
-    << " ms cycle at " << r.timing.bitrate_bit_s << " bit/s";
+    << " ms cycle at " << static_cast<long long>(std::llround(r.timing.bitrate_bit_s)) << " bit/s";
   return s.str();
 }
 

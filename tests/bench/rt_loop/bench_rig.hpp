@@ -34,16 +34,15 @@ class BenchRig {
                     const hal::RobotConfig& config = gifuConfig())
       : config_(config),
         hardware_(std::make_unique<hal::mock::MockHardware>(config_, hal::mock::MockOptions{})),
-        controller_(std::make_unique<Controller>(config_, ControllerOptions{mode})),
-        channels_(std::make_unique<ControllerChannels>()) {
-    ExecutiveOptions options;
-    options.mode = ClockMode::kFreeRun;
-    options.period_ns = config_.period_ns;
-    options.status_every_cycles = 1;
-    options.free_run_start_ns = kStartNs;
-    executive_ = std::make_unique<CyclicExecutive>(*controller_, *hardware_, *channels_, options);
-    hardware_->start();
-    setpoint_.joint_count = static_cast<std::uint32_t>(config_.actuators.size());
+        hal_(hardware_.get()) {
+    init(mode);
+  }
+
+  /// The same loop over another backend (the CAN drives on a virtual bus),
+  /// which must outlive the rig; started here. hardware() is not available.
+  BenchRig(InterpolationMode mode, const hal::RobotConfig& config, hal::HardwareInterface& hal)
+      : config_(config), hal_(&hal) {
+    init(mode);
   }
 
   /// Control time of the next cycle, ns.
@@ -114,13 +113,28 @@ class BenchRig {
   [[nodiscard]] std::size_t joints() const noexcept { return config_.actuators.size(); }
   [[nodiscard]] const hal::RobotConfig& config() const noexcept { return config_; }
   [[nodiscard]] hal::mock::MockHardware& hardware() noexcept { return *hardware_; }
+  [[nodiscard]] const Controller& controller() const noexcept { return *controller_; }
   [[nodiscard]] const CyclicExecutive& executive() const noexcept { return *executive_; }
   [[nodiscard]] const StatusSnapshot& status() const noexcept { return controller_->status(); }
   [[nodiscard]] const StateSample& last() const noexcept { return last_; }
 
  private:
+  void init(InterpolationMode mode) {
+    controller_ = std::make_unique<Controller>(config_, ControllerOptions{mode});
+    channels_ = std::make_unique<ControllerChannels>();
+    ExecutiveOptions options;
+    options.mode = ClockMode::kFreeRun;
+    options.period_ns = config_.period_ns;
+    options.status_every_cycles = 1;
+    options.free_run_start_ns = kStartNs;
+    executive_ = std::make_unique<CyclicExecutive>(*controller_, *hal_, *channels_, options);
+    hal_->start();
+    setpoint_.joint_count = static_cast<std::uint32_t>(config_.actuators.size());
+  }
+
   hal::RobotConfig config_;
   std::unique_ptr<hal::mock::MockHardware> hardware_;
+  hal::HardwareInterface* hal_ = nullptr;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<ControllerChannels> channels_;
   std::unique_ptr<CyclicExecutive> executive_;

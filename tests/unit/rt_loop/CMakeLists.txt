@@ -10,9 +10,10 @@ skillsynth_add_gtest(rt_executive_test LABEL unit
   LIBS skillsynth_rt_loop skillsynth_hal_mock)
 
 # Fixed memory, proven (issue 2): interposed allocator + RUSAGE_THREAD faults
-# over 100 000 cycles. Not under sanitizers: they interpose malloc themselves.
+# over 100 000 cycles, and over the CAN backends on the virtual bus (50 000
+# cycles each). Not under sanitizers: they interpose malloc themselves.
 if(NOT SKILLSYNTH_SANITIZE)
   skillsynth_add_gtest(rt_zero_alloc_test LABEL unit
     SOURCES zero_alloc_test.cpp
-    LIBS skillsynth_rt_loop skillsynth_hal_mock)
+    LIBS skillsynth_rt_loop skillsynth_hal_mock skillsynth_can_sim)
 endif()

@@ -17,6 +17,8 @@
 #include <memory>
 #include <new>
 
+#include "skillsynth/can/can_config_loader.hpp"
+#include "skillsynth/can/sim/virtual_can_rig.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/rt/controller.hpp"
@@ -177,9 +179,13 @@ void loopEnd(void* context) noexcept {
   p->frees_end = t_frees;
 }
 
-std::filesystem::path gifuConfig() {
+std::filesystem::path configFile(const char* name) {
   const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
-  return std::filesystem::path(src != nullptr ? src : ".") / "config" / "gifu_hand.yaml";
+  return std::filesystem::path(src != nullptr ? src : ".") / "config" / name;
+}
+
+std::filesystem::path gifuConfig() {
+  return configFile("gifu_hand.yaml");
 }
 
 TEST(RtZeroAlloc, TheCounterSeesAllocations) {
@@ -253,6 +259,56 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
   } else {
     std::printf("mlockall refused (%s): minor faults not asserted\n", locked.detail.c_str());
   }
+}
+
+// The CAN backends (drivers/can) in the same loop: one drain and one send
+// burst per cycle over the virtual bus, the emulated drives (or hand)
+// answering inside the sends on the same thread, so their work is counted too.
+void runCanLoop(const char* robot_file, std::uint64_t cycles) {
+  const hal::RobotConfig config = hal::loadRobotConfig(configFile(robot_file));
+  const can::CanConfig can_config = can::loadCanConfig(configFile(robot_file), config);
+  (void)lockMemory();
+  ASSERT_TRUE(tuneMalloc().ok);
+  auto rig = std::make_unique<can::sim::VirtualCanRig>(config, can_config);
+  auto controller = std::make_unique<Controller>(config, ControllerOptions{});
+  auto channels = std::make_unique<ControllerChannels>();
+  ReferenceOptions ref_options;
+  ref_options.kind = ReferenceKind::kSine;
+  ref_options.amplitude_rad = 0.1;
+  auto reference = std::make_unique<ReferenceSource>(config, ref_options, *channels);
+  ExecutiveOptions options;
+  options.mode = ClockMode::kFreeRun;
+  options.period_ns = config.period_ns;
+  options.max_cycles = cycles;
+  options.free_run_start_ns = 1'000'000'000;
+  options.rt.priority = config.rt_priority;
+  auto executive =
+      std::make_unique<CyclicExecutive>(*controller, rig->hardware(), *channels, options);
+  Probe probe;
+  probe.reference = reference.get();
+  executive->setHooks(LoopHooks{&probe, &beforeCycle, &loopBegin, &loopEnd});
+  rig->hardware().start();
+  (void)executive->start(/*allow_refused=*/true);
+  ASSERT_TRUE(executive->waitForEnd(std::chrono::seconds(120))) << "loop did not end";
+  executive->stop();
+  rig->hardware().stop();
+  ASSERT_EQ(executive->stats().cycles, cycles);
+  EXPECT_EQ(controller->status().state, SafetyState::kEnabled)
+      << toString(controller->status().fault) << " " << rig->backend().faultReport();
+  EXPECT_EQ(probe.allocs_end - probe.allocs_begin, 0U) << robot_file << ": heap allocations";
+  EXPECT_EQ(probe.frees_end - probe.frees_begin, 0U) << robot_file << ": heap frees";
+  std::printf("%s over CAN: %llu cycles, %llu allocations, %llu frees on the RT thread\n",
+              robot_file, static_cast<unsigned long long>(executive->stats().cycles),
+              static_cast<unsigned long long>(probe.allocs_end - probe.allocs_begin),
+              static_cast<unsigned long long>(probe.frees_end - probe.frees_begin));
+}
+
+TEST(RtZeroAlloc, CiA402DrivesOverTheVirtualBusAllocateNothing) {
+  runCanLoop("ur5.yaml", 50'000);
+}
+
+TEST(RtZeroAlloc, PackedHandOverTheVirtualBusAllocatesNothing) {
+  runCanLoop("gifu_hand.yaml", 50'000);
 }
 
 }  // namespace

@@ -1,0 +1,8 @@
+# CMA-ES evaluation counts on the issue-15 table (10-D sphere, ellipsoid,
+# Rosenbrock, median over seeds). A driver, not a Google Benchmark: the figure
+# is a count, not a time. ctest runs it with one seed so it cannot rot.
+add_executable(cma_es_table cma_es_table.cpp)
+target_link_libraries(cma_es_table PRIVATE skillsynth_host_learn nlohmann_json::nlohmann_json)
+skillsynth_target(cma_es_table)
+add_test(NAME cma_es_table.smoke COMMAND cma_es_table --seeds 1)
+set_tests_properties(cma_es_table.smoke PROPERTIES LABELS perf TIMEOUT 120)

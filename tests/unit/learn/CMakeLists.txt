@@ -1,0 +1,10 @@
+skillsynth_add_gtest(test_host_learn LABEL unit
+  SOURCES cma_es_test.cpp dmp_test.cpp dtw_test.cpp
+  LIBS skillsynth_host_learn)
+
+# End to end through the built program: dtw, dmp fit | rollout.
+skillsynth_add_gtest(test_host_learn_cli LABEL unit
+  SOURCES cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_host_learn_cli skillsynth)
+target_compile_definitions(test_host_learn_cli PRIVATE SKILLSYNTH_CLI_PATH="$<TARGET_FILE:skillsynth>")

@@ -1,0 +1,149 @@
+// End to end through the built `skillsynth` binary: dtw and dmp fit | rollout.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("SKILLSYNTH_BINARY_DIR");
+    exe_ = bin != nullptr ? (fs::path(bin) / "host" / "cli" / "skillsynth").string()
+                          : std::string(SKILLSYNTH_CLI_PATH);
+    ASSERT_TRUE(fs::exists(exe_)) << exe_;
+    dir_ = fs::temp_directory_path() /
+           ("skillsynth_learn_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CommandResult run(const std::string& args) const {
+    const std::string err_file = (dir_ / "stderr.txt").string();
+    const std::string cmd = "'" + exe_ + "' " + args + " 2>'" + err_file + "'";
+    CommandResult r;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (p == nullptr) {
+      return r;
+    }
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
+      r.out.append(buf, n);
+    }
+    const int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream e(err_file);
+    std::stringstream s;
+    s << e.rdbuf();
+    r.err = s.str();
+    return r;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return path(name);
+  }
+
+  std::string exe_;
+  fs::path dir_;
+};
+
+TEST_F(CliTest, DtwOfTheDtaidistanceExampleAndItsAverage) {
+  // s1 = 0 0 1 2 1 0 1 0 0, s2 = 0 1 2 0 0 0 0 0 0 (dtaidistance README): sqrt(2).
+  const double s1[] = {0, 0, 1, 2, 1, 0, 1, 0, 0};
+  const double s2[] = {0, 1, 2, 0, 0, 0, 0, 0, 0};
+  std::string a = "# series A\nt,x\n";
+  std::string b = "t,x\n";
+  for (int i = 0; i < 9; ++i) {
+    a += std::to_string(0.1 * i) + "," + std::to_string(s1[i]) + "\n";
+    b += std::to_string(0.5 * i) + "," + std::to_string(s2[i]) + "\n";  // time is not compared
+  }
+  const auto r = run("dtw " + write("a.csv", a) + " " + write("b.csv", b) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["distance"].get<double>(), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(j["average_distance"].get<double>(), std::sqrt(2.0) / 9.0, 1e-12);
+  const auto band = run("dtw " + path("a.csv") + " " + path("b.csv") + " --window 0 --json");
+  ASSERT_EQ(band.status, 0) << band.err;
+  EXPECT_NEAR(nlohmann::json::parse(band.out)["distance"].get<double>(), std::sqrt(8.0), 1e-12);
+}
+
+TEST_F(CliTest, DtwRefusesMismatchedColumnsAndBadRows) {
+  write("a.csv", "t,x,y\n0,1,2\n1,2,3\n");
+  write("b.csv", "t,x,z\n0,1,2\n1,2,3\n");
+  const auto cols = run("dtw " + path("a.csv") + " " + path("b.csv"));
+  EXPECT_EQ(cols.status, 2);
+  EXPECT_NE(cols.err.find("b.csv:1"), std::string::npos) << cols.err;
+  write("c.csv", "t,x,y\n0,1,2\n1,oops,3\n");
+  const auto bad = run("dtw " + path("a.csv") + " " + path("c.csv") + " --json");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(bad.out.empty());
+  EXPECT_NE(bad.err.find("c.csv:3"), std::string::npos) << bad.err;
+  const auto notime = run("dtw " + write("d.csv", "x,y\n0,1\n") + " " + path("a.csv"));
+  EXPECT_EQ(notime.status, 2);
+}
+
+TEST_F(CliTest, DmpFitThenRolloutToANewGoalAndDuration) {
+  std::string demo = "t,q1_rad,q2_rad\n";
+  for (int i = 0; i <= 100; ++i) {
+    const double t = i / 100.0;
+    demo += std::to_string(t) + "," + std::to_string(std::cos(2.0 * M_PI * t)) + "," +
+            std::to_string(0.5 * t * t) + "\n";
+  }
+  const auto fit = run("dmp fit " + write("demo.csv", demo) + " -o " + path("dmp.json") +
+                       " --weights 20 --json");
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const auto jf = nlohmann::json::parse(fit.out);
+  EXPECT_EQ(jf["weights"].size(), 2U);
+  EXPECT_EQ(jf["weights"][0].size(), 20U);
+  EXPECT_LT(jf["reproduction_max_error"].get<double>(), 0.05);
+  const auto roll = run("dmp rollout " + path("dmp.json") + " -o " + path("out.csv") +
+                        " --goal 0.2,1.0 --duration 2 --dt 0.02 --json");
+  ASSERT_EQ(roll.status, 0) << roll.err;
+  const auto jr = nlohmann::json::parse(roll.out);
+  EXPECT_EQ(jr["samples"], 101);
+  EXPECT_NEAR(jr["duration_s"].get<double>(), 2.0, 1e-9);
+  EXPECT_LT(jr["final_goal_error"].get<double>(), 0.02);
+  std::ifstream in(path("out.csv"));
+  std::string comment;
+  std::string header;
+  std::getline(in, comment);
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,q1_rad,q2_rad");
+  const auto wrong = run("dmp rollout " + path("dmp.json") + " -o " + path("x.csv") + " --goal 1");
+  EXPECT_EQ(wrong.status, 2);
+  EXPECT_NE(wrong.err.find("--goal"), std::string::npos) << wrong.err;
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+}
+
+TEST_F(CliTest, HelpOnEveryLearningCommand) {
+  const auto parent = run("dmp --help");
+  EXPECT_EQ(parent.status, 0);
+  EXPECT_NE(parent.out.find("rollout"), std::string::npos);
+  for (const char* c : {"dtw --help", "dmp fit --help", "dmp rollout --help"}) {
+    const auto r = run(c);
+    EXPECT_EQ(r.status, 0) << c;
+    EXPECT_NE(r.out.find("--json"), std::string::npos) << c;
+  }
+}
+
+}  // namespace

@@ -115,14 +115,17 @@ TEST_F(CliTest, DmpFitThenRolloutToANewGoalAndDuration) {
   const auto jf = nlohmann::json::parse(fit.out);
   EXPECT_EQ(jf["weights"].size(), 2U);
   EXPECT_EQ(jf["weights"][0].size(), 20U);
-  EXPECT_LT(jf["reproduction_max_error"].get<double>(), 0.05);
+  // dfki-ric/movement_primitives on this same input (20 weights, RK4, dt 0.01)
+  // reproduces it with a largest error of 0.0622615 (the cosine at the end,
+  // where the imitation forces zero final velocity): ours must agree.
+  EXPECT_NEAR(jf["reproduction_max_error"].get<double>(), 0.0622615, 1e-6);
   const auto roll = run("dmp rollout " + path("dmp.json") + " -o " + path("out.csv") +
                         " --goal 0.2,1.0 --duration 2 --dt 0.02 --json");
   ASSERT_EQ(roll.status, 0) << roll.err;
   const auto jr = nlohmann::json::parse(roll.out);
   EXPECT_EQ(jr["samples"], 101);
   EXPECT_NEAR(jr["duration_s"].get<double>(), 2.0, 1e-9);
-  EXPECT_LT(jr["final_goal_error"].get<double>(), 0.02);
+  EXPECT_NEAR(jr["final_goal_error"].get<double>(), 0.0035962, 1e-6);  // the reference: 0.0035962
   std::ifstream in(path("out.csv"));
   std::string comment;
   std::string header;

@@ -29,9 +29,9 @@ int lineOf(const YAML::Node& n) {
 // repeated key is an error (a typo must not fall back to a default).
 class Section {
  public:
-  Section(const std::string& file, YAML::Node node, std::string path,
+  Section(const std::string& file, const YAML::Node& node, std::string path,
           std::initializer_list<std::string_view> allowed)
-      : file_(&file), node_(std::move(node)), path_(std::move(path)) {
+      : file_(&file), node_(node), path_(std::move(path)) {
     if (!node_.IsMap()) {
       fail(node_, "must be a map");
     }

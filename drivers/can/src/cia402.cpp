@@ -96,12 +96,11 @@ std::uint16_t nextControlword(DriveState state, bool enable, bool fault_reset_hi
       return kCwEnableOperation;  // 4, then hold
     case DriveState::kFault:
       return fault_reset_high ? kCwDisableVoltage : kCwFaultReset;  // 15 on the rising edge
-    case DriveState::kQuickStopActive:
-      return kCwDisableVoltage;  // 12: back to SWITCH ON DISABLED, then up again
-    case DriveState::kNotReadyToSwitchOn:
+    case DriveState::kQuickStopActive:     // 12: back to SWITCH ON DISABLED, then up again
+    case DriveState::kNotReadyToSwitchOn:  // these the drive leaves by itself: wait
     case DriveState::kFaultReactionActive:
     case DriveState::kUnknown:
-      return kCwDisableVoltage;  // the drive moves on by itself; wait
+      return kCwDisableVoltage;
   }
   return kCwDisableVoltage;
 }

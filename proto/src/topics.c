@@ -15,6 +15,15 @@ dds_qos_t* skillsynth_create_qos(skillsynth_qos_kind kind) {
       dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
       dds_qset_deadline(qos, SKILLSYNTH_SETPOINT_DEADLINE_NS);
       break;
+    case SKILLSYNTH_QOS_SETPOINT_READER:
+      /* The controller's reader: a few samples deep, so a comms thread that
+       * was not scheduled for a few of the owner's periods still sees each
+       * one (the mailbox to the loop keeps only the newest anyway). */
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, SKILLSYNTH_SETPOINT_READER_DEPTH);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      dds_qset_deadline(qos, SKILLSYNTH_SETPOINT_DEADLINE_NS);
+      break;
     case SKILLSYNTH_QOS_STATE_WRITER:
       dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);

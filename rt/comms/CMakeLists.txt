@@ -1,7 +1,9 @@
 # skillsynth_rt_comms: the non-RT DDS comms thread of skillsynth-rt.
 add_library(skillsynth_rt_comms STATIC
   src/dds_comms.cpp
+  src/ingress_gate.cpp
   src/wire.cpp
+  src/writer_table.cpp
 )
 target_include_directories(skillsynth_rt_comms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_rt_comms PUBLIC skillsynth_rt_core PRIVATE skillsynth_proto Threads::Threads)

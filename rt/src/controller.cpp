@@ -273,11 +273,47 @@ Controller::Controller(const hal::RobotConfig& config, const ControllerOptions& 
 
 Controller::~Controller() = default;
 
+namespace {
+
+/// True when `kind` asks for what `state` already is: accepted without change
+/// (a second estop, a disable while DISABLED), so a script's estop or
+/// disable never fails for being repeated. A reset with nothing latched is
+/// the same: no fault remains.
+bool alreadyThere(CommandKind kind, SafetyState state) noexcept {
+  switch (kind) {
+    case CommandKind::kDisable:
+      return state == SafetyState::kDisabled;
+    case CommandKind::kHold:
+      return state == SafetyState::kHold;
+    case CommandKind::kEstop:
+      return state == SafetyState::kEstop;
+    case CommandKind::kReset:
+      return state != SafetyState::kFault && state != SafetyState::kEstop;
+    case CommandKind::kEnable:
+      // An enable while ENABLED is refused: it would not hand the stream to
+      // a new owner, and the sender must learn that (disable first).
+      return false;
+  }
+  return false;
+}
+
+}  // namespace
+
 void Controller::applyCommand(const Command& command) noexcept {
-  impl_->supervisor.applyCommand(command.kind);
+  const SafetyState before = impl_->supervisor.state();
+  const bool changed = impl_->supervisor.applyCommand(command.kind);
   if (command.kind == CommandKind::kReset) {
     impl_->monitor.resetTimers();
   }
+  CommandOutcome outcome;
+  outcome.sequence = command.sequence;
+  outcome.kind = static_cast<std::uint8_t>(command.kind);
+  outcome.state = before;
+  outcome.refusal = changed || alreadyThere(command.kind, before)
+                        ? CommandRefusal::kNone
+                        : CommandRefusal::kNotAllowedInState;
+  impl_->status.commands.record(outcome);
+  impl_->status.enable_epoch = impl_->supervisor.enableEpoch();
   impl_->status.last_command_sequence = command.sequence;
   impl_->status.state = impl_->supervisor.state();
   impl_->status.fault = impl_->supervisor.fault();

@@ -1,7 +1,9 @@
 #include "skillsynth/host/dds/controller_client.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
+#include <stdexcept>
 
 #include "skillsynth/proto/ControllerCommand.h"
 
@@ -52,12 +54,27 @@ std::optional<Status> waitForStatus(Reader<Status>& reader, const std::string& r
   }
 }
 
+std::optional<skillsynth_proto_CommandResult> findCommandResult(const Status& status,
+                                                                std::uint64_t sequence) noexcept {
+  for (const skillsynth_proto_CommandResult& r : status.command_results) {
+    if (r.sequence_number == sequence && sequence != 0) {
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
 CommandResult sendCommand(const Domain& domain, const std::string& robot, std::uint8_t kind,
-                          std::chrono::milliseconds timeout) {
+                          std::chrono::milliseconds timeout, std::chrono::milliseconds lifespan) {
   if (robot.size() >= sizeof(skillsynth_proto_RobotId)) {
     throw std::invalid_argument("robot id '" + robot + "' is too long");
   }
   const std::int64_t start_ns = monotonicNs();
+  const auto left = [&] {
+    return std::max(
+        std::chrono::nanoseconds(0),
+        std::chrono::nanoseconds(timeout) - std::chrono::nanoseconds(monotonicNs() - start_ns));
+  };
   Reader<Status> status_reader(domain);
   Writer<CommandMsg> writer(domain);
   CommandResult result;
@@ -65,26 +82,41 @@ CommandResult sendCommand(const Domain& domain, const std::string& robot, std::u
   if (!writer.waitForReaders(1, timeout)) {
     return result;
   }
+  // The controller's clock: its status (transient-local, so the last one
+  // arrives at once). Without one the command carries no lifespan, which
+  // the controller accepts for an estop only.
+  std::optional<Status> last = waitForStatus(status_reader, robot, left());
+  const std::int64_t status_seen_ns = monotonicNs();
   CommandMsg msg{};
   std::memcpy(msg.robot_id, robot.c_str(), robot.size() + 1);
   msg.stamp_ns = monotonicNs();
+  if (last) {
+    // The status was published before it was seen: its stamp plus the time
+    // since is at most the controller's now, so the lifespan errs early.
+    const std::int64_t since_ns = msg.stamp_ns - status_seen_ns;
+    msg.valid_until_ns = last->stamp_ns + since_ns +
+                         std::chrono::duration_cast<std::chrono::nanoseconds>(lifespan).count();
+  }
   msg.sequence_number = static_cast<std::uint64_t>(msg.stamp_ns);
   msg.kind = kind;
   writer.write(msg);
   result.delivered = true;
   result.sequence = msg.sequence_number;
-  const auto left = timeout - std::chrono::duration_cast<std::chrono::milliseconds>(
-                                  std::chrono::nanoseconds(monotonicNs() - start_ns));
-  std::optional<Status> last;
-  result.status = waitForStatus(status_reader, robot, std::max(left, std::chrono::milliseconds(0)),
-                                [&](const Status& s) {
-                                  last = s;
-                                  return s.last_command_sequence == msg.sequence_number;
-                                });
-  result.acknowledged = result.status.has_value();
+  result.valid_until_ns = msg.valid_until_ns;
+  std::optional<skillsynth_proto_CommandResult> found;
+  result.status = waitForStatus(status_reader, robot, left(), [&](const Status& s) {
+    last = s;
+    found = findCommandResult(s, msg.sequence_number);
+    return found.has_value();
+  });
+  result.acknowledged = found.has_value();
   if (!result.acknowledged) {
     result.status = last;
+    return result;
   }
+  result.accepted = found->result == skillsynth_proto_COMMAND_ACCEPTED;
+  result.reason = {found->reason, ::strnlen(found->reason, sizeof(found->reason))};
+  result.judged_in_state = found->safety_state;
   return result;
 }
 

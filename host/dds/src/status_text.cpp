@@ -1,5 +1,6 @@
 #include "skillsynth/host/dds/status_text.hpp"
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -18,7 +19,37 @@ nlohmann::json latency(const skillsynth_proto_LatencySummary& l) {
   return {{"p50_us", l.p50_us}, {"p99_us", l.p99_us}, {"max_us", l.max_us}};
 }
 
+const char* stateName(std::uint8_t state) {
+  static constexpr std::array<const char*, 6> kNames = {"INIT", "DISABLED", "ENABLED",
+                                                        "HOLD", "FAULT",    "ESTOP"};
+  return state < kNames.size() ? kNames[state] : "UNKNOWN";
+}
+
+const char* topicName(std::uint8_t topic) {
+  return topic == skillsynth_proto_WRITER_TOPIC_COMMAND ? "command" : "setpoint";
+}
+
 }  // namespace
+
+std::string guidText(const std::uint8_t (&guid)[16]) {
+  bool any = false;
+  std::string out;
+  char buf[3];
+  for (const std::uint8_t b : guid) {
+    any = any || b != 0;
+    std::snprintf(buf, sizeof buf, "%02x", b);
+    out += buf;
+  }
+  return any ? out : std::string();
+}
+
+nlohmann::json commandResultToJson(const skillsynth_proto_CommandResult& r) {
+  return {{"sequence", r.sequence_number},
+          {"command", std::string(commandName(r.kind))},
+          {"result", r.result == skillsynth_proto_COMMAND_ACCEPTED ? "accepted" : "refused"},
+          {"reason", text(r.reason)},
+          {"state", stateName(r.safety_state)}};
+}
 
 std::vector<std::string> jointNamesOf(const Status& status) {
   std::vector<std::string> names;
@@ -42,7 +73,8 @@ std::string statusToText(const Status& s) {
   o << "  setpoints received " << s.setpoints_received << "  applied " << s.setpoints_applied
     << "  rejected " << s.setpoints_rejected << " (non-finite " << s.rejected_non_finite
     << ", joint count " << s.rejected_joint_count << ", limit " << s.rejected_limit << ", sequence "
-    << s.rejected_sequence << ", other " << s.rejected_other << ")";
+    << s.rejected_sequence << ", other " << s.rejected_other << ", not owner "
+    << s.rejected_not_owner << ", rate limited " << s.rejected_rate_limited << ")";
   if (s.last_rejection[0] != '\0') {
     o << " last " << text(s.last_rejection);
   }
@@ -60,7 +92,38 @@ std::string statusToText(const Status& s) {
                 s.compute.p99_us, s.compute.max_us);
   o << buf;
   o << "  last command " << s.last_command_sequence << "  commands rejected " << s.commands_rejected
-    << "  state samples dropped " << s.state_samples_dropped << "\n";
+    << " (rate limited " << s.commands_rate_limited << ")  state samples dropped "
+    << s.state_samples_dropped << "\n";
+  const std::string owner = guidText(s.stream_owner);
+  o << "  stream owner " << (owner.empty() ? "- (open to the next stream)" : owner) << "  changes "
+    << s.stream_owner_changes << "\n";
+  for (const auto& r : s.command_results) {
+    if (r.sequence_number == 0) {
+      continue;
+    }
+    o << "  command " << r.sequence_number << " " << commandName(r.kind) << ": "
+      << (r.result == skillsynth_proto_COMMAND_ACCEPTED ? "accepted" : "refused") << " in "
+      << stateName(r.safety_state);
+    if (r.reason[0] != '\0') {
+      o << " (" << text(r.reason) << ")";
+    }
+    o << "\n";
+  }
+  for (const auto& w : s.writers) {
+    const std::string id = guidText(w.guid);
+    if (id.empty() && w.accepted == 0 && w.rejected_not_owner == 0 &&
+        w.rejected_rate_limited == 0 && w.rejected_invalid == 0) {
+      continue;
+    }
+    o << "  writer " << (id.empty() ? "?" : id) << " " << topicName(w.topic)
+      << (w.owner ? " (owner)" : "") << ": accepted " << w.accepted << ", not owner "
+      << w.rejected_not_owner << ", rate limited " << w.rejected_rate_limited << ", invalid "
+      << w.rejected_invalid << ", sequence " << w.rejected_sequence << ", commands refused "
+      << w.commands_refused << "\n";
+  }
+  if (s.untracked_writer_rejections != 0) {
+    o << "  rejections of writers past the table " << s.untracked_writer_rejections << "\n";
+  }
   return o.str();
 }
 
@@ -87,11 +150,42 @@ nlohmann::json statusToJson(const Status& s) {
                    {"joint_count", s.rejected_joint_count},
                    {"limit", s.rejected_limit},
                    {"sequence", s.rejected_sequence},
-                   {"other", s.rejected_other}};
+                   {"other", s.rejected_other},
+                   {"not_owner", s.rejected_not_owner},
+                   {"rate_limited", s.rejected_rate_limited}};
+  j["setpoints_accepted"] = s.setpoints_accepted;
   j["last_rejection"] = text(s.last_rejection);
   j["setpoint_deadline_missed"] = s.setpoint_deadline_missed;
   j["last_command_sequence"] = s.last_command_sequence;
   j["commands_rejected"] = s.commands_rejected;
+  j["commands_rate_limited"] = s.commands_rate_limited;
+  j["stream_owner"] = guidText(s.stream_owner);
+  j["stream_owner_changes"] = s.stream_owner_changes;
+  j["command_results"] = nlohmann::json::array();
+  for (const auto& r : s.command_results) {
+    if (r.sequence_number != 0) {
+      j["command_results"].push_back(commandResultToJson(r));
+    }
+  }
+  j["writers"] = nlohmann::json::array();
+  for (const auto& w : s.writers) {
+    const std::string id = guidText(w.guid);
+    if (id.empty() && w.accepted == 0 && w.rejected_not_owner == 0 &&
+        w.rejected_rate_limited == 0 && w.rejected_invalid == 0) {
+      continue;
+    }
+    j["writers"].push_back({{"guid", id},
+                            {"topic", topicName(w.topic)},
+                            {"owner", w.owner},
+                            {"accepted", w.accepted},
+                            {"rejected",
+                             {{"not_owner", w.rejected_not_owner},
+                              {"rate_limited", w.rejected_rate_limited},
+                              {"invalid", w.rejected_invalid},
+                              {"sequence", w.rejected_sequence}}},
+                            {"commands_refused", w.commands_refused}});
+  }
+  j["untracked_writer_rejections"] = s.untracked_writer_rejections;
   j["state_samples_dropped"] = s.state_samples_dropped;
   j["wakeup"] = latency(s.wakeup);
   j["compute"] = latency(s.compute);

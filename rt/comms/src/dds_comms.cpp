@@ -6,11 +6,13 @@
 
 #include <array>
 #include <atomic>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "ingress_gate.hpp"
 #include "skillsynth/proto/entity.hpp"
 #include "skillsynth/proto/topics.h"
 #include "skillsynth/rt/setpoint_validator.hpp"
@@ -30,6 +32,13 @@ std::int64_t monotonicNs() noexcept {
 
 /// Samples taken per dds_take call; deserialised into these fixed buffers.
 constexpr std::size_t kTakeBatch = 8;
+/// dds_take calls per reader per wake-up: the comms thread's work per wake-up
+/// is bounded whatever arrives (the topic filters bound it per writer), so
+/// it always gets back to the state ring and the status.
+constexpr std::size_t kTakesPerWake = 2;
+/// Counter-only status changes (rejections, receptions) publish at most this
+/// often: a flood must not turn into a status flood.
+constexpr std::int64_t kCounterStatusIntervalNs = 20'000'000;
 /// Accepted setpoints remembered to stamp JointState.setpoint_received_ns.
 constexpr std::size_t kReceivedHistory = 64;
 
@@ -39,10 +48,60 @@ struct Significant {
   FaultCode fault = FaultCode::kNone;
   std::uint32_t fault_joint = 0;
   std::uint64_t last_command_sequence = 0;
-  std::uint64_t rejected = 0;
-  std::uint64_t commands_rejected = 0;
+  std::uint64_t command_results = 0;
+  std::uint64_t owner = 0;
   bool operator==(const Significant&) const = default;
 };
+
+/// Counters whose change publishes a status, at most every kCounterStatusIntervalNs.
+struct CounterChange {
+  std::uint64_t received = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t commands_rejected = 0;
+  bool operator==(const CounterChange&) const = default;
+};
+
+/// A forwarded command's writer, to count the loop's verdict on it per writer.
+struct ForwardedCommand {
+  std::uint64_t sequence = 0;
+  comms::WriterSlot* slot = nullptr;
+};
+constexpr std::size_t kForwardedHistory = 32;
+
+bool setpointFilter(const void* sample, const dds_sample_info_t* info, void* arg) {
+  return static_cast<comms::IngressGate*>(arg)->admitSetpoint(
+      *static_cast<const skillsynth_proto_JointSetpoint*>(sample), info->publication_handle,
+      monotonicNs());
+}
+
+bool commandFilter(const void* sample, const dds_sample_info_t* info, void* arg) {
+  return static_cast<comms::IngressGate*>(arg)->admitCommand(
+      *static_cast<const skillsynth_proto_ControllerCommand*>(sample), info->publication_handle,
+      monotonicNs());
+}
+
+void copyGuid(const dds_guid_t& in, std::uint8_t (&out)[16]) noexcept {
+  for (std::size_t i = 0; i < 16; ++i) {
+    out[i] = in.v[i];
+  }
+}
+
+const DdsCommsOptions& checked(const DdsCommsOptions& options) {
+  if (options.state_decimation == 0) {
+    throw std::invalid_argument("DDS comms: state decimation must be >= 1");
+  }
+  if (!(options.status_rate_hz > 0.0)) {
+    throw std::invalid_argument("DDS comms: status rate must be > 0 Hz");
+  }
+  if (!(options.setpoint_rate_hz > 0.0) || !(options.command_rate_hz > 0.0) ||
+      options.setpoint_burst == 0 || options.command_burst == 0) {
+    throw std::invalid_argument("DDS comms: rate limits must be > 0");
+  }
+  if (options.poll_period_ns <= 0) {
+    throw std::invalid_argument("DDS comms: poll period must be > 0");
+  }
+  return options;
+}
 
 void copyLatency(const LatencySummary& in, skillsynth_proto_LatencySummary& out) noexcept {
   out.p50_us = in.p50_us;
@@ -57,17 +116,12 @@ struct DdsComms::Impl {
       : channels(ch),
         robot(config.name),
         limits(setpointLimitsFrom(config)),
-        options(opts),
-        period_ns(config.period_ns) {
-    if (options.state_decimation == 0) {
-      throw std::invalid_argument("DDS comms: state decimation must be >= 1");
-    }
-    if (!(options.status_rate_hz > 0.0)) {
-      throw std::invalid_argument("DDS comms: status rate must be > 0 Hz");
-    }
-    if (options.poll_period_ns <= 0) {
-      throw std::invalid_argument("DDS comms: poll period must be > 0");
-    }
+        options(checked(opts)),
+        period_ns(config.period_ns),
+        gate(config.name, limits,
+             comms::IngressRates{
+                 comms::RateLimit::of(options.setpoint_rate_hz, options.setpoint_burst),
+                 comms::RateLimit::of(options.command_rate_hz, options.command_burst)}) {
     if (robot.size() >= sizeof(skillsynth_proto_RobotId)) {
       throw std::invalid_argument("DDS comms: robot name '" + robot + "' longer than " +
                                   std::to_string(sizeof(skillsynth_proto_RobotId) - 1));
@@ -88,7 +142,12 @@ struct DdsComms::Impl {
   void takeCommands() noexcept;
   void drainStates() noexcept;
   void maybePublishStatus(std::int64_t now_ns) noexcept;
-  void reject(SetpointVerdict verdict) noexcept;
+  void followLoop() noexcept;
+  void refuseCommand(const skillsynth_proto_ControllerCommand& msg, comms::WriterSlot* slot,
+                     CommandRefusal why) noexcept;
+  [[nodiscard]] CommandRefusal judgeCommand(const skillsynth_proto_ControllerCommand& msg,
+                                            std::int64_t now_ns) const noexcept;
+  void fillWriters(skillsynth_proto_ControllerStatus& m) noexcept;
   [[nodiscard]] std::int64_t receivedNs(std::uint64_t sequence) const noexcept;
 
   ControllerChannels& channels;
@@ -97,6 +156,7 @@ struct DdsComms::Impl {
   const DdsCommsOptions options;
   const std::int64_t period_ns;
   std::int64_t status_period_ns = 100'000'000;
+  comms::IngressGate gate;  // the topic filters' argument: outlives the readers
 
   Entity participant;
   Entity setpoint_reader;
@@ -109,22 +169,21 @@ struct DdsComms::Impl {
   std::atomic<bool> stop_requested{false};
 
   // Counters: written by the comms thread, read by any.
-  std::atomic<std::uint64_t> setpoints_received{0};
-  std::atomic<std::uint64_t> setpoints_accepted{0};
-  std::atomic<std::uint64_t> setpoints_rejected{0};
   std::atomic<std::uint64_t> commands_received{0};
   std::atomic<std::uint64_t> commands_rejected{0};
   std::atomic<std::uint64_t> states_published{0};
   std::atomic<std::uint64_t> statuses_published{0};
 
   // Comms thread only.
-  std::uint64_t last_sequence = 0;
-  std::uint64_t rejected_non_finite = 0;
-  std::uint64_t rejected_joint_count = 0;
-  std::uint64_t rejected_limit = 0;
-  std::uint64_t rejected_sequence = 0;
-  std::uint64_t rejected_other = 0;
-  SetpointVerdict last_rejection = SetpointVerdict::kOk;
+  std::uint64_t seen_enable_epoch = 0;
+  std::uint64_t seen_loop_results = 0;
+  CommandOutcomeLog results;  // what the status reports: comms refusals and the loop's verdicts
+  std::array<ForwardedCommand, kForwardedHistory> forwarded{};
+  std::size_t forwarded_next = 0;
+  std::array<dds_guid_t, comms::WriterTable::kCapacity> writer_guid{};
+  std::array<std::uint8_t, comms::WriterTable::kCapacity> guid_lookups{};
+  std::array<bool, comms::WriterTable::kCapacity> guid_known{};
+  CounterChange last_counters{};
   std::uint64_t last_command_sequence_received = 0;
   std::int64_t last_command_received_ns = 0;
   std::array<std::uint64_t, kReceivedHistory> received_sequence{};
@@ -153,6 +212,18 @@ void DdsComms::Impl::createEntities() {
       proto::checkDds(dds_create_topic(pp, &skillsynth_proto_ControllerCommand_desc,
                                        SKILLSYNTH_TOPIC_COMMAND, nullptr, nullptr),
                       "dds_create_topic(" SKILLSYNTH_TOPIC_COMMAND ")");
+  // The filters run before a sample enters a reader's history (the topics
+  // are this participant's own, used by these readers only; set before the
+  // readers exist, as Cyclone requires).
+  dds_topic_filter filter{};
+  filter.mode = DDS_TOPIC_FILTER_SAMPLE_SAMPLEINFO_ARG;
+  filter.arg = &gate;
+  filter.f.sample_sampleinfo_arg = setpointFilter;
+  proto::checkDds(dds_set_topic_filter_extended(setpoint_topic, &filter),
+                  "dds_set_topic_filter_extended(setpoint)");
+  filter.f.sample_sampleinfo_arg = commandFilter;
+  proto::checkDds(dds_set_topic_filter_extended(command_topic, &filter),
+                  "dds_set_topic_filter_extended(command)");
   const dds_entity_t state_topic =
       proto::checkDds(dds_create_topic(pp, &skillsynth_proto_JointState_desc,
                                        SKILLSYNTH_TOPIC_STATE, nullptr, nullptr),
@@ -163,7 +234,7 @@ void DdsComms::Impl::createEntities() {
                       "dds_create_topic(" SKILLSYNTH_TOPIC_STATUS ")");
 
   {
-    const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_SETPOINT));
+    const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_SETPOINT_READER));
     setpoint_reader = Entity(dds_create_reader(pp, setpoint_topic, qos.get(), nullptr),
                              "dds_create_reader(setpoint)");
   }
@@ -209,6 +280,7 @@ void DdsComms::Impl::run() noexcept {
     (void)dds_waitset_wait(waitset.get(), triggered.data(), triggered.size(),
                            static_cast<dds_duration_t>(options.poll_period_ns));
     // Take unconditionally: cheap when empty, and no trigger can be missed.
+    followLoop();
     takeSetpoints();
     takeCommands();
     drainStates();
@@ -216,31 +288,39 @@ void DdsComms::Impl::run() noexcept {
   }
 }
 
-void DdsComms::Impl::reject(SetpointVerdict verdict) noexcept {
-  switch (verdict) {
-    case SetpointVerdict::kNotFinite:
-      ++rejected_non_finite;
-      break;
-    case SetpointVerdict::kJointCount:
-      ++rejected_joint_count;
-      break;
-    case SetpointVerdict::kPositionLimit:
-    case SetpointVerdict::kVelocityLimit:
-      ++rejected_limit;
-      break;
-    case SetpointVerdict::kStaleSequence:
-      ++rejected_sequence;
-      break;
-    default:
-      ++rejected_other;
-      break;
+void DdsComms::Impl::followLoop() noexcept {
+  (void)channels.status.read(snapshot);  // keeps the previous one when nothing new
+  if (snapshot.enable_epoch != seen_enable_epoch) {
+    // An accepted enable: the stream goes to whoever streams next, from any
+    // sequence (proto/README.md, stream ownership).
+    seen_enable_epoch = snapshot.enable_epoch;
+    gate.openStream();
   }
-  last_rejection = verdict;
-  setpoints_rejected.fetch_add(1, std::memory_order_relaxed);
+  const CommandOutcomeLog& loop = snapshot.commands;
+  std::uint64_t i = seen_loop_results;
+  if (loop.total > CommandOutcomeLog::kCapacity && i < loop.total - CommandOutcomeLog::kCapacity) {
+    i = loop.total - CommandOutcomeLog::kCapacity;  // more than the log holds since last time
+  }
+  for (; i < loop.total; ++i) {
+    const CommandOutcome& outcome = loop.at(i);
+    results.record(outcome);
+    if (!outcome.accepted()) {
+      commands_rejected.fetch_add(1, std::memory_order_relaxed);
+    }
+    for (ForwardedCommand& f : forwarded) {
+      if (f.sequence == outcome.sequence && f.sequence != 0) {
+        gate.writers().count(f.slot, outcome.accepted() ? comms::WriterCount::kAccepted
+                                                        : comms::WriterCount::kCommandRefused);
+        f.sequence = 0;
+        break;
+      }
+    }
+  }
+  seen_loop_results = loop.total;
 }
 
 void DdsComms::Impl::takeSetpoints() noexcept {
-  for (;;) {
+  for (std::size_t take = 0; take < kTakesPerWake; ++take) {
     std::array<void*, kTakeBatch> ptrs{};
     std::array<dds_sample_info_t, kTakeBatch> infos{};
     for (std::size_t i = 0; i < kTakeBatch; ++i) {
@@ -257,23 +337,18 @@ void DdsComms::Impl::takeSetpoints() noexcept {
         continue;  // instance disposed/unregistered: a host went away
       }
       const skillsynth_proto_JointSetpoint& sample = setpoint_buf[i];
-      if (!wire::addressesRobot(sample.robot_id, robot)) {
-        continue;  // another controller's stream
+      if (!gate.addresses(sample.robot_id)) {
+        continue;  // another controller's stream (the filter dropped it already)
       }
-      setpoints_received.fetch_add(1, std::memory_order_relaxed);
       Setpoint setpoint;
       wire::fromWire(sample, setpoint);
-      const SetpointVerdict verdict = validateSetpoint(setpoint, limits, last_sequence);
-      if (verdict != SetpointVerdict::kOk) {
-        reject(verdict);
+      if (!gate.takeSetpoint(setpoint, infos[i].publication_handle)) {
         continue;
       }
-      last_sequence = setpoint.sequence;
       channels.setpoints.write(setpoint);
       received_sequence[received_next] = setpoint.sequence;
       received_ns[received_next] = now_ns;
       received_next = (received_next + 1) % kReceivedHistory;
-      setpoints_accepted.fetch_add(1, std::memory_order_relaxed);
     }
     if (static_cast<std::size_t>(n) < kTakeBatch) {
       return;
@@ -281,8 +356,48 @@ void DdsComms::Impl::takeSetpoints() noexcept {
   }
 }
 
+CommandRefusal DdsComms::Impl::judgeCommand(const skillsynth_proto_ControllerCommand& msg,
+                                            std::int64_t now_ns) const noexcept {
+  if (msg.kind > skillsynth_proto_COMMAND_RESET) {
+    return CommandRefusal::kUnknownKind;
+  }
+  if (msg.sequence_number == 0) {
+    return CommandRefusal::kBadSequence;
+  }
+  const bool names_robot = msg.robot_id[0] != '\0';
+  if (!names_robot &&
+      (msg.kind == skillsynth_proto_COMMAND_ENABLE || msg.kind == skillsynth_proto_COMMAND_RESET)) {
+    return CommandRefusal::kRobotIdRequired;  // never a broadcast enable or reset
+  }
+  if (msg.kind == skillsynth_proto_COMMAND_ESTOP) {
+    return CommandRefusal::kNone;  // a late estop still only stops
+  }
+  if (msg.valid_until_ns == 0) {
+    return CommandRefusal::kNoLifespan;
+  }
+  if (now_ns > msg.valid_until_ns) {
+    return CommandRefusal::kExpired;
+  }
+  if (msg.valid_until_ns - now_ns > skillsynth_proto_COMMAND_MAX_LIFESPAN_NS) {
+    return CommandRefusal::kLifespanTooLong;
+  }
+  return CommandRefusal::kNone;
+}
+
+void DdsComms::Impl::refuseCommand(const skillsynth_proto_ControllerCommand& msg,
+                                   comms::WriterSlot* slot, CommandRefusal why) noexcept {
+  CommandOutcome outcome;
+  outcome.sequence = msg.sequence_number;
+  outcome.kind = msg.kind;
+  outcome.refusal = why;
+  outcome.state = snapshot.state;
+  results.record(outcome);
+  gate.writers().count(slot, comms::WriterCount::kCommandRefused);
+  commands_rejected.fetch_add(1, std::memory_order_relaxed);
+}
+
 void DdsComms::Impl::takeCommands() noexcept {
-  for (;;) {
+  for (std::size_t take = 0; take < kTakesPerWake; ++take) {
     std::array<void*, kTakeBatch> ptrs{};
     std::array<dds_sample_info_t, kTakeBatch> infos{};
     for (std::size_t i = 0; i < kTakeBatch; ++i) {
@@ -295,16 +410,27 @@ void DdsComms::Impl::takeCommands() noexcept {
     }
     const std::int64_t now_ns = monotonicNs();
     for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data || !wire::addressesRobot(command_buf[i].robot_id, robot)) {
+      const skillsynth_proto_ControllerCommand& msg = command_buf[i];
+      if (!infos[i].valid_data || !gate.addresses(msg.robot_id)) {
         continue;
       }
       commands_received.fetch_add(1, std::memory_order_relaxed);
+      comms::WriterSlot* slot =
+          gate.writers().slotFor(infos[i].publication_handle, comms::WriterTopic::kCommand);
+      CommandRefusal why = judgeCommand(msg, now_ns);
       Command command;
-      if (!wire::fromWire(command_buf[i], command) || command.sequence == 0 ||
-          !channels.commands.tryPush(command)) {
-        commands_rejected.fetch_add(1, std::memory_order_relaxed);
+      if (why == CommandRefusal::kNone && !wire::fromWire(msg, command)) {
+        why = CommandRefusal::kUnknownKind;
+      }
+      if (why == CommandRefusal::kNone && !channels.commands.tryPush(command)) {
+        why = CommandRefusal::kQueueFull;
+      }
+      if (why != CommandRefusal::kNone) {
+        refuseCommand(msg, slot, why);
         continue;
       }
+      forwarded[forwarded_next] = {command.sequence, slot};
+      forwarded_next = (forwarded_next + 1) % kForwardedHistory;
       last_command_sequence_received = command.sequence;
       last_command_received_ns = now_ns;
     }
@@ -339,18 +465,92 @@ void DdsComms::Impl::drainStates() noexcept {
   }
 }
 
+void DdsComms::Impl::fillWriters(skillsynth_proto_ControllerStatus& m) noexcept {
+  const std::uint64_t owner = gate.owner();
+  comms::WriterTable& table = gate.writers();
+  if (table.wanted()) {
+    // The table is full and a new writer waits: release the slots of writers
+    // that are no longer matched (a `skillsynth command` that ended, a host
+    // that went away). The owner's slot is kept while it owns.
+    table.clearWanted();
+    for (std::size_t i = 0; i < comms::WriterTable::kCapacity; ++i) {
+      const comms::WriterSlot& slot = table.at(i);
+      const std::uint64_t handle = slot.handle.load(std::memory_order_acquire);
+      if (handle == 0 || handle == owner) {
+        continue;
+      }
+      const dds_entity_t reader =
+          static_cast<comms::WriterTopic>(slot.topic.load(std::memory_order_relaxed)) ==
+                  comms::WriterTopic::kCommand
+              ? command_reader.get()
+              : setpoint_reader.get();
+      dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, handle);
+      if (ep != nullptr) {
+        dds_builtintopic_free_endpoint(ep);
+        continue;
+      }
+      table.release(i);
+      guid_known[i] = false;
+      guid_lookups[i] = 0;
+      writer_guid[i] = dds_guid_t{};
+    }
+  }
+  std::memset(m.stream_owner, 0, sizeof(m.stream_owner));
+  for (std::size_t i = 0; i < comms::WriterTable::kCapacity; ++i) {
+    const comms::WriterSlot& slot = gate.writers().at(i);
+    skillsynth_proto_WriterCounters& w = m.writers[i];
+    const std::uint64_t handle = slot.handle.load(std::memory_order_acquire);
+    if (handle == 0) {
+      w = skillsynth_proto_WriterCounters{};
+      continue;
+    }
+    const auto topic = static_cast<comms::WriterTopic>(slot.topic.load(std::memory_order_relaxed));
+    // The GUID names the writer to the hosts (the handle is this process's
+    // own); looked up once per writer, a few tries while discovery settles.
+    constexpr std::uint8_t kMaxLookups = 5;
+    if (!guid_known[i] && guid_lookups[i] < kMaxLookups) {
+      ++guid_lookups[i];
+      const dds_entity_t reader =
+          topic == comms::WriterTopic::kCommand ? command_reader.get() : setpoint_reader.get();
+      dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, handle);
+      if (ep != nullptr) {
+        writer_guid[i] = ep->key;
+        guid_known[i] = true;
+        dds_builtintopic_free_endpoint(ep);
+      }
+    }
+    copyGuid(writer_guid[i], w.guid);
+    w.topic = static_cast<std::uint8_t>(topic);
+    w.owner = handle == owner;
+    if (w.owner) {
+      copyGuid(writer_guid[i], m.stream_owner);
+    }
+    w.accepted = slot.count(comms::WriterCount::kAccepted);
+    w.rejected_not_owner = slot.count(comms::WriterCount::kNotOwner);
+    w.rejected_rate_limited = slot.count(comms::WriterCount::kRateLimited);
+    w.rejected_invalid = slot.count(comms::WriterCount::kInvalid);
+    w.rejected_sequence = slot.count(comms::WriterCount::kSequence);
+    w.commands_refused = slot.count(comms::WriterCount::kCommandRefused);
+  }
+  m.untracked_writer_rejections = gate.writers().untracked();
+}
+
 void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
-  (void)channels.status.read(snapshot);  // keeps the previous one when nothing new
+  const comms::SetpointCounters& sp = gate.setpoints();
   const Significant significant{
-      snapshot.state,
-      snapshot.fault,
-      snapshot.fault_joint,
-      snapshot.last_command_sequence,
-      setpoints_rejected.load(std::memory_order_relaxed),
-      commands_rejected.load(std::memory_order_relaxed),
+      snapshot.state, snapshot.fault, snapshot.fault_joint, snapshot.last_command_sequence,
+      results.total,  gate.owner(),
+  };
+  const CounterChange counters{
+      sp.received.load(std::memory_order_relaxed),
+      sp.rejected.load(std::memory_order_relaxed),
+      commands_rejected.load(std::memory_order_relaxed) + gate.commandsRateLimited(),
   };
   const bool changed = !(significant == last_significant);
-  if (status_published_once && !changed && now_ns - last_status_ns < status_period_ns) {
+  const bool counted = !(counters == last_counters);
+  const std::int64_t since_ns = now_ns - last_status_ns;
+  if (status_published_once && !changed && since_ns < status_period_ns &&
+      (!counted || since_ns < kCounterStatusIntervalNs)) {
     return;
   }
   skillsynth_proto_ControllerStatus& m = status_msg;
@@ -364,24 +564,41 @@ void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
   m.fault_joint = snapshot.fault_joint;
   m.overruns = snapshot.overruns;
   m.setpoint_age_ns = snapshot.setpoint_age_ns;
-  m.setpoints_received = setpoints_received.load(std::memory_order_relaxed);
+  m.setpoints_received = counters.received;
   m.setpoints_applied = snapshot.setpoints_applied;
-  m.setpoints_rejected = significant.rejected;
-  m.rejected_non_finite = rejected_non_finite;
-  m.rejected_joint_count = rejected_joint_count;
-  m.rejected_limit = rejected_limit;
-  m.rejected_sequence = rejected_sequence;
-  m.rejected_other = rejected_other;
-  wire::copyText(m.last_rejection, last_rejection == SetpointVerdict::kOk
-                                       ? std::string_view{}
-                                       : toString(last_rejection));
+  m.setpoints_rejected = counters.rejected;
+  m.rejected_non_finite = sp.non_finite.load(std::memory_order_relaxed);
+  m.rejected_joint_count = sp.joint_count.load(std::memory_order_relaxed);
+  m.rejected_limit = sp.limit.load(std::memory_order_relaxed);
+  m.rejected_sequence = sp.sequence.load(std::memory_order_relaxed);
+  m.rejected_other = sp.other.load(std::memory_order_relaxed);
+  m.rejected_not_owner = sp.not_owner.load(std::memory_order_relaxed);
+  m.rejected_rate_limited = sp.rate_limited.load(std::memory_order_relaxed);
+  m.setpoints_accepted = sp.accepted.load(std::memory_order_relaxed);
+  wire::copyText(m.last_rejection, comms::rejectionText(sp.last.load(std::memory_order_relaxed)));
   dds_requested_deadline_missed_status_t deadline{};
   if (dds_get_requested_deadline_missed_status(setpoint_reader.get(), &deadline) >= 0) {
     m.setpoint_deadline_missed += deadline.total_count_change;
   }
   m.last_command_sequence = snapshot.last_command_sequence;
   m.last_command_received_ns = last_command_received_ns;
-  m.commands_rejected = significant.commands_rejected;
+  m.commands_rejected = counters.commands_rejected;
+  m.commands_rate_limited = gate.commandsRateLimited();
+  m.stream_owner_changes = gate.ownerChanges();
+  for (std::size_t k = 0; k < skillsynth_proto_COMMAND_RESULTS; ++k) {
+    skillsynth_proto_CommandResult& r = m.command_results[k];
+    r = skillsynth_proto_CommandResult{};
+    if (k >= results.total || k >= CommandOutcomeLog::kCapacity) {
+      continue;
+    }
+    const CommandOutcome& o = results.at(results.total - 1 - k);  // newest first
+    r.sequence_number = o.sequence;
+    r.kind = o.kind;
+    r.result = o.accepted() ? skillsynth_proto_COMMAND_ACCEPTED : skillsynth_proto_COMMAND_REFUSED;
+    r.safety_state = static_cast<std::uint8_t>(o.state);
+    wire::copyText(r.reason, toString(o.refusal));
+  }
+  fillWriters(m);
   m.state_samples_dropped = snapshot.state_samples_dropped;
   copyLatency(snapshot.wakeup, m.wakeup);
   copyLatency(snapshot.compute, m.compute);
@@ -389,6 +606,7 @@ void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
     statuses_published.fetch_add(1, std::memory_order_relaxed);
   }
   last_significant = significant;
+  last_counters = counters;
   status_published_once = true;
   last_status_ns = now_ns;
 }
@@ -432,9 +650,10 @@ void DdsComms::stop() noexcept {
 
 DdsCommsCounters DdsComms::counters() const noexcept {
   DdsCommsCounters c;
-  c.setpoints_received = impl_->setpoints_received.load(std::memory_order_relaxed);
-  c.setpoints_accepted = impl_->setpoints_accepted.load(std::memory_order_relaxed);
-  c.setpoints_rejected = impl_->setpoints_rejected.load(std::memory_order_relaxed);
+  const comms::SetpointCounters& sp = impl_->gate.setpoints();
+  c.setpoints_received = sp.received.load(std::memory_order_relaxed);
+  c.setpoints_accepted = sp.accepted.load(std::memory_order_relaxed);
+  c.setpoints_rejected = sp.rejected.load(std::memory_order_relaxed);
   c.commands_received = impl_->commands_received.load(std::memory_order_relaxed);
   c.commands_rejected = impl_->commands_rejected.load(std::memory_order_relaxed);
   c.states_published = impl_->states_published.load(std::memory_order_relaxed);

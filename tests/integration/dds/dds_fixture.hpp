@@ -127,7 +127,7 @@ class DdsFixture : public ::testing::Test {
 
   /// Sends a command from this process and waits for its acknowledgement.
   dds::CommandResult command(std::uint8_t kind) {
-    return dds::sendCommand(*host_, "", kind, std::chrono::seconds(10));
+    return dds::sendCommand(*host_, config_.name, kind, std::chrono::seconds(10));
   }
 
   /// One setpoint with `positions` (the robot's actuator count), `sequence`.

@@ -683,6 +683,49 @@ TEST(ControllerTest, CommandsAreAcknowledgedAcceptedOrRefused) {
   EXPECT_EQ(bench.status().state, SafetyState::kEnabled);  // visible before the next cycle
 }
 
+// Each command's result, with the reason and the state it was judged in,
+// in the order applied (the comms thread reports them to the host).
+TEST(ControllerTest, CommandOutcomesSayAcceptedOrRefusedAndWhy) {
+  ControllerBench bench;
+  start(bench);
+  const auto last = [&] {
+    const CommandOutcomeLog& log = bench.status().commands;
+    return log.at(log.total - 1);
+  };
+  bench.command(CommandKind::kHold);  // refused in DISABLED
+  EXPECT_EQ(bench.status().commands.total, 1U);
+  EXPECT_EQ(last().sequence, bench.commandSequence());
+  EXPECT_EQ(last().refusal, CommandRefusal::kNotAllowedInState);
+  EXPECT_EQ(last().state, SafetyState::kDisabled);
+  EXPECT_EQ(last().kind, static_cast<std::uint8_t>(CommandKind::kHold));
+  bench.command(CommandKind::kDisable);  // already DISABLED: accepted, no change
+  EXPECT_TRUE(last().accepted());
+  EXPECT_EQ(bench.status().enable_epoch, 0U);
+  bench.command(CommandKind::kEnable);
+  EXPECT_TRUE(last().accepted());
+  EXPECT_EQ(bench.status().enable_epoch, 1U);
+  bench.command(CommandKind::kEnable);  // ENABLED already: refused, the epoch stays
+  EXPECT_EQ(last().refusal, CommandRefusal::kNotAllowedInState);
+  EXPECT_EQ(last().state, SafetyState::kEnabled);
+  EXPECT_EQ(bench.status().enable_epoch, 1U);
+  bench.command(CommandKind::kEstop);
+  bench.command(CommandKind::kEstop);  // a second estop is not a failure
+  EXPECT_TRUE(last().accepted());
+  bench.command(CommandKind::kEnable);
+  EXPECT_EQ(last().refusal, CommandRefusal::kNotAllowedInState);
+  EXPECT_EQ(last().state, SafetyState::kEstop);
+  bench.command(CommandKind::kReset);
+  EXPECT_TRUE(last().accepted());
+  EXPECT_EQ(last().state, SafetyState::kEstop);
+  EXPECT_EQ(bench.status().commands.total, 8U);
+  // The log keeps the last kCapacity outcomes in order.
+  bench.command(CommandKind::kDisable);
+  const CommandOutcomeLog& log = bench.status().commands;
+  EXPECT_EQ(log.at(log.total - 1).sequence, bench.commandSequence());
+  EXPECT_EQ(log.at(log.total - CommandOutcomeLog::kCapacity).sequence,
+            bench.commandSequence() - CommandOutcomeLog::kCapacity + 1);
+}
+
 TEST(ControllerTest, StateSampleAndStatusCarryTheSetpointInForce) {
   ControllerBench bench;
   start(bench);

@@ -31,7 +31,8 @@ class Controller {
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
-  /// RT thread. Applies an operator command (ack'd in status().last_command_sequence).
+  /// RT thread. Applies an operator command: ack'd in status().last_command_sequence,
+  /// accepted or refused (and why) in status().commands.
   void applyCommand(const Command& command) noexcept;
 
   /// RT thread. Offers the newest validated setpoint, received at `now_ns`.

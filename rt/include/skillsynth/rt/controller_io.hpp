@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "skillsynth/hal/joint_types.hpp"
+#include "skillsynth/rt/command_result.hpp"
 #include "skillsynth/rt/safety_state.hpp"
 #include "skillsynth/rt/spsc_ring.hpp"
 #include "skillsynth/rt/triple_buffer.hpp"
@@ -76,7 +77,11 @@ struct StatusSnapshot {
   std::uint32_t fault_joint = 0;  ///< actuator index the fault concerns
   std::uint64_t overruns = 0;
   std::uint64_t last_command_sequence = 0;  ///< acknowledgement of commands
-  std::int64_t setpoint_age_ns = -1;        ///< -1: no stream yet
+  CommandOutcomeLog commands;               ///< what became of each command applied
+  /// Accepted enables so far: the comms thread opens the setpoint stream to a
+  /// new owner when it changes (the owner changes only through enable).
+  std::uint64_t enable_epoch = 0;
+  std::int64_t setpoint_age_ns = -1;  ///< -1: no stream yet
   std::uint64_t setpoints_applied = 0;
   std::uint64_t state_samples_dropped = 0;  ///< the state ring was full
   LatencySummary wakeup;

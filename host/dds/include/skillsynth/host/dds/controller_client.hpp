@@ -28,18 +28,37 @@ namespace skillsynth::host::dds {
     Reader<Status>& reader, const std::string& robot, std::chrono::nanoseconds timeout,
     const std::function<bool(const Status&)>& accept = {});
 
+/// The result of command `sequence` in `status`'s command_results; nullopt
+/// when the status does not (or no longer) list it.
+[[nodiscard]] std::optional<skillsynth_proto_CommandResult> findCommandResult(
+    const Status& status, std::uint64_t sequence) noexcept;
+
 /// Result of sendCommand.
 struct CommandResult {
   bool delivered = false;     ///< a command reader (controller) matched and the sample was written
-  bool acknowledged = false;  ///< a status echoed the sequence number
+  bool acknowledged = false;  ///< a status reported the command's result
+  bool accepted = false;      ///< ... and it was accepted
+  std::string reason;         ///< why it was refused ("" when accepted or not acknowledged)
+  std::uint8_t judged_in_state = 0;  ///< the controller's safety state when it judged it
   std::uint64_t sequence = 0;
-  std::optional<Status> status;  ///< the acknowledging status (or the last seen)
+  std::int64_t valid_until_ns = 0;  ///< the lifespan sent, in the controller's clock (0 none)
+  std::optional<Status> status;     ///< the acknowledging status (or the last seen)
 };
 
-/// Sends `kind` to `robot` ("" any) with a fresh sequence number (CLOCK_MONOTONIC
-/// ns, so it grows across processes on one machine) and waits up to `timeout`
-/// in total for a controller to match and acknowledge it in its status.
-[[nodiscard]] CommandResult sendCommand(const Domain& domain, const std::string& robot,
-                                        std::uint8_t kind, std::chrono::milliseconds timeout);
+/// Default lifespan of a command: long enough for a loaded machine, short
+/// enough that a retransmission cannot act seconds late.
+inline constexpr std::chrono::milliseconds kDefaultCommandLifespan{1000};
+
+/// Sends `kind` to `robot` ("" any; the controller refuses it for enable and
+/// reset) with a fresh sequence number (CLOCK_MONOTONIC ns, so it grows
+/// across processes on one machine) and a lifespan: valid_until_ns is the
+/// controller's clock taken from a status it published, plus the time since
+/// this host received that status, plus `lifespan` (an estimate that errs
+/// early, never late). Waits up to `timeout` in total for a controller to
+/// match and report the command's result in its status.
+[[nodiscard]] CommandResult sendCommand(
+    const Domain& domain, const std::string& robot, std::uint8_t kind,
+    std::chrono::milliseconds timeout,
+    std::chrono::milliseconds lifespan = kDefaultCommandLifespan);
 
 }  // namespace skillsynth::host::dds

@@ -2,6 +2,7 @@
 // ControllerStatus for people (a few lines) and for scripts (JSON, SI units
 // unless the key says otherwise). Non-RT.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,6 +15,12 @@ namespace skillsynth::host::dds {
 
 /// One JSON object with every field (latencies keep their `_us` keys).
 [[nodiscard]] nlohmann::json statusToJson(const Status& status);
+
+/// A GUID as 32 hex digits ("" for all zero: none).
+[[nodiscard]] std::string guidText(const std::uint8_t (&guid)[16]);
+
+/// One command result as JSON: sequence, command, result, reason, state.
+[[nodiscard]] nlohmann::json commandResultToJson(const skillsynth_proto_CommandResult& r);
 
 /// Joint names the controller announced (actuator order).
 [[nodiscard]] std::vector<std::string> jointNamesOf(const Status& status);

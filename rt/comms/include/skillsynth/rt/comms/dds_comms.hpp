@@ -1,8 +1,10 @@
 #pragma once
 // The DDS comms thread of skillsynth-rt: the non-RT party of a
 // ControllerChannels that speaks Cyclone DDS (proto/). It waits on a waitset
-// for setpoints and commands, validates every setpoint (rt::validateSetpoint)
-// before it reaches the setpoint mailbox, forwards commands to the command
+// for setpoints and commands, admits only the stream owner's setpoints, within
+// a per-writer rate, validated (rt::validateSetpoint), into the setpoint
+// mailbox (DDS topic filters reject the rest before they are stored), judges
+// each command (robot id, lifespan) and forwards it to the command
 // ring, drains the RT thread's state ring into JointState samples (every
 // `state_decimation`-th cycle) and publishes ControllerStatus at
 // `status_rate_hz` and on every change (state, fault, command acknowledgement,
@@ -24,6 +26,12 @@ struct DdsCommsOptions {
   unsigned state_decimation = 1;            ///< publish every N-th state sample (>= 1)
   double status_rate_hz = 10.0;             ///< periodic status rate (plus on every change)
   std::int64_t poll_period_ns = 1'000'000;  ///< longest wait between state-ring drains
+  /// Per-writer rate limits, applied before a sample enters a reader's
+  /// history (above them a writer's samples are rejected as rate_limited).
+  double setpoint_rate_hz = 1000.0;   ///< sustained setpoints per second per writer
+  std::uint32_t setpoint_burst = 32;  ///< setpoints a writer may send at once
+  double command_rate_hz = 20.0;      ///< sustained commands per second per writer
+  std::uint32_t command_burst = 10;   ///< commands a writer may send at once
 };
 
 /// Counters of the comms thread (also published in ControllerStatus). Any

@@ -1,10 +1,16 @@
 include(GoogleTest)
 
-# skillsynth_add_gtest(<name> LABEL <label> SOURCES <src...> LIBS <lib...> [TIMEOUT <s>])
+# skillsynth_add_gtest(<name> LABEL <label> SOURCES <src...> LIBS <lib...> [TIMEOUT <s>] [SERIAL])
 # One GoogleTest executable; each TEST becomes a ctest entry carrying the label
 # (unit, bench, integration, rtvm), so `ctest -L unit` selects a tier.
+# SERIAL: its tests run alone (ctest RUN_SERIAL), for a test that loads the
+# machine on purpose and would disturb the timing of the others.
 function(skillsynth_add_gtest name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  set(_serial)
+  if(ARG_SERIAL)
+    set(_serial RUN_SERIAL TRUE)
+  endif()
   if(NOT ARG_LABEL)
     message(FATAL_ERROR "skillsynth_add_gtest(${name}): LABEL is required")
   endif()
@@ -19,7 +25,7 @@ function(skillsynth_add_gtest name)
   set_property(GLOBAL APPEND PROPERTY SKILLSYNTH_TESTS_${ARG_LABEL} ${name})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} ${_serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -4,7 +4,15 @@ skillsynth_add_gtest(dds_integration_test LABEL integration TIMEOUT 120
   SOURCES dds_integration_test.cpp stream_owner_test.cpp
   LIBS skillsynth_host_dds skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(dds_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The flood test loads both cores on purpose: alone, so it cannot make the
+# other tests' watchdogs and timings fail (same source, its one test only).
+skillsynth_add_gtest(dds_flood_test LABEL integration TIMEOUT 120 SERIAL
+  SOURCES stream_owner_test.cpp
+  LIBS skillsynth_host_dds skillsynth_hal nlohmann_json::nlohmann_json)
+target_include_directories(dds_flood_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dds_flood_test PRIVATE SKILLSYNTH_DDS_FLOOD_TEST=1)
 # The tests spawn these binaries.
 if(TARGET skillsynth-rt)
   add_dependencies(dds_integration_test skillsynth-rt skillsynth)
+  add_dependencies(dds_flood_test skillsynth-rt skillsynth)
 endif()

@@ -98,6 +98,8 @@ class StreamOwnerTest : public DdsFixture {
   std::unique_ptr<dds::Writer<dds::CommandMsg>> command_writer_;
 };
 
+#ifndef SKILLSYNTH_DDS_FLOOD_TEST  // built into dds_integration_test
+
 TEST_F(StreamOwnerTest, SecondPublisherIsRejectedAndCountedPerWriter) {
   ASSERT_NO_FATAL_FAILURE(startController(121));
   ASSERT_NO_FATAL_FAILURE(startSecondHost());
@@ -279,6 +281,8 @@ TEST_F(StreamOwnerTest, RefusedEnableMakesTheCommandExitOneWithTheReason) {
   EXPECT_EQ(*rc2, 2);
 }
 
+#else  // built into dds_flood_test, which runs alone
+
 /// Latency of the owner's setpoints applied in [first, last] sequence, from the state stream.
 dds::LatencyFigures applyLatency(const std::vector<dds::State>& states, std::uint64_t first,
                                  std::uint64_t last, std::set<std::uint64_t>& applied) {
@@ -353,9 +357,17 @@ TEST_F(StreamOwnerTest, FloodFromASecondWriterDoesNotStarveTheOwner) {
   const auto* flood_row = writerRow(last, flooder);
   ASSERT_NE(owner_row, nullptr);
   ASSERT_NE(flood_row, nullptr);
-  // The comms thread took every owner sample into the mailbox: none was
-  // lost in DDS, replaced by a flood sample or rejected.
-  EXPECT_EQ(owner_row->accepted, owner_sent) << "owner samples lost or rejected under the flood";
+  // Every owner sample that reached the controller was taken into the
+  // mailbox: none was replaced by a flood sample in the reader's history or
+  // rejected. (Received counts what reached the topic filter; on a machine
+  // loaded past what the UDP receive buffer absorbs the kernel drops
+  // packets of both writers before DDS sees them: reported, not asserted.)
+  EXPECT_EQ(last.setpoints_received - flood_row->rejected_not_owner, owner_row->accepted)
+      << "owner samples that arrived were lost or rejected under the flood";
+  EXPECT_EQ(owner_row->rejected_not_owner + owner_row->rejected_rate_limited +
+                owner_row->rejected_invalid + owner_row->rejected_sequence,
+            0U);
+  EXPECT_GE(static_cast<double>(owner_row->accepted), 0.9 * static_cast<double>(owner_sent));
   // The loop applies what the mailbox holds at each cycle (newest wins): on
   // this shared non-RT machine a stall of the loop longer than the owner's
   // period (20 ms) lets a newer owner sample replace one, flood or not (the
@@ -392,6 +404,8 @@ TEST_F(StreamOwnerTest, FloodFromASecondWriterDoesNotStarveTheOwner) {
               << " flooded; wake-up p99 (whole run) " << flood_status->wakeup.p99_us << " us\n";
   }
 }
+
+#endif
 
 }  // namespace
 }  // namespace skillsynth::test

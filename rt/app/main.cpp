@@ -238,7 +238,7 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: hal %s: %s\n", args.hal.c_str(), e.what());
     return kExitFailed;
   }
-  const auto canFaultReport = [&]() -> std::string {
+  const auto can_fault_report = [&]() -> std::string {
     if (can_rig) {
       return can_rig->backend().faultReport();
     }
@@ -369,7 +369,7 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: the run ended in %s (%s)\n",
                  std::string(rt::toString(report.state)).c_str(),
                  std::string(rt::toString(report.fault)).c_str());
-    if (const std::string r = canFaultReport(); !r.empty()) {
+    if (const std::string r = can_fault_report(); !r.empty()) {
       std::fprintf(stderr, "skillsynth-rt: hal can: %s\n", r.c_str());
     }
     return kExitFailed;

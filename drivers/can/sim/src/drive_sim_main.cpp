@@ -68,7 +68,7 @@ bool parseInjection(const std::string& kind, const std::string& text, Injection&
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int runSim(int argc, char** argv) {
   std::string robot_path = "config/ur5.yaml";
   std::vector<std::string> interfaces;
   double duration_s = 0.0;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       injections.push_back(inj);
     }
   }
-  const auto actuatorIndex = [&](const std::string& name) -> int {
+  const auto actuator_index = [&](const std::string& name) -> int {
     for (std::size_t i = 0; i < robot.actuators.size(); ++i) {
       if (robot.actuators[i].name == name) {
         return static_cast<int>(i);
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     }
     return -1;
   };
-  const auto busIndex = [&](const std::string& name) -> int {
+  const auto bus_index = [&](const std::string& name) -> int {
     for (std::size_t i = 0; i < config.buses.size(); ++i) {
       if (config.buses[i].name == name) {
         return static_cast<int>(i);
@@ -140,8 +140,8 @@ int main(int argc, char** argv) {
     return -1;
   };
   for (const Injection& inj : injections) {
-    const bool ok = inj.kind == "bus-off" ? busIndex(inj.target) >= 0
-                                          : config.has_cia402 && actuatorIndex(inj.target) >= 0;
+    const bool ok = inj.kind == "bus-off" ? bus_index(inj.target) >= 0
+                                          : config.has_cia402 && actuator_index(inj.target) >= 0;
     if (!ok) {
       std::fprintf(stderr, "skillsynth-drive-sim: --%s %s: no such %s\n", inj.kind.c_str(),
                    inj.target.c_str(), inj.kind == "bus-off" ? "bus" : "CiA 402 actuator");
@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "\n");
 
   std::vector<pollfd> fds;
+  fds.reserve(buses.size());
   for (const auto& b : buses) {
     fds.push_back(pollfd{b->fd(), POLLIN, 0});
   }
@@ -201,15 +202,15 @@ int main(int argc, char** argv) {
                    inj.target.c_str());
       if (inj.kind == "bus-off") {
         if (drives) {
-          drives->injectBusOff(static_cast<std::size_t>(busIndex(inj.target)));
+          drives->injectBusOff(static_cast<std::size_t>(bus_index(inj.target)));
         } else {
           hand->injectBusOff({});
         }
       } else if (inj.kind == "emcy") {
-        drives->injectEmergency(static_cast<std::size_t>(actuatorIndex(inj.target)),
+        drives->injectEmergency(static_cast<std::size_t>(actuator_index(inj.target)),
                                 can::cia402::kErrorGeneric);
       } else {
-        drives->dropTpdos(static_cast<std::size_t>(actuatorIndex(inj.target)), true);
+        drives->dropTpdos(static_cast<std::size_t>(actuator_index(inj.target)), true);
       }
     }
     if (drives) {
@@ -247,4 +248,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "skillsynth-drive-sim: %s\n", out.dump().c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return runSim(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skillsynth-drive-sim: %s\n", e.what());
+    return 1;
+  }
 }

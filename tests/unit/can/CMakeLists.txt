@@ -11,3 +11,5 @@ skillsynth_add_gtest(can_unit_test LABEL unit
 skillsynth_add_gtest(can_socketcan_test LABEL unit
   SOURCES socketcan_test.cpp
   LIBS skillsynth_can)
+# ... and inside the PREEMPT_RT VM with vcan0 up (rtvm.registered, toolchain/rtvm/README.md).
+set_property(GLOBAL APPEND PROPERTY SKILLSYNTH_RTVM_TESTS can_socketcan_test)

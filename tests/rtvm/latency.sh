@@ -22,7 +22,13 @@ check "skillsynth-rt histogram has samples" grep -q '^# Total: *0*[1-9]' /tmp/la
 grep '^# \(Min\|Avg\|Max\)' /tmp/lat/cyclictest.1.hist | sed 's/^/cyclictest    /'
 grep '^# \(Min\|Avg\|Max\)' /tmp/lat/skillsynth.1.hist | sed 's/^/skillsynth-rt /'
 { uname -a; echo "nproc $(nproc)"; sed "s/^/realtime /" /sys/kernel/realtime; } >/tmp/lat/kernel.txt
-for f in cyclictest.1.hist skillsynth.1.hist skillsynth.1.json kernel.txt; do
+# The serial console is slow under emulation: send the histograms without
+# their empty 1 us bins (scripts/latency-compare reads a missing bin as 0).
+for f in cyclictest.1.hist skillsynth.1.hist; do
+  grep -v '^[0-9]* 0*$' "/tmp/lat/$f" >"/tmp/lat/$f.sent"
+  artefact "$f" "/tmp/lat/$f.sent"
+done
+for f in skillsynth.1.json kernel.txt; do
   artefact "$f" "/tmp/lat/$f"
 done
 finish

@@ -13,7 +13,7 @@ skillsynth-rt --robot "$robot" --hal mock --source dds --domain $domain --durati
 rt=$!
 skillsynth status --domain $domain --timeout 30 --json >/tmp/status0.json 2>/tmp/status0.err
 check "skillsynth status finds the controller" test "$(json_string /tmp/status0.json robot)" = gifu_hand
-check "skillsynth command enable is acknowledged" skillsynth command enable --domain $domain
+check "skillsynth command enable is acknowledged" skillsynth command enable --robot gifu_hand --domain $domain
 
 # A 3 s, 30 Hz recording: every actuator moves smoothly from 0.1 to 0.15 rad
 # (smoothstep 3x^2 - 2x^3; busybox awk has no sin()).
@@ -43,7 +43,10 @@ applied=$(json_number /tmp/status1.json setpoints_applied)
 check "controller applied them (setpoints_applied $applied)" test "${applied:-0}" -ge 1
 check "no setpoint rejected" test "$(json_number /tmp/status1.json setpoints_rejected)" = 0
 state=$(json_string /tmp/status1.json state)
-check "controller HOLD or ENABLED after play (got $state)" sh -c "[ '$state' = HOLD ] || [ '$state' = ENABLED ]"
+# After play's last (HOLD) setpoint the supervisor holds or, once the stream's
+# owner is gone, disables; FAULT or ESTOP would be a failure of the run.
+check "controller not in FAULT or ESTOP after play (got $state)" \
+  sh -c "[ '$state' = HOLD ] || [ '$state' = ENABLED ] || [ '$state' = DISABLED ]"
 kill -INT $rt
 wait $rt
 rc=$?

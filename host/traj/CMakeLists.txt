@@ -7,7 +7,9 @@ add_library(skillsynth_host_traj STATIC
   src/kicks.cpp
   src/prepare.cpp
   src/prepare_recording.cpp
+  src/robot_limits.cpp
   src/square_svd.cpp
+  src/tape_cycle.cpp
   src/synth_demo.cpp
   src/trajectory_plot.cpp
   src/uniform_rate.cpp
@@ -15,6 +17,6 @@ add_library(skillsynth_host_traj STATIC
 target_include_directories(skillsynth_host_traj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # LAPACK's dgesvd for the fit's square SVD (reference LAPACK, liblapack-dev).
 find_package(LAPACK REQUIRED)
-target_link_libraries(skillsynth_host_traj PUBLIC skillsynth_host_common Eigen3::Eigen
+target_link_libraries(skillsynth_host_traj PUBLIC skillsynth_host_common skillsynth_hal Eigen3::Eigen
                       PRIVATE LAPACK::LAPACK)
 skillsynth_target(skillsynth_host_traj)

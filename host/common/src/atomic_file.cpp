@@ -19,19 +19,71 @@ namespace {
   throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
 }
 
-}  // namespace
-
-void writeFileAtomically(const std::string& path, std::string_view content) {
-  // The temporary file sits beside the target so rename(2) is atomic.
+// A temporary file name beside `path`: same directory, so rename(2) stays on
+// one file system and is atomic.
+std::string temporaryPattern(const std::string& path) {
   const std::filesystem::path target{path};
   const std::filesystem::path dir =
       target.has_parent_path() ? target.parent_path() : std::filesystem::path{"."};
-  std::string pattern = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  return (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+}
+
+// Writes `content` to a new temporary file for `path`; returns its name.
+std::string writeTemporary(const std::string& path, std::string_view content);
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, std::string_view content) {
+  const std::string tmp = writeTemporary(path, content);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(path, "cannot rename the temporary file", err);
+  }
+}
+
+StagedFiles::~StagedFiles() {
+  for (const auto& [tmp, target] : staged_) {
+    (void)::unlink(tmp.c_str());
+  }
+}
+
+void StagedFiles::stage(const std::string& path, std::string_view content) {
+  staged_.emplace_back(writeTemporary(path, content), path);
+}
+
+std::string StagedFiles::stagePath(const std::string& path) {
+  std::string pattern = temporaryPattern(path);
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) {
-    fail(path, "cannot create a temporary file in " + dir.string(), errno);
+    fail(path, "cannot create a temporary file", errno);
+  }
+  (void)::fchmod(fd, 0644);  // mkstemp's 0600 would survive gnuplot's truncation
+  ::close(fd);
+  staged_.emplace_back(std::string(name.data()), path);
+  return staged_.back().first;
+}
+
+void StagedFiles::commit() {
+  for (const auto& [tmp, target] : staged_) {
+    if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+      fail(target, "cannot rename the temporary file", errno);
+    }
+  }
+  staged_.clear();
+}
+
+namespace {
+
+std::string writeTemporary(const std::string& path, std::string_view content) {
+  std::string pattern = temporaryPattern(path);
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) {
+    fail(path, "cannot create a temporary file beside it", errno);
   }
   const std::string tmp{name.data()};
   const char* data = content.data();
@@ -62,11 +114,9 @@ void writeFileAtomically(const std::string& path, std::string_view content) {
     ::unlink(tmp.c_str());
     fail(path, "cannot write", sync_err != 0 ? sync_err : close_err);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "cannot rename the temporary file", err);
-  }
+  return tmp;
 }
+
+}  // namespace
 
 }  // namespace skillsynth::host

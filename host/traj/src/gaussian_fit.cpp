@@ -23,6 +23,16 @@ GaussianBasis GaussianBasis::uniform(Eigen::Index kernels, double sigma2_s2, dou
   return basis;
 }
 
+GaussianBasis GaussianBasis::covering(Eigen::Index kernels, double sigma2_s2, double duration_s) {
+  GaussianBasis basis = uniform(kernels, sigma2_s2, duration_s);
+  basis.centers_s.array() -= 0.5 * duration_s / static_cast<double>(kernels);
+  return basis;
+}
+
+double GaussianBasis::spacingS() const {
+  return centers_s.size() > 1 ? centers_s[1] - centers_s[0] : 0.0;
+}
+
 Eigen::MatrixXd GaussianBasis::design(const Eigen::VectorXd& t_s) const {
   Eigen::MatrixXd k(t_s.size(), centers_s.size());
   const double inv_sigma2 = 1.0 / sigma2_s2;

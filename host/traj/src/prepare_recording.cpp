@@ -83,11 +83,15 @@ PreparedRecording prepareRecording(const Recording& input, const std::string& na
   made << "prepared by skillsynth prepare from " << name << ": T = " << number(tr.duration_s)
        << " s, alpha = " << number(options.speedup) << ", rate = " << number(tr.output_rate_hz)
        << " Hz, "
-       << (options.smooth ? "N = " + std::to_string(options.kernels) +
-                                " Gaussians, sigma^2 = " + number(options.sigma2_s2) + " s^2"
-                          : std::string("not smoothed"))
+       << (tr.fit ? "N = " + std::to_string(tr.fit->basis.size()) +
+                        " Gaussians, sigma^2 = " + number(options.sigma2_s2) + " s^2"
+                  : std::string("not smoothed"))
        << ", " << tr.kicks.size() << " kick(s)" << (options.kicks ? "" : " not superimposed")
-       << (options.loop ? ", looped (blend " + number(options.loop_blend_s) + " s)" : "");
+       << (options.loop ? ", looped (blend " + number(options.loop_blend_s) + " s)" : "")
+       << (options.from_s || options.to_s
+               ? ", cut to t = " + number(p.input.t_s[static_cast<std::size_t>(tr.first_sample)]) +
+                     " s on"
+               : std::string());
   p.output.comments.push_back(made.str());
   p.output.columns = p.input.columns;
   p.output.t_s.assign(tr.t_s.data(), tr.t_s.data() + tr.t_s.size());
@@ -98,22 +102,22 @@ PreparedRecording prepareRecording(const Recording& input, const std::string& na
 std::string formatKicksCsv(const PreparedRecording& prepared) {
   const PreparedTrajectory& tr = prepared.trajectory;
   std::string out =
-      "# kicks found by skillsynth prepare (per-sample change above the kick threshold), "
-      "values in the joint column's unit\n"
-      "joint,input_sample,input_t_s,output_sample,output_t_s,change,value_before,value_at,"
-      "value_after\n";
-  const double t0 = prepared.input.t_s.front();
+      "# kicks found by skillsynth prepare (change per tape cycle above the kick threshold); "
+      "samples and times of the input recording, output_t_s where the rise starts in the "
+      "output; amplitude: the change less the slope before it, in the joint column's unit\n"
+      "joint,input_start_sample,input_sample,input_t_s,duration_s,output_t_s,output_sample,"
+      "amplitude,change,value_before,value_at,value_after\n";
   for (const PlacedKick& pk : tr.kicks) {
-    const std::string& column = prepared.input.columns[static_cast<std::size_t>(pk.kick.joint)];
+    const Kick& k = pk.kick;
+    const std::string& column = prepared.input.columns[static_cast<std::size_t>(k.joint)];
     const AngleUnit unit = columnUnit(column);
-    const auto sample = static_cast<std::size_t>(pk.kick.sample);
-    out += column + "," + std::to_string(pk.kick.sample) + "," +
-           number(prepared.input.t_s[sample] - t0) + "," + std::to_string(pk.output_sample) + "," +
-           number(static_cast<double>(pk.output_sample) / tr.output_rate_hz) + "," +
-           number(fromRad(pk.kick.changeRad(), unit)) + "," +
-           number(fromRad(pk.kick.before_rad, unit)) + "," + number(fromRad(pk.kick.at_rad, unit)) +
-           "," + (pk.kick.after_rad ? number(fromRad(*pk.kick.after_rad, unit)) : std::string()) +
-           "\n";
+    out += column + "," + std::to_string(k.start_sample) + "," + std::to_string(k.sample) + "," +
+           number(prepared.input.t_s[static_cast<std::size_t>(k.sample)]) + "," +
+           number(k.duration_s) + "," + number(pk.start_s) + "," +
+           std::to_string(pk.output_sample) + "," + number(fromRad(k.amplitudeRad(), unit)) + "," +
+           number(fromRad(k.changeRad(), unit)) + "," + number(fromRad(k.before_rad, unit)) + "," +
+           number(fromRad(k.at_rad, unit)) + "," +
+           (k.after_rad ? number(fromRad(*k.after_rad, unit)) : std::string()) + "\n";
   }
   return out;
 }

@@ -144,14 +144,16 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
     used += p.empty() ? 0U : 1U;
   }
 
+  // The crop point in the original's time (after a --from/--to cut).
+  const double crop_s = in.t_s[static_cast<std::size_t>(tr.first_sample)] - t0 + tr.duration_s;
   std::ostringstream s;
   s << "set terminal pngcairo size 1400," << 70 + 330 * used << " noenhanced font 'sans,10'\n"
     << "set output " << quoted(png_path) << "\n"
     << "set multiplot layout " << used << ",1 title " << escapeTitle(title) << "\n"
     << "set grid\nset key outside right top\nset xlabel 'time [s]'\nset ylabel 'angle [deg]'\n"
-    << "set arrow 1 from " << tr.duration_s << ", graph 0 to " << tr.duration_s
+    << "set arrow 1 from " << crop_s << ", graph 0 to " << crop_s
     << ", graph 1 nohead dt 3 lc rgb 'gray40'\n"
-    << "set label 1 'crop' at " << tr.duration_s << ", graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
+    << "set label 1 'crop' at " << crop_s << ", graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
     << "cd " << quoted(dir.string()) << "\n";
   static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#d62728", "#2ca02c",
                                                          "#9467bd", "#ff7f0e", "#8c564b"};

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -82,16 +83,19 @@ TEST_F(CliTest, SynthDemoThenPrepareLoopedAtTwoPointFive) {
   EXPECT_EQ(j["kicks"].size(), 3U);
   EXPECT_EQ(j["kicks"][0]["joint"], "index_prox_deg");
   EXPECT_EQ(j["kicks"][0]["input_sample"], 60);
-  EXPECT_EQ(j["kicks"][0]["output_sample"], 24);
+  EXPECT_EQ(j["kicks"][0]["input_start_sample"], 59);
+  EXPECT_EQ(j["kicks"][0]["output_sample"], 25);
+  EXPECT_NEAR(j["kicks"][0]["amplitude_rad"].get<double>(), 8.0 * M_PI / 180.0, 0.6 * M_PI / 180.0);
+  EXPECT_TRUE(j["warnings"].empty());
   EXPECT_EQ(j["joints"].size(), 16U);
   EXPECT_EQ(j["kernels"], 60);
   EXPECT_GT(j["condition_number"].get<double>(), 1.0);
-  // The per-cycle change at the kick survived: the prepared file has it.
+  // The kick arrived: the prepared file jumps by about its amplitude into sample 25.
   const auto in = skillsynth::host::readRecording(path("demo.csv"));
   const auto out = skillsynth::host::readRecording(path("fast.csv"));
   EXPECT_EQ(out.columns, in.columns);
   EXPECT_EQ(out.sampleCount(), static_cast<std::size_t>(j["output_samples"].get<int>()));
-  EXPECT_NEAR(out.values(24, 5) - out.values(23, 5), in.values(60, 5) - in.values(59, 5), 1e-9);
+  EXPECT_NEAR(out.values(25, 5) - out.values(24, 5), in.values(60, 5) - in.values(59, 5), 2.0);
   EXPECT_TRUE(fs::exists(path("kicks.csv")));
   EXPECT_EQ(out.comments.front().rfind("SYNTHETIC", 0), 0U);
 }

@@ -35,25 +35,26 @@ TEST(IdleCrop, RemovesExactlyTheIdleSuffix) {
   for (Eigen::Index i = 100; i < 140; ++i) {
     v(i, 0) = v(99, 0) + ((i % 2) == 0 ? 0.15 : 0.0) * kDeg;
   }
-  EXPECT_EQ(idleCropLength(v, 0.2 * kDeg), 100);
+  EXPECT_EQ(idleCropLength(v, 0.2 * kDeg, 30.0, 30.0), 100);
   // A change of exactly the threshold is idle ("more than" the threshold moves).
   v(139, 1) = v(138, 1) + 0.25 * kDeg;
-  EXPECT_EQ(idleCropLength(v, 0.2 * kDeg), 140);
-  EXPECT_EQ(idleCropLength(v, 0.25 * kDeg + 1e-12), 100);
+  EXPECT_EQ(idleCropLength(v, 0.2 * kDeg, 30.0, 30.0), 140);
+  EXPECT_EQ(idleCropLength(v, 0.25 * kDeg + 1e-12, 30.0, 30.0), 100);
 }
 
 TEST(IdleCrop, EdgeCases) {
-  EXPECT_EQ(idleCropLength(Eigen::MatrixXd(0, 2), 0.01), 0);
-  EXPECT_EQ(idleCropLength(Eigen::MatrixXd::Zero(5, 2), 0.01), 1);  // all idle: first sample only
+  EXPECT_EQ(idleCropLength(Eigen::MatrixXd(0, 2), 0.01, 30.0, 30.0), 0);
+  EXPECT_EQ(idleCropLength(Eigen::MatrixXd::Zero(5, 2), 0.01, 30.0, 30.0),
+            1);  // all idle: first sample only
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(5, 2);
   v(4, 1) = 1.0;  // moves at the very end: nothing to crop
-  EXPECT_EQ(idleCropLength(v, 0.01), 5);
+  EXPECT_EQ(idleCropLength(v, 0.01, 30.0, 30.0), 5);
   v(4, 1) = 0.0;
   v(1, 0) = 1.0;  // the suffix starting at sample 1 is idle, keep sample 1
   for (Eigen::Index i = 2; i < 5; ++i) {
     v(i, 0) = 1.0;
   }
-  EXPECT_EQ(idleCropLength(v, 0.01), 2);
+  EXPECT_EQ(idleCropLength(v, 0.01, 30.0, 30.0), 2);
 }
 
 TEST(Kicks, FoundWherePlantedAndNowhereElse) {
@@ -71,7 +72,7 @@ TEST(Kicks, FoundWherePlantedAndNowhereElse) {
     v(i, 2) += lift;
   }
   v(149, 2) = v(148, 2) + 4.6 * kDeg;
-  const auto kicks = detectKicks(v, 4.5 * kDeg);
+  const auto kicks = detectKicks(v, KickDetection{4.5 * kDeg, 30.0, 30.0});
   ASSERT_EQ(kicks.size(), 3U);
   EXPECT_EQ(kicks[0].joint, 1);
   EXPECT_EQ(kicks[0].sample, 40);
@@ -92,7 +93,7 @@ TEST(Kicks, OrderedBySampleThenJoint) {
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(6, 3);
   v.block(3, 0, 3, 3).setConstant(1.0);  // all three joints kick at sample 3
   v(1, 2) = 1.0;                         // joint 2 kicks at 1 and back at 2
-  const auto kicks = detectKicks(v, 0.5);
+  const auto kicks = detectKicks(v, KickDetection{0.5, 30.0, 30.0});
   ASSERT_EQ(kicks.size(), 5U);
   const std::array<std::array<Eigen::Index, 2>, 5> expect = {
       {{2, 1}, {2, 2}, {0, 3}, {1, 3}, {2, 3}}};

@@ -112,22 +112,23 @@ TEST(PrepareRecording, KicksCsvListsEveryKickInTheColumnUnit) {
   EXPECT_EQ(line[0], '#');
   std::getline(lines, line);
   EXPECT_EQ(line,
-            "joint,input_sample,input_t_s,output_sample,output_t_s,change,value_before,"
-            "value_at,value_after");
+            "joint,input_start_sample,input_sample,input_t_s,duration_s,output_t_s,output_sample,"
+            "amplitude,change,value_before,value_at,value_after");
   std::getline(lines, line);
-  // index_prox at 2.0 s = sample 60 -> output floor(60 / 2.5 + 0.5) = 24.
-  EXPECT_EQ(line.rfind("index_prox_deg,60,2,24,", 0), 0U) << line;
+  // index_prox rises from sample 59 to 60 (2.0 s): output from round(59 / 2.5) = 24 (0.8 s)
+  // to 25.
+  EXPECT_EQ(line.rfind("index_prox_deg,59,60,2,0.03333333333333333,0.8,25,", 0), 0U) << line;
   std::vector<std::string> fields;
   std::istringstream f(line);
   for (std::string field; std::getline(f, field, ',');) {
     fields.push_back(field);
   }
-  ASSERT_EQ(fields.size(), 9U);
-  EXPECT_NEAR(std::stod(fields[4]), 0.8, 1e-12);
-  const double change = std::stod(fields[5]);
-  EXPECT_NEAR(change, std::stod(fields[7]) - std::stod(fields[6]), 1e-9);
+  ASSERT_EQ(fields.size(), 12U);
+  const double change = std::stod(fields[8]);
+  EXPECT_NEAR(change, std::stod(fields[10]) - std::stod(fields[9]), 1e-9);
   EXPECT_GT(change, 4.5);
   EXPECT_LT(change, 12.0);
+  EXPECT_NEAR(std::stod(fields[7]), 8.0, 0.6);  // the planted 8 deg
   int rows = 1;
   while (std::getline(lines, line)) {
     ++rows;

@@ -30,25 +30,30 @@ Demo demo(std::uint64_t seed = 1) {
 class PrepareSpeedup : public ::testing::TestWithParam<double> {};
 
 // Step 5's promise: whatever the smoothing and the time warp did, the output
-// changes at each kick by exactly what the operator's tape did.
-TEST_P(PrepareSpeedup, KeepsThePerCycleChangeOfEveryKick) {
+// changes over each kick's rise by the kick's amplitude on top of the smooth
+// curve (at the tape's rate the rise is one output interval).
+TEST_P(PrepareSpeedup, KeepsTheAmplitudeOfEveryKick) {
   const Demo d = demo();
   PrepareOptions o;
   o.speedup = GetParam();
   const PreparedTrajectory p = prepareTrajectory(d.t_s, d.values_rad, o);
   ASSERT_EQ(p.kicks.size(), 3U);
+  const Eigen::MatrixXd smooth = p.fit->evaluate(o.speedup * p.t_s);
   for (const PlacedKick& k : p.kicks) {
-    const double t_i = d.t_s[k.kick.sample];
-    EXPECT_EQ(k.output_sample, static_cast<Eigen::Index>(std::floor(t_i * 30.0 / o.speedup + 0.5)));
+    EXPECT_EQ(k.kick.start_sample + 1, k.kick.sample);
+    EXPECT_NEAR(k.start_s, std::round(d.t_s[k.kick.start_sample] * 30.0 / o.speedup) / 30.0, 1e-12);
     const Eigen::Index m = k.output_sample;
     const Eigen::Index j = k.kick.joint;
     ASSERT_GE(m, 1);
-    ASSERT_LT(m + 1, p.values_rad.rows());
+    ASSERT_LT(m, p.values_rad.rows());
+    EXPECT_NEAR(p.t_s[m], k.start_s + 1.0 / 30.0, 1e-9);
+    const double step = p.values_rad(m, j) - p.values_rad(m - 1, j);
+    EXPECT_NEAR(step - (smooth(m, j) - smooth(m - 1, j)), k.kick.amplitudeRad(), 1e-12);
+    // The amplitude is the recorded change less the slope's share.
     const double original = d.values_rad(k.kick.sample, j) - d.values_rad(k.kick.sample - 1, j);
-    EXPECT_EQ(p.values_rad(m, j) - p.values_rad(m - 1, j), original);
-    EXPECT_EQ(p.values_rad(m - 1, j), d.values_rad(k.kick.sample - 1, j));
-    EXPECT_EQ(p.values_rad(m + 1, j), d.values_rad(k.kick.sample + 1, j));
-    EXPECT_GT(std::abs(original), 4.5 * kDeg);
+    EXPECT_EQ(k.kick.changeRad(), original);
+    EXPECT_NEAR(k.kick.amplitudeRad(), original - k.kick.slope_rad_s / 30.0, 1e-12);
+    EXPECT_GT(std::abs(k.kick.amplitudeRad()), 4.5 * kDeg);
   }
 }
 
@@ -80,6 +85,7 @@ TEST_P(PrepareSpeedup, LoopClosureLeavesOnlyTheKicksAboveThreshold) {
   const Eigen::MatrixXd& v = p.values_rad;
   const Eigen::Index n = v.rows();
   EXPECT_EQ(p.loop_window_start, n - 1 - 9);  // 0.3 s at 30 Hz
+  EXPECT_TRUE(p.warnings.empty());
   int above = 0;
   for (Eigen::Index m = 1; m <= n; ++m) {
     for (Eigen::Index j = 0; j < v.cols(); ++j) {
@@ -138,8 +144,10 @@ TEST(Prepare, RawTapeAtSpeedOneIsTheCroppedInput) {
   EXPECT_EQ(p.rms_residual_rad.sum(), 0.0);
 }
 
-// Kicks whose output windows overlap: the later one (higher i) wins.
-TEST(Prepare, LaterKickOverwritesAnEarlierOne) {
+// A kick up and straight back down: two kicks, the second measured against
+// the tape without the first, so the pair's increments cancel and the output
+// goes back to the smooth curve.
+TEST(Prepare, KickUpAndBackDown) {
   const Eigen::Index n = 91;
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 3.0);
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(n, 1);
@@ -153,17 +161,19 @@ TEST(Prepare, LaterKickOverwritesAnEarlierOne) {
   ASSERT_EQ(p.kicks.size(), 2U);
   EXPECT_EQ(p.kicks[0].kick.sample, 40);
   EXPECT_EQ(p.kicks[1].kick.sample, 41);
-  EXPECT_EQ(p.kicks[0].output_sample, 20);  // floor(40/30 * 30 / 2 + 0.5)
-  EXPECT_EQ(p.kicks[1].output_sample, 21);  // floor(41/2 + 0.5)
-  // Kick 41 writes v(40), v(41), v(42) to 20, 21, 22; kick 40 had written v(39) to 19.
-  EXPECT_EQ(p.values_rad(19, 0), v(39, 0));
-  EXPECT_EQ(p.values_rad(20, 0), v(40, 0));
-  EXPECT_EQ(p.values_rad(21, 0), v(41, 0));
-  EXPECT_EQ(p.values_rad(22, 0), v(42, 0));
+  EXPECT_NEAR(p.kicks[0].kick.amplitudeRad(), 0.2, 0.01);
+  EXPECT_NEAR(p.kicks[1].kick.amplitudeRad(), -0.2, 0.01);
+  EXPECT_EQ(p.kicks[0].output_sample, 21);  // rise from 39 / 2 -> 20 (nearest) to 21
+  EXPECT_EQ(p.kicks[1].output_sample, 21);  // rise from 40 / 2 = 20 to 21
+  // The two rises overlap in the output: what remains is the smooth curve.
+  const Eigen::MatrixXd smooth = p.fit->evaluate(2.0 * p.t_s);
+  const double sum = p.kicks[0].kick.amplitudeRad() + p.kicks[1].kick.amplitudeRad();
+  EXPECT_NEAR(p.values_rad(30, 0) - smooth(30, 0), sum, 1e-12);
+  EXPECT_LT(std::abs(sum), 0.01);
 }
 
-// A kick at the last input sample may land one past the last output sample:
-// only the values that have a place are written.
+// A kick at the last input sample may end one past the last output sample:
+// the output has what falls inside it.
 TEST(Prepare, KickAtTheEndWritesWhatExists) {
   const Eigen::Index n = 31;
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
@@ -176,7 +186,8 @@ TEST(Prepare, KickAtTheEndWritesWhatExists) {
   EXPECT_FALSE(p.kicks[0].kick.after_rad.has_value());
   EXPECT_EQ(p.kicks[0].output_sample, 30);
   ASSERT_EQ(p.values_rad.rows(), 31);
-  EXPECT_EQ(p.values_rad(30, 0) - p.values_rad(29, 0), v(30, 0) - v(29, 0));
+  const Eigen::MatrixXd smooth = p.fit->evaluate(p.t_s);
+  EXPECT_NEAR(p.values_rad(30, 0) - smooth(30, 0), 0.2, 1e-6);
 }
 
 TEST(Prepare, RefusesTooShortAndBadOptions) {
@@ -202,7 +213,7 @@ TEST(Prepare, RefusesTooShortAndBadOptions) {
     EXPECT_THROW((void)prepareTrajectory(t, moving, o), PrepareError);
   }
   PrepareOptions k;
-  k.kernels = 0;
+  k.kernels = -1;
   EXPECT_THROW((void)prepareTrajectory(t, moving, k), PrepareError);
 }
 

@@ -32,7 +32,8 @@ TEST(SynthDemo, GifuColumnsRateAndLength) {
 TEST(SynthDemo, ExactlyThreeKicksWherePlanted) {
   for (const std::uint64_t seed : {1U, 2U, 42U, 12345U}) {
     const SyntheticSwap s = synthesizeBallSwap(seed);
-    const auto kicks = detectKicks(valuesRad(s.recording), 4.5 * kRadPerDeg);
+    const auto kicks =
+        detectKicks(valuesRad(s.recording), KickDetection{4.5 * kRadPerDeg, 30.0, 30.0});
     ASSERT_EQ(kicks.size(), 3U) << seed;
     ASSERT_EQ(s.planted_kicks.size(), 3U);
     for (std::size_t k = 0; k < 3; ++k) {
@@ -48,7 +49,7 @@ TEST(SynthDemo, QuietIdleTailPlausibleRanges) {
   const Eigen::Index idle = s.idle_start_sample;
   const Eigen::MatrixXd tail = v.bottomRows(v.rows() - idle);
   EXPECT_LT(maxPerCycleChange(tail).maxCoeff(), 0.1);  // deg, well below the 0.2 threshold
-  const Eigen::Index kept = idleCropLength(valuesRad(s.recording), 0.2 * kRadPerDeg);
+  const Eigen::Index kept = idleCropLength(valuesRad(s.recording), 0.2 * kRadPerDeg, 30.0, 30.0);
   EXPECT_LE(kept, idle + 1);
   EXPECT_GE(kept, idle - 3);
   for (Eigen::Index j = 0; j < 16; ++j) {

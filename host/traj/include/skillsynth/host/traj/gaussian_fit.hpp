@@ -16,8 +16,19 @@ struct GaussianBasis {
 
   /// The study's basis: c_k = (k / N) T for k = 1..N. Throws
   /// std::invalid_argument unless kernels >= 1, sigma2_s2 > 0, duration_s > 0.
+  /// It leaves t = 0 without a kernel of its own, which long recordings show
+  /// (issue 9): prepare uses covering().
   [[nodiscard]] static GaussianBasis uniform(Eigen::Index kernels, double sigma2_s2,
                                              double duration_s);
+
+  /// N kernels spaced T / N apart as in the study, centred in their share of
+  /// [0, T]: c_k = (k - 1/2) T / N for k = 1..N, so both ends are covered
+  /// alike. Same preconditions as uniform().
+  [[nodiscard]] static GaussianBasis covering(Eigen::Index kernels, double sigma2_s2,
+                                              double duration_s);
+
+  /// Distance between neighbouring centres, seconds (0 for one kernel).
+  [[nodiscard]] double spacingS() const;
 
   [[nodiscard]] Eigen::Index size() const { return centers_s.size(); }
 

@@ -138,6 +138,33 @@ TEST_F(CliTest, BadInputExitsTwoWithFileAndLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(path("o2.csv")));
 }
 
+// Issue 9, item 6: --robot refuses what the robot would not follow (exit 1,
+// joint and time, nothing written), and options have bounds (exit 2).
+TEST_F(CliTest, RobotLimitsAndOptionBounds) {
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
+  const std::string robot = std::string(src != nullptr ? src : ".") + "/config/gifu_hand.yaml";
+  const CommandResult ok = run("prepare " + path("demo.csv") + " -o " + path("ok.csv") +
+                               " --speedup 2.5 --robot " + robot);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  // 20 times faster: the smooth motion alone is beyond 6 rad/s.
+  const CommandResult fast =
+      run("prepare " + path("demo.csv") + " -o " + path("fast.csv") + " --speedup 20 --robot " +
+          robot + " --kicks-out " + path("kicks.csv"));
+  EXPECT_EQ(fast.status, 1) << fast.err;
+  EXPECT_NE(fast.err.find(" at t = "), std::string::npos) << fast.err;
+  EXPECT_NE(fast.err.find("velocity"), std::string::npos) << fast.err;
+  EXPECT_NE(fast.err.find("beyond the limit 6 of"), std::string::npos) << fast.err;
+  EXPECT_FALSE(fs::exists(path("fast.csv")));
+  EXPECT_FALSE(fs::exists(path("kicks.csv")));
+  for (const std::string bad : {"--speedup 1e-9", "--rate 1e9", "--kernels 100000",
+                                "--kernels-per-s 1e6", "--cycle-rate 0"}) {
+    const CommandResult r = run("prepare " + path("demo.csv") + " -o " + path("b.csv") + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path("b.csv"))) << bad;
+  }
+}
+
 TEST_F(CliTest, PlotWritesAPng) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
+#include "skillsynth/host/streaming_file.hpp"
 
 namespace skillsynth::cli {
 namespace {
@@ -97,6 +97,13 @@ int runMonitor(const MonitorOptions& o) {
   std::optional<host::dds::State> state;
   std::vector<std::string> names;
   host::dds::StateStats stats;
+  // --csv goes to disk as it comes (bounded memory): <file>.part, flushed at
+  // 64 KiB and every half second, renamed to <file> at the end.
+  std::optional<host::StreamingFile> csv_file;
+  if (!o.csv.empty()) {
+    csv_file.emplace(o.csv);
+  }
+  std::int64_t next_flush_ns = 0;
   std::ostringstream csv;
   bool csv_header = false;
   std::int64_t first_stamp_ns = 0;
@@ -148,6 +155,8 @@ int runMonitor(const MonitorOptions& o) {
           }
           csv << "\n";
           csv_header = true;
+          csv_file->append(csv.str());
+          csv.str(std::string());
           first_stamp_ns = s.stamp_ns;
         }
         csv.precision(9);
@@ -161,7 +170,13 @@ int runMonitor(const MonitorOptions& o) {
         }
         csv << "\n";
         ++csv_rows;
+        csv_file->append(csv.str());
+        csv.str(std::string());
       }
+    }
+    if (csv_file && now_ns >= next_flush_ns) {
+      csv_file->flush();
+      next_flush_ns = now_ns + 500'000'000;
     }
     if (show_table && now_ns >= next_refresh_ns) {
       next_refresh_ns = now_ns + refresh_ns;
@@ -169,7 +184,7 @@ int runMonitor(const MonitorOptions& o) {
     }
   }
   if (!o.csv.empty()) {
-    host::writeFileAtomically(o.csv, csv.str());
+    csv_file->finish();
     std::cerr << "skillsynth monitor: " << csv_rows << " state samples -> " << o.csv << "\n";
   }
   if (o.json) {

@@ -1,6 +1,9 @@
-// `skillsynth record FILE.csv --duration S`: the measured joint positions of
-// the JointState stream as a recording CSV (DESIGN.md format, `_rad`
-// columns named after the controller's actuators) that `play` accepts.
+// `skillsynth record FILE.csv --duration S`: the controller's reference (the
+// desired angles in force, what a motor tape is) or, with --measured, its
+// measured joint positions, as a recording CSV (DESIGN.md format, `_rad`
+// columns named after the controller's actuators) that `prepare` and `play`
+// accept. Times are the controller's cycle times (cycle count x period), and
+// with --rate the samples lie on the exact grid k / rate (issue 9).
 
 #include <chrono>
 #include <cstdint>
@@ -13,6 +16,7 @@
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
+#include "skillsynth/host/grid_resampler.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::cli {
@@ -25,6 +29,7 @@ struct RecordOptions {
   double wait_s = 3.0;
   std::uint32_t domain = 0;
   std::string robot;
+  bool measured = false;
   bool json = false;
 };
 
@@ -47,16 +52,21 @@ int runRecord(const RecordOptions& o) {
     return kExitFailed;
   }
 
-  std::vector<double> t_s;
-  std::vector<std::vector<double>> rows;
+  // The control period turns cycle counts into exact times (stamps carry
+  // the wake-up jitter of the RT thread).
+  const double period_s =
+      status->period_ns > 0 ? static_cast<double>(status->period_ns) * 1e-9 : 0.0;
+  host::GridResampler grid(o.rate_hz);
+  bool started = false;
+  std::uint64_t first_cycle = 0;
   std::int64_t first_ns = 0;
   std::uint64_t last_cycle = 0;
-  double next_t_s = 0.0;
   const auto duration_ns = static_cast<std::int64_t>(o.duration_s * 1e9);
   // Wall bound: the stream may never start (controller stopped).
   const std::int64_t give_up_ns =
       host::dds::monotonicNs() + duration_ns + static_cast<std::int64_t>(o.wait_s * 1e9);
   std::vector<host::dds::State> batch;
+  std::vector<double> row(names.size());
   bool done = false;
   while (!done && !host::dds::interrupted() && host::dds::monotonicNs() < give_up_ns) {
     (void)state_reader.wait(std::chrono::milliseconds(20));
@@ -64,33 +74,38 @@ int runRecord(const RecordOptions& o) {
     state_reader.takeAll(batch);
     for (const auto& s : batch) {
       if ((!o.robot.empty() && host::dds::robotIdOf(s.robot_id) != o.robot) ||
-          s.joint_count != names.size() || (!t_s.empty() && s.cycle <= last_cycle)) {
+          s.joint_count != names.size() || (started && s.cycle <= last_cycle)) {
         continue;
       }
-      if (t_s.empty()) {
+      if (!started) {
+        started = true;
+        first_cycle = s.cycle;
         first_ns = s.stamp_ns;
       }
-      if (s.stamp_ns - first_ns > duration_ns) {
+      const double t = period_s > 0.0 ? static_cast<double>(s.cycle - first_cycle) * period_s
+                                      : static_cast<double>(s.stamp_ns - first_ns) * 1e-9;
+      if (t > o.duration_s + 1e-9) {
         done = true;
         break;
       }
-      const double t = static_cast<double>(s.stamp_ns - first_ns) * 1e-9;
       last_cycle = s.cycle;
-      if (o.rate_hz > 0.0 && !t_s.empty() && t + 1e-9 < next_t_s) {
-        continue;
-      }
-      next_t_s = t + (o.rate_hz > 0.0 ? 1.0 / o.rate_hz : 0.0);
-      t_s.push_back(t);
-      rows.emplace_back(s.position_rad, s.position_rad + names.size());
+      const double* q = o.measured ? s.position_rad : s.reference_rad;
+      row.assign(q, q + names.size());
+      grid.add(t, row);
     }
   }
+  const std::vector<double>& t_s = grid.times();
+  const std::vector<std::vector<double>>& rows = grid.rows();
   if (t_s.empty()) {
     std::cerr << "skillsynth record: no joint state received\n";
     return kExitFailed;
   }
   host::Recording rec;
-  rec.comments.push_back("recorded by skillsynth record from robot " +
-                         host::dds::robotIdOf(status->robot_id) + " (measured positions)");
+  rec.comments.push_back(
+      "recorded by skillsynth record from robot " + host::dds::robotIdOf(status->robot_id) +
+      (o.measured ? " (measured positions)" : " (reference: the desired angles in force)") +
+      (o.rate_hz > 0.0 ? ", resampled onto t = k / " + std::to_string(o.rate_hz) + " s"
+                       : std::string(", every state sample at its cycle time")));
   for (const std::string& n : names) {
     rec.columns.push_back(host::columnName(n, host::AngleUnit::kRad));
   }
@@ -109,6 +124,7 @@ int runRecord(const RecordOptions& o) {
     std::cout << nlohmann::json{{"file", o.file},
                                 {"samples", t_s.size()},
                                 {"duration_s", t_s.back()},
+                                {"signal", o.measured ? "measured" : "reference"},
                                 {"joints", names}}
                      .dump()
               << "\n";
@@ -117,15 +133,22 @@ int runRecord(const RecordOptions& o) {
 }
 
 const CommandRegistration kRegistration{
-    "record", "record the controller's measured joint positions as a recording CSV",
+    "record",
+    "record the controller's desired (reference) joint angles, or measured ones, as a recording "
+    "CSV",
     [](CLI::App& sub) {
       auto o = std::make_shared<RecordOptions>();
       sub.add_option("file", o->file, "output recording CSV")->required();
       sub.add_option("--duration", o->duration_s, "seconds of state to record")
           ->required()
           ->check(CLI::PositiveNumber);
-      sub.add_option("--rate", o->rate_hz, "keep at most this many samples per second")
-          ->check(CLI::PositiveNumber);
+      sub.add_option("--rate", o->rate_hz,
+                     "samples on the exact grid k / rate, interpolated (default: every state "
+                     "sample)")
+          ->check(CLI::Range(0.1, 100000.0));
+      sub.add_flag("--measured", o->measured,
+                   "record the measured positions instead of the reference (PD lag flattens "
+                   "kicks: not a motor tape)");
       sub.add_option("--wait", o->wait_s, "seconds to wait for the controller")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);

@@ -7,6 +7,7 @@ add_library(skillsynth_host_dds STATIC
   src/interrupt.cpp
   src/state_stats.cpp
   src/status_text.cpp
+  src/stream_watch.cpp
 )
 target_include_directories(skillsynth_host_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_dds PUBLIC skillsynth_proto skillsynth_hal nlohmann_json::nlohmann_json)

@@ -16,3 +16,12 @@ if(TARGET skillsynth-rt)
   add_dependencies(dds_integration_test skillsynth-rt skillsynth)
   add_dependencies(dds_flood_test skillsynth-rt skillsynth)
 endif()
+
+# `skillsynth play` against skillsynth-rt (issue 9): refusals, --hold-missing, stops.
+skillsynth_add_gtest(play_integration_test LABEL integration TIMEOUT 180
+  SOURCES play_integration_test.cpp
+  LIBS skillsynth_host_dds skillsynth_host_common skillsynth_hal nlohmann_json::nlohmann_json)
+target_include_directories(play_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET skillsynth-rt)
+  add_dependencies(play_integration_test skillsynth-rt skillsynth)
+endif()

@@ -1,0 +1,283 @@
+// `skillsynth play` against the real skillsynth-rt (issue 9): bad files are
+// refused before anything is sent (exit 2), a four-finger tape plays with
+// --hold-missing, and the stream stops with exit 1 and the reason when the
+// controller stops following it (ESTOP, FAULT, a rejected sample).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dds_fixture.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace skillsynth::test {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class PlayFixture : public DdsFixture {
+ protected:
+  /// A 30 Hz tape of `seconds` on `joints` (actuator indices), each at
+  /// `q(j, t)` rad.
+  std::string writeTape(const std::string& name, const std::vector<std::size_t>& joints,
+                        double seconds, const std::function<double(std::size_t, double)>& q) {
+    const std::string path = logPath(name) + ".csv";
+    std::ofstream out(path);
+    out << "t";
+    for (const std::size_t j : joints) {
+      out << "," << config_.actuators[j].name << "_rad";
+    }
+    out << "\n";
+    out.precision(17);
+    for (int i = 0; i <= static_cast<int>(seconds * 30.0); ++i) {
+      const double t = i / 30.0;
+      out << t;
+      for (const std::size_t j : joints) {
+        out << "," << q(j, t);
+      }
+      out << "\n";
+    }
+    return path;
+  }
+  std::vector<std::size_t> allJoints() const {
+    std::vector<std::size_t> v(jointCount());
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      v[j] = j;
+    }
+    return v;
+  }
+  double sine(std::size_t j, double t) const {
+    return midRad(j) + 0.1 * std::sin(2.0 * M_PI * 0.5 * t);
+  }
+
+  /// Runs play to its end (bounded) and returns its exit code; its output in
+  /// logPath(name).
+  int play(const std::string& name, std::vector<std::string> args) {
+    std::vector<std::string> argv = {cli_binary_, "play"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--domain", std::to_string(domain_id_), "--json"});
+    ChildProcess p(argv, logPath(name));
+    const auto rc = p.wait(std::chrono::seconds(30));
+    return rc.value_or(-1);
+  }
+
+  std::uint64_t setpointsReceived() {
+    const auto s = waitStatus([](const dds::Status&) { return true; }, std::chrono::seconds(5));
+    return s ? s->setpoints_received : ~0ULL;
+  }
+};
+
+TEST_F(PlayFixture, BadFilesAreRefusedWithExitTwoAndNothingSent) {
+  ASSERT_NO_FATAL_FAILURE(startController(141));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  // A joint the controller does not have.
+  const std::string foreign = logPath("foreign") + ".csv";
+  std::ofstream(foreign) << "t,wrist_rad\n0,0.1\n0.0333,0.1\n";
+  EXPECT_EQ(play("foreign_play", {foreign}), 2);
+  EXPECT_NE(slurp(logPath("foreign_play")).find(foreign + ": column 2 ('wrist') is not a joint"),
+            std::string::npos)
+      << slurp(logPath("foreign_play"));
+  // A four-finger tape without --hold-missing.
+  std::vector<std::size_t> fingers;
+  for (std::size_t j = 4; j < jointCount(); ++j) {
+    fingers.push_back(j);
+  }
+  const std::string four =
+      writeTape("four", fingers, 1.0, [this](std::size_t j, double t) { return sine(j, t); });
+  EXPECT_EQ(play("four_play", {four}), 2);
+  EXPECT_NE(
+      slurp(logPath("four_play")).find("no column for controller joint 'thumb_j1' (and 3 more)"),
+      std::string::npos)
+      << slurp(logPath("four_play"));
+  // A malformed line in the middle: refused by line before the first sample.
+  std::string bad =
+      writeTape("bad", allJoints(), 2.0, [this](std::size_t j, double t) { return sine(j, t); });
+  {
+    std::ofstream out(bad, std::ios::app);
+    out << "2.1,1\n";
+  }
+  EXPECT_EQ(play("bad_play", {bad}), 2);
+  EXPECT_NE(slurp(logPath("bad_play")).find(bad + ":63:"), std::string::npos)
+      << slurp(logPath("bad_play"));
+  // Degrees in a _rad column.
+  const std::string unit =
+      writeTape("unit", allJoints(), 1.0, [](std::size_t, double) { return 45.0; });
+  EXPECT_EQ(play("unit_play", {unit}), 2);
+  EXPECT_EQ(setpointsReceived(), 0U);
+}
+
+TEST_F(PlayFixture, AFourFingerTapePlaysWithTheThumbHeld) {
+  ASSERT_NO_FATAL_FAILURE(startController(142));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  std::vector<std::size_t> fingers;
+  for (std::size_t j = 4; j < jointCount(); ++j) {
+    fingers.push_back(j);
+  }
+  const std::string four =
+      writeTape("four", fingers, 1.5, [this](std::size_t j, double t) { return sine(j, t); });
+  const std::vector<double> thumb_before = start_rad_;
+  ASSERT_EQ(play("four_play", {four, "--hold-missing"}), 0) << slurp(logPath("four_play"));
+  const std::string log = slurp(logPath("four_play"));
+  EXPECT_NE(log.find("holding 4 joint(s) the file lacks: thumb_j1 thumb_j2 thumb_j3 thumb_j4"),
+            std::string::npos)
+      << log;
+  const auto j = nlohmann::json::parse(log.substr(log.rfind("\n{") + 1));
+  EXPECT_EQ(j["result"], "done");
+  EXPECT_EQ(j["setpoints_rejected"], 0);
+  EXPECT_GT(j["tracking_samples"].get<int>(), 100);
+  // Every applied setpoint kept the thumb where it was; the fingers moved.
+  bool fingers_moved = false;
+  for (const auto& s : states()) {
+    if (s.setpoint_sequence == 0 || s.safety_state != skillsynth_proto_SAFETY_STATE_ENABLED) {
+      continue;
+    }
+    for (std::size_t t = 0; t < 4; ++t) {
+      ASSERT_NEAR(s.reference_rad[t], thumb_before[t], 0.01) << "thumb joint " << t;
+    }
+    fingers_moved = fingers_moved || std::abs(s.reference_rad[5] - midRad(5)) > 0.05;
+  }
+  EXPECT_TRUE(fingers_moved);
+}
+
+TEST_F(PlayFixture, EstopWhileStreamingEndsPlayWithExitOne) {
+  ASSERT_NO_FATAL_FAILURE(startController(143));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  const std::string tape =
+      writeTape("sine", allJoints(), 2.0, [this](std::size_t j, double t) { return sine(j, t); });
+  ChildProcess p(
+      {cli_binary_, "play", tape, "--loop", "--json", "--domain", std::to_string(domain_id_)},
+      logPath("play"));
+  ASSERT_TRUE(waitState(
+      [](const dds::State& s) {
+        return s.setpoint_sequence != 0 && s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED;
+      },
+      std::chrono::seconds(20)));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ESTOP).acknowledged);
+  const auto rc = p.wait(std::chrono::seconds(10));
+  ASSERT_TRUE(rc.has_value()) << "play did not stop on ESTOP";
+  EXPECT_EQ(*rc, 1);
+  const std::string log = slurp(logPath("play"));
+  EXPECT_NE(log.find("skillsynth play: controller in ESTOP"), std::string::npos) << log;
+  const auto j = nlohmann::json::parse(log.substr(log.rfind("\n{") + 1));
+  EXPECT_EQ(j["failure"], "estop");
+}
+
+TEST_F(PlayFixture, RejectedSamplesEndPlayWithExitOne) {
+  ASSERT_NO_FATAL_FAILURE(startController(144));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  // Joint 5 runs 0.1 rad past its upper limit from t = 1 s on.
+  const double over = config_.actuators[5].limits.position_max_rad + 0.1;
+  const std::string tape = writeTape("over", allJoints(), 2.0, [&](std::size_t j, double t) {
+    return j == 5 && t >= 1.0 ? over : midRad(j);
+  });
+  ASSERT_EQ(play("over_play", {tape}), 1) << slurp(logPath("over_play"));
+  const std::string log = slurp(logPath("over_play"));
+  EXPECT_NE(log.find("setpoint(s) rejected by the controller"), std::string::npos) << log;
+  const auto j = nlohmann::json::parse(log.substr(log.rfind("\n{") + 1));
+  EXPECT_EQ(j["failure"], "rejected");
+  // It stopped at the first rejection, not at the end of the file.
+  EXPECT_LT(j["setpoints_sent"].get<int>(), 55);
+}
+
+// The bench chain end to end (issue 9): the mock controller driven by the
+// synthetic swap, its desired angles recorded at 30 Hz, prepared at alpha =
+// 2.5 with kicks, played back: every kick arrives at the controller as the
+// prepared file has it, with about the planted amplitude.
+TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
+  ASSERT_NO_FATAL_FAILURE(startController(145));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  const std::string domain = std::to_string(domain_id_);
+  const std::string swap = logPath("swap") + ".csv";
+  {
+    ChildProcess demo({cli_binary_, "synth-demo", "-o", swap}, logPath("demo"));
+    ASSERT_EQ(demo.wait(std::chrono::seconds(30)).value_or(-1), 0);
+  }
+  const std::string tape = logPath("tape") + ".csv";
+  ChildProcess record(
+      {cli_binary_, "record", tape, "--duration", "8.9", "--rate", "30", "--domain", domain},
+      logPath("record"));
+  ASSERT_EQ(play("play_swap", {swap}), 0) << slurp(logPath("play_swap"));
+  ASSERT_EQ(record.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(logPath("record"));
+  const std::string fast = logPath("fast") + ".csv";
+  ChildProcess prep({cli_binary_, "prepare", tape, "-o", fast, "--speedup", "2.5", "--json"},
+                    logPath("prepare"));
+  ASSERT_EQ(prep.wait(std::chrono::seconds(60)).value_or(-1), 0) << slurp(logPath("prepare"));
+  const std::string prep_log = slurp(logPath("prepare"));
+  const auto pj = nlohmann::json::parse(prep_log.substr(prep_log.find('{')));
+  // The recording starts before play does: the step from the controller's
+  // rest posture to the tape's first sample is a kick too. The planted ones:
+  std::vector<nlohmann::json> planted;
+  for (const auto& k : pj["kicks"]) {
+    const std::string joint = k["joint"];
+    if (joint == "index_prox_rad" || joint == "ring_mid_rad" || joint == "thumb_j3_rad") {
+      planted.push_back(k);
+    }
+  }
+  ASSERT_EQ(planted.size(), 3U) << prep_log;
+
+  const std::size_t before = states().size();
+  ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast"));
+  const std::string play_log = slurp(logPath("play_fast"));
+  const auto playj = nlohmann::json::parse(play_log.substr(play_log.rfind("\n{") + 1));
+  EXPECT_GT(playj["tracking_samples"].get<int>(), 100);
+  std::cerr << "bench chain: tracking RMS " << playj["tracking_rms_rad"].get<double>() * 180 / M_PI
+            << " deg, max " << playj["tracking_max_rad"].get<double>() * 180 / M_PI << " deg\n";
+
+  // The reference each setpoint of the second play put in force, by its
+  // place in the stream (play numbers its samples consecutively).
+  const auto st = states();
+  std::uint64_t first_seq = ~0ULL;
+  for (std::size_t k = before; k < st.size(); ++k) {
+    if (st[k].setpoint_sequence != 0) {
+      first_seq = std::min(first_seq, st[k].setpoint_sequence);
+    }
+  }
+  std::map<std::uint64_t, std::vector<double>> ref_by_sample;
+  for (std::size_t k = before; k < st.size(); ++k) {
+    if (st[k].setpoint_sequence >= first_seq &&
+        st[k].safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
+      ref_by_sample[st[k].setpoint_sequence - first_seq].assign(
+          st[k].reference_rad, st[k].reference_rad + st[k].joint_count);
+    }
+  }
+  const host::Recording out = host::readRecording(fast);
+  const Eigen::MatrixXd out_rad = host::valuesRad(out);
+  for (const auto& k : planted) {
+    const std::string joint = host::jointName(k["joint"].get<std::string>());
+    std::size_t a = 0;
+    while (a < jointCount() && config_.actuators[a].name != joint) {
+      ++a;
+    }
+    ASSERT_LT(a, jointCount()) << joint;
+    const auto m = k["output_sample"].get<std::uint64_t>();
+    ASSERT_TRUE(ref_by_sample.count(m) && ref_by_sample.count(m - 1))
+        << "kick sample " << m << " of " << joint << " never applied";
+    const double arrived = ref_by_sample[m][a] - ref_by_sample[m - 1][a];
+    Eigen::Index c = 0;
+    while (c < static_cast<Eigen::Index>(out.columns.size()) &&
+           host::jointName(out.columns[static_cast<std::size_t>(c)]) != joint) {
+      ++c;
+    }
+    ASSERT_LT(c, static_cast<Eigen::Index>(out.columns.size()));
+    const double written =
+        out_rad(static_cast<Eigen::Index>(m), c) - out_rad(static_cast<Eigen::Index>(m - 1), c);
+    EXPECT_NEAR(arrived, written, 1e-9) << joint;
+    EXPECT_NEAR(std::abs(k["amplitude_rad"].get<double>()), 8.0 * M_PI / 180.0, 1.5 * M_PI / 180.0)
+        << joint;
+    std::cerr << "bench chain: kick " << joint << " amplitude "
+              << k["amplitude_rad"].get<double>() * 180 / M_PI << " deg, arrived step "
+              << arrived * 180 / M_PI << " deg\n";
+  }
+}
+
+}  // namespace
+}  // namespace skillsynth::test

@@ -1,0 +1,74 @@
+// What play stops on (issue 9): the controller's status while streaming.
+
+#include "skillsynth/host/dds/stream_watch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace skillsynth::host::dds {
+namespace {
+
+Status status(std::uint8_t state, std::uint64_t rejected = 0) {
+  Status s{};
+  s.safety_state = state;
+  s.setpoints_rejected = rejected;
+  s.joint_count = 2;
+  std::strcpy(s.joint_names[0], "index_abd");
+  std::strcpy(s.joint_names[1], "index_prox");
+  return s;
+}
+
+TEST(StreamWatch, FaultStopsTheStreamWithItsReason) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED));
+  EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
+  Status f = status(skillsynth_proto_SAFETY_STATE_FAULT);
+  std::strcpy(f.fault_text, "position_limit");
+  f.fault_joint = 1;
+  const auto failure = w.update(f);
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "fault");
+  EXPECT_EQ(failure->reason, "controller FAULT: position_limit on joint 1 (index_prox)");
+  // Stays failed, whatever comes next.
+  EXPECT_TRUE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
+}
+
+TEST(StreamWatch, EstopAtAnyTime) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_DISABLED));
+  const auto failure = w.update(status(skillsynth_proto_SAFETY_STATE_ESTOP));
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "estop");
+}
+
+TEST(StreamWatch, HoldOnlyAfterTheStreamWasFollowed) {
+  // Still holding from an earlier stream: not this stream's failure.
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_HOLD));
+  EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_HOLD)));
+  EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
+  const auto failure = w.update(status(skillsynth_proto_SAFETY_STATE_HOLD));
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "hold");
+}
+
+TEST(StreamWatch, HoldAfterTheEndIsPlaysOwn) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED));
+  EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
+  EXPECT_FALSE(w.updateAfterEnd(status(skillsynth_proto_SAFETY_STATE_HOLD)));
+  EXPECT_TRUE(w.updateAfterEnd(status(skillsynth_proto_SAFETY_STATE_HOLD, 1)));
+}
+
+TEST(StreamWatch, AnyRejectedSampleSinceTheStartFails) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED, 5));  // earlier streams' rejections
+  EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED, 5)));
+  EXPECT_EQ(w.rejected(), 0U);
+  Status r = status(skillsynth_proto_SAFETY_STATE_ENABLED, 6);
+  std::strcpy(r.last_rejection, "non_finite");
+  const auto failure = w.update(r);
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "rejected");
+  EXPECT_EQ(failure->reason, "1 setpoint(s) rejected by the controller: non_finite");
+  EXPECT_EQ(w.rejected(), 1U);
+}
+
+}  // namespace
+}  // namespace skillsynth::host::dds

@@ -13,6 +13,7 @@
 #include "command_registry.hpp"
 #include "skillsynth/host/atomic_file.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
+#include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/calib/point_fit.hpp"
 #include "skillsynth/host/input_error.hpp"
 
@@ -111,21 +112,30 @@ int runApply(const CalibrateOptions& o) {
   const Eigen::Matrix4d m = calib::readCalibrationYaml(o.apply);
   const calib::PointPairs points = calib::readPointPairs(o.points, false);
   const Eigen::MatrixX3d g = calib::applyCalibration(m, points.h_mm);
+  // The robot-frame points in metres, the unit of `ik --targets`, with the
+  // unit in every column name (issue 9: mm here and m there made every target
+  // of the natural pipeline unreachable); a `t` column is carried over so the
+  // output is an ik trajectory as it is.
+  const calib::NumericCsv raw = calib::readNumericCsv(o.points);
+  const int t_col = raw.find("t");
   std::ostringstream csv;
   csv.precision(12);
-  csv << "hx,hy,hz,gx,gy,gz\n";
+  csv << (t_col >= 0 ? "t," : "") << "hx_mm,hy_mm,hz_mm,x_m,y_m,z_m\n";
   for (Eigen::Index i = 0; i < g.rows(); ++i) {
+    if (t_col >= 0) {
+      csv << raw.values(i, t_col) << ",";
+    }
     csv << points.h_mm(i, 0) << "," << points.h_mm(i, 1) << "," << points.h_mm(i, 2) << ","
-        << g(i, 0) << "," << g(i, 1) << "," << g(i, 2) << "\n";
+        << g(i, 0) * 1e-3 << "," << g(i, 1) * 1e-3 << "," << g(i, 2) * 1e-3 << "\n";
   }
   if (!o.output.empty()) {
     host::writeFileAtomically(o.output, csv.str());
   }
   if (o.json) {
     nlohmann::json j;
-    j["g_mm"] = nlohmann::json::array();
+    j["g_m"] = nlohmann::json::array();
     for (Eigen::Index i = 0; i < g.rows(); ++i) {
-      j["g_mm"].push_back({g(i, 0), g(i, 1), g(i, 2)});
+      j["g_m"].push_back({g(i, 0) * 1e-3, g(i, 1) * 1e-3, g(i, 2) * 1e-3});
     }
     if (!o.output.empty()) {
       j["output"] = o.output;

@@ -112,8 +112,9 @@ int runSingle(const IkOptions& o, const kin::RobotKinematics& robot) {
 struct Track {
   std::string part;  // finger name or "" for an arm
   std::unique_ptr<kin::RobotIk> ik;
-  std::vector<int> columns;  // x, y, z[, rx, ry, rz]
-  Eigen::VectorXd q;         // warm start
+  std::vector<int> columns;     // x, y, z[, rx, ry, rz]
+  double position_scale = 1.0;  // to metres: 1 for x / x_m, 1e-3 for x_mm
+  Eigen::VectorXd q;            // warm start
   bool has_q = false;
 };
 
@@ -127,8 +128,13 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
   const auto addTrack = [&](const std::string& part, const std::string& prefix) {
     Track track;
     track.part = part;
+    // Positions in metres (`x`, `x_m`) or millimetres (`x_mm`, as a
+    // calibration in mm would give them), the unit from the column name.
+    const bool mm = csv.find(prefix + "x_mm") >= 0;
+    const std::string suffix = mm ? "_mm" : csv.find(prefix + "x_m") >= 0 ? "_m" : "";
+    track.position_scale = mm ? 1e-3 : 1.0;
     for (const char* axis : {"x", "y", "z"}) {
-      track.columns.push_back(csv.require(prefix + axis));
+      track.columns.push_back(csv.require(prefix + axis + suffix));
     }
     if (csv.find(prefix + "rx") >= 0) {
       for (const char* axis : {"rx", "ry", "rz"}) {
@@ -144,7 +150,8 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
       parts.push_back(f.name);
     }
     for (const auto& part : parts) {
-      if (csv.find(part + "_x") >= 0) {
+      if (csv.find(part + "_x") >= 0 || csv.find(part + "_x_m") >= 0 ||
+          csv.find(part + "_x_mm") >= 0) {
         addTrack(part, part + "_");
       }
     }
@@ -181,10 +188,10 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
       kin::Target target;
       const auto value = [&](std::size_t k) { return csv.values(row, track.columns[k]); };
       target.has_orientation = track.columns.size() == 6;
-      target.pose = kin::poseFromRotationVector(Eigen::Vector3d(value(0), value(1), value(2)),
-                                                target.has_orientation
-                                                    ? Eigen::Vector3d(value(3), value(4), value(5))
-                                                    : Eigen::Vector3d::Zero());
+      target.pose = kin::poseFromRotationVector(
+          track.position_scale * Eigen::Vector3d(value(0), value(1), value(2)),
+          target.has_orientation ? Eigen::Vector3d(value(3), value(4), value(5))
+                                 : Eigen::Vector3d::Zero());
       const kin::IkAnswer answer = track.ik->solve(target, track.has_q ? &track.q : nullptr);
       track.q = answer.q_rad;
       track.has_q = true;
@@ -237,7 +244,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--seed", o->seed, "seed joint angles (rad), space or comma separated")
           ->delimiter(',')
           ->expected(1, -1);
-      sub.add_option("--targets", o->targets, "trajectory CSV: t,x,y,z[,rx,ry,rz]");
+      sub.add_option("--targets", o->targets,
+                     "trajectory CSV: t,x,y,z[,rx,ry,rz]; x,y,z in metres, or x_m.. / x_mm.. "
+                     "(calibrate --apply writes x_m,y_m,z_m)");
       sub.add_option("-o,--output", o->output, "recording CSV of the joint trajectory");
       sub.add_flag("--json", o->json, "print one JSON object on standard output");
       return [o]() -> int {

@@ -289,15 +289,65 @@ TEST_F(KinCliTest, CalibrateRecoversAKnownMap) {
   const CliRun apply =
       run("calibrate --apply " + yaml.string() + " --points " + points_csv.string() + " --json");
   ASSERT_EQ(apply.exit_code, 0) << apply.err;
-  const nlohmann::json g = nlohmann::json::parse(apply.out).at("g_mm");
+  const nlohmann::json g = nlohmann::json::parse(apply.out).at("g_m");
   ASSERT_EQ(g.size(), probes.size());
   for (std::size_t i = 0; i < probes.size(); ++i) {
     const Eigen::RowVector3d expected = mapPoint(m, probes[i]);
     for (int k = 0; k < 3; ++k) {
       // The YAML holds M to about 1e-9 relative: well under a micrometre.
-      EXPECT_NEAR(g[i][static_cast<std::size_t>(k)].get<double>(), expected[k], 1e-6) << i;
+      EXPECT_NEAR(g[i][static_cast<std::size_t>(k)].get<double>(), expected[k] * 1e-3, 1e-9) << i;
     }
   }
+}
+
+// Issue 9: the natural pipeline, mocap points (mm, with t) -> calibrate
+// --apply -> ik --targets, in one unit. Before, --apply wrote mm under
+// gx,gy,gz and ik read metres from x,y,z: every target was unreachable.
+TEST_F(KinCliTest, CalibrateApplyFeedsIkTargetsDirectly) {
+  const kin::RobotKinematics robot = kin::loadRobotKinematics("config/gifu_hand.yaml");
+  const kin::GifuHandKinematics& hand = robot.hand;
+  const kin::RobotIk ik(robot, "index");
+  // M: a pure translation by (12, -30, 7) mm, fitted from exact pairs.
+  const Eigen::RowVector3d shift(12.0, -30.0, 7.0);
+  std::ostringstream pairs;
+  pairs << std::setprecision(17) << "hx,hy,hz,gx,gy,gz\n";
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> coord(-80.0, 80.0);
+  for (int i = 0; i < 16; ++i) {
+    const Eigen::RowVector3d h(coord(rng), coord(rng), coord(rng));
+    const Eigen::RowVector3d g = h + shift;
+    pairs << h.x() << "," << h.y() << "," << h.z() << "," << g.x() << "," << g.y() << "," << g.z()
+          << "\n";
+  }
+  const fs::path yaml = dir_ / "calib.yaml";
+  ASSERT_EQ(
+      run("calibrate --pairs " + write("pairs.csv", pairs.str()).string() + " -o " + yaml.string())
+          .exit_code,
+      0);
+  // Three fingertip positions the index finger reaches, as mocap saw them (mm).
+  std::ostringstream points;
+  points << std::setprecision(17) << "t,hx,hy,hz\n";
+  std::vector<Eigen::Vector3d> tips_m;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d q =
+        hand.finger.lower_rad + (0.3 + 0.1 * i) * (hand.finger.upper_rad - hand.finger.lower_rad);
+    tips_m.push_back(ik.forward(Eigen::VectorXd(q)).translation());
+    const Eigen::RowVector3d h = tips_m.back().transpose() * 1e3 - shift;
+    points << 0.1 * i << "," << h.x() << "," << h.y() << "," << h.z() << "\n";
+  }
+  const fs::path targets = dir_ / "targets.csv";
+  ASSERT_EQ(run("calibrate --apply " + yaml.string() + " --points " +
+                write("points.csv", points.str()).string() + " -o " + targets.string())
+                .exit_code,
+            0);
+  std::ifstream in(targets);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,hx_mm,hy_mm,hz_mm,x_m,y_m,z_m");
+  const fs::path joints = dir_ / "joints.csv";
+  const CliRun r = run("ik --robot config/gifu_hand.yaml --finger index --targets " +
+                       targets.string() + " -o " + joints.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
 }
 
 TEST_F(KinCliTest, CalibrateRefusesACoplanarSet) {

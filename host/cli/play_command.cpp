@@ -346,6 +346,9 @@ int runPlay(const PlayOptions& o) {
       poll(true);
     }
     poll(true);
+    if (!failure && sent > 0) {
+      failure = watch->notFollowed();
+    }
   }
   const char* result = failure ? "failed" : was_interrupted ? "interrupted" : "done";
   std::fprintf(stderr,

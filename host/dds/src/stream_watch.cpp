@@ -80,4 +80,14 @@ std::optional<StreamFailure> StreamWatch::updateAfterEnd(const Status& status) {
   return update(status);
 }
 
+std::optional<StreamFailure> StreamWatch::notFollowed() const {
+  if (enabled_seen_ || failure_) {
+    return std::nullopt;
+  }
+  const std::string state = textOf(latest_.safety_state_text, sizeof latest_.safety_state_text);
+  return StreamFailure{"not_followed", "the controller never followed the stream (it stayed " +
+                                           (state.empty() ? std::string("not ENABLED") : state) +
+                                           "); enable it first: skillsynth command enable"};
+}
+
 }  // namespace skillsynth::host::dds

@@ -50,6 +50,21 @@ TEST(StreamWatch, HoldOnlyAfterTheStreamWasFollowed) {
   EXPECT_EQ(failure->kind, "hold");
 }
 
+TEST(StreamWatch, AStreamIntoAHoldingControllerWasNeverFollowed) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_HOLD));
+  Status h = status(skillsynth_proto_SAFETY_STATE_HOLD);
+  std::strcpy(h.safety_state_text, "HOLD");
+  EXPECT_FALSE(w.update(h));
+  EXPECT_FALSE(w.updateAfterEnd(h));
+  const auto failure = w.notFollowed();
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "not_followed");
+  EXPECT_NE(failure->reason.find("it stayed HOLD"), std::string::npos) << failure->reason;
+  StreamWatch ok(status(skillsynth_proto_SAFETY_STATE_ENABLED));
+  EXPECT_FALSE(ok.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
+  EXPECT_FALSE(ok.notFollowed());
+}
+
 TEST(StreamWatch, HoldAfterTheEndIsPlaysOwn) {
   StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED));
   EXPECT_FALSE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));

@@ -35,6 +35,12 @@ class StreamWatch {
   /// HOLD is expected now): FAULT, ESTOP and rejections still fail the stream.
   std::optional<StreamFailure> updateAfterEnd(const Status& status);
 
+  /// True once a status showed the controller ENABLED during the stream: a
+  /// stream into a HOLD or DISABLED controller is sent but never followed.
+  [[nodiscard]] bool followed() const noexcept { return enabled_seen_; }
+  /// At the end of a stream that was never followed, the failure saying so.
+  [[nodiscard]] std::optional<StreamFailure> notFollowed() const;
+
   /// The newest status seen.
   [[nodiscard]] const Status& latest() const noexcept { return latest_; }
   /// Setpoints rejected since the baseline.

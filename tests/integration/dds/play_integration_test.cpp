@@ -241,9 +241,14 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   // The reference each setpoint of the second play put in force, by its
   // place in the stream (play numbers its samples consecutively).
   const auto st = states();
+  // Sequences above every earlier stream's are this play's.
+  std::uint64_t earlier = 0;
+  for (std::size_t k = 0; k < before && k < st.size(); ++k) {
+    earlier = std::max(earlier, st[k].setpoint_sequence);
+  }
   std::uint64_t first_seq = ~0ULL;
   for (std::size_t k = before; k < st.size(); ++k) {
-    if (st[k].setpoint_sequence != 0) {
+    if (st[k].setpoint_sequence > earlier) {
       first_seq = std::min(first_seq, st[k].setpoint_sequence);
     }
   }

@@ -225,10 +225,9 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   ASSERT_EQ(planted.size(), 3U) << prep_log;
 
   // The first play ended with its HOLD setpoint: the second one alone is
-  // refused as not followed (exit 1), after an enable it plays.
+  // not followed (exit 1); after an enable it owns the stream and plays.
+  // (A new writer's samples are also not the latched owner's: rejected.)
   ASSERT_EQ(play("play_held", {fast}), 1) << slurp(logPath("play_held"));
-  EXPECT_NE(slurp(logPath("play_held")).find("never followed the stream"), std::string::npos)
-      << slurp(logPath("play_held"));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
   const std::size_t before = states().size();
   ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast"));

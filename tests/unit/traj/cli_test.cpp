@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -82,16 +83,19 @@ TEST_F(CliTest, SynthDemoThenPrepareLoopedAtTwoPointFive) {
   EXPECT_EQ(j["kicks"].size(), 3U);
   EXPECT_EQ(j["kicks"][0]["joint"], "index_prox_deg");
   EXPECT_EQ(j["kicks"][0]["input_sample"], 60);
-  EXPECT_EQ(j["kicks"][0]["output_sample"], 24);
+  EXPECT_EQ(j["kicks"][0]["input_start_sample"], 59);
+  EXPECT_EQ(j["kicks"][0]["output_sample"], 25);
+  EXPECT_NEAR(j["kicks"][0]["amplitude_rad"].get<double>(), 8.0 * M_PI / 180.0, 0.6 * M_PI / 180.0);
+  EXPECT_TRUE(j["warnings"].empty());
   EXPECT_EQ(j["joints"].size(), 16U);
   EXPECT_EQ(j["kernels"], 60);
   EXPECT_GT(j["condition_number"].get<double>(), 1.0);
-  // The per-cycle change at the kick survived: the prepared file has it.
+  // The kick arrived: the prepared file jumps by about its amplitude into sample 25.
   const auto in = skillsynth::host::readRecording(path("demo.csv"));
   const auto out = skillsynth::host::readRecording(path("fast.csv"));
   EXPECT_EQ(out.columns, in.columns);
   EXPECT_EQ(out.sampleCount(), static_cast<std::size_t>(j["output_samples"].get<int>()));
-  EXPECT_NEAR(out.values(24, 5) - out.values(23, 5), in.values(60, 5) - in.values(59, 5), 1e-9);
+  EXPECT_NEAR(out.values(25, 5) - out.values(24, 5), in.values(60, 5) - in.values(59, 5), 2.0);
   EXPECT_TRUE(fs::exists(path("kicks.csv")));
   EXPECT_EQ(out.comments.front().rfind("SYNTHETIC", 0), 0U);
 }
@@ -132,6 +136,33 @@ TEST_F(CliTest, BadInputExitsTwoWithFileAndLineAndWritesNothing) {
   EXPECT_EQ(run("prepare " + path("gap.csv") + " -o " + path("o2.csv") + " --speedup 0").status, 2);
   EXPECT_EQ(run("prepare " + path("missing.csv") + " -o " + path("o2.csv")).status, 2);
   EXPECT_FALSE(fs::exists(path("o2.csv")));
+}
+
+// Issue 9, item 6: --robot refuses what the robot would not follow (exit 1,
+// joint and time, nothing written), and options have bounds (exit 2).
+TEST_F(CliTest, RobotLimitsAndOptionBounds) {
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
+  const std::string robot = std::string(src != nullptr ? src : ".") + "/config/gifu_hand.yaml";
+  const CommandResult ok = run("prepare " + path("demo.csv") + " -o " + path("ok.csv") +
+                               " --speedup 2.5 --robot " + robot);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  // 20 times faster: the smooth motion alone is beyond 6 rad/s.
+  const CommandResult fast =
+      run("prepare " + path("demo.csv") + " -o " + path("fast.csv") + " --speedup 20 --robot " +
+          robot + " --kicks-out " + path("kicks.csv"));
+  EXPECT_EQ(fast.status, 1) << fast.err;
+  EXPECT_NE(fast.err.find(" at t = "), std::string::npos) << fast.err;
+  EXPECT_NE(fast.err.find("velocity"), std::string::npos) << fast.err;
+  EXPECT_NE(fast.err.find("beyond the limit 6 of"), std::string::npos) << fast.err;
+  EXPECT_FALSE(fs::exists(path("fast.csv")));
+  EXPECT_FALSE(fs::exists(path("kicks.csv")));
+  for (const std::string bad : {"--speedup 1e-9", "--rate 1e9", "--kernels 100000",
+                                "--kernels-per-s 1e6", "--cycle-rate 0"}) {
+    const CommandResult r = run("prepare " + path("demo.csv") + " -o " + path("b.csv") + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path("b.csv"))) << bad;
+  }
 }
 
 TEST_F(CliTest, PlotWritesAPng) {

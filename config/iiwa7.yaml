@@ -111,3 +111,14 @@ kinematics:
     - {name: a5, d_m: 0.4, a_m: 0.0, alpha_rad: -1.5707963267948966, range_rad: [-2.9670597284, 2.9670597284]}
     - {name: a6, d_m: 0, a_m: 0.0, alpha_rad: 1.5707963267948966, range_rad: [-2.0943951024, 2.0943951024]}
     - {name: a7, d_m: 0.126, a_m: 0.0, alpha_rad: 0.0, range_rad: [-3.0543261910, 3.0543261910]}
+  # Self-collision capsules for the embodiment mapping (host/learn/capsule_model.hpp).
+  # NOMINAL: the column, upper arm (joint 2 to 4), forearm (joint 4 to 6) and
+  # flange along the DH z axes, trimmed near the joints, radii approximate.
+  collision:
+    source: "NOMINAL: segments along the specification's axis distances; radii approximate"
+    min_frame_gap: 2
+    capsules:
+      - {name: base, frame: 0, from_m: [0, 0, 0], to_m: [0, 0, 0.22], radius_m: 0.08}
+      - {name: upper_arm, frame: 2, from_m: [0, 0, 0.11], to_m: [0, 0, 0.3], radius_m: 0.065}
+      - {name: forearm, frame: 4, from_m: [0, 0, 0.11], to_m: [0, 0, 0.3], radius_m: 0.06}
+      - {name: flange, frame: 6, from_m: [0, 0, 0.03], to_m: [0, 0, 0.126], radius_m: 0.045}

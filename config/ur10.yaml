@@ -164,3 +164,16 @@ kinematics:
     - {name: wrist_1, d_m: 0.163941, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
     - {name: wrist_2, d_m: 0.1157, a_m: 0, alpha_rad: -1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
     - {name: wrist_3, d_m: 0.0922, a_m: 0, alpha_rad: 0.0, range_rad: [-6.283185307179586, 6.283185307179586]}
+  # Self-collision capsules for the embodiment mapping (host/learn/capsule_model.hpp).
+  # NOMINAL: segments between the DH frame origins (which drop UR's sideways
+  # shoulder and elbow offsets), trimmed near shared joints, radii approximate.
+  collision:
+    source: "NOMINAL: DH-origin segments of the published DH table; radii approximate"
+    min_frame_gap: 2
+    capsules:
+      - {name: base, frame: 0, from_m: [0, 0, 0], to_m: [0, 0, 0.04], radius_m: 0.09}
+      - {name: upper_arm, frame: 2, from_m: [0.11, 0, 0], to_m: [0.48, 0, 0], radius_m: 0.07}
+      - {name: forearm, frame: 3, from_m: [0.09, 0, 0], to_m: [0.47, 0, 0], radius_m: 0.055}
+      - {name: wrist_1, frame: 3, from_m: [0, 0, 0.04], to_m: [0, 0, 0.163941], radius_m: 0.05}
+      - {name: wrist_2, frame: 4, from_m: [0, 0, 0.04], to_m: [0, 0, 0.1157], radius_m: 0.05}
+      - {name: wrist_3, frame: 5, from_m: [0, 0, 0.02], to_m: [0, 0, 0.0922], radius_m: 0.05}

@@ -172,3 +172,17 @@ kinematics:
     - {name: wrist_1, d_m: 0.10915, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
     - {name: wrist_2, d_m: 0.09465, a_m: 0, alpha_rad: -1.5707963267948966, range_rad: [-6.283185307179586, 6.283185307179586]}
     - {name: wrist_3, d_m: 0.0823, a_m: 0, alpha_rad: 0.0, range_rad: [-6.283185307179586, 6.283185307179586]}
+  # Self-collision capsules for the embodiment mapping (host/learn/capsule_model.hpp).
+  # NOMINAL: segments between the DH frame origins (which drop UR's sideways
+  # shoulder and elbow offsets), trimmed near the joints they share with a
+  # neighbour; radii approximate, not taken from a drawing.
+  collision:
+    source: "NOMINAL: DH-origin segments of the published DH table; radii approximate"
+    min_frame_gap: 2
+    capsules:
+      - {name: base, frame: 0, from_m: [0, 0, 0], to_m: [0, 0, 0.03], radius_m: 0.075}
+      - {name: upper_arm, frame: 2, from_m: [0.08, 0, 0], to_m: [0.31, 0, 0], radius_m: 0.055}
+      - {name: forearm, frame: 3, from_m: [0.07, 0, 0], to_m: [0.32, 0, 0], radius_m: 0.045}
+      - {name: wrist_1, frame: 3, from_m: [0, 0, 0.03], to_m: [0, 0, 0.10915], radius_m: 0.04}
+      - {name: wrist_2, frame: 4, from_m: [0, 0, 0.03], to_m: [0, 0, 0.09465], radius_m: 0.04}
+      - {name: wrist_3, frame: 5, from_m: [0, 0, 0.02], to_m: [0, 0, 0.0823], radius_m: 0.04}

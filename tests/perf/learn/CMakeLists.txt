@@ -6,3 +6,12 @@ target_link_libraries(cma_es_table PRIVATE skillsynth_host_learn nlohmann_json::
 skillsynth_target(cma_es_table)
 add_test(NAME cma_es_table.smoke COMMAND cma_es_table --seeds 1)
 set_tests_properties(cma_es_table.smoke PROPERTIES LABELS perf TIMEOUT 120)
+
+# Time per embodiment mapping per robot on the shipped mocap run (figures by
+# hand from a release build; the smoke test maps one segment per robot).
+add_executable(embodiment_timing embodiment_timing.cpp)
+target_link_libraries(embodiment_timing PRIVATE skillsynth_host_learn nlohmann_json::nlohmann_json)
+skillsynth_target(embodiment_timing)
+add_test(NAME embodiment_timing.smoke COMMAND embodiment_timing --segments 1
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(embodiment_timing.smoke PROPERTIES LABELS perf TIMEOUT 300)

@@ -1,4 +1,5 @@
-// End to end through the built `skillsynth` binary: dtw and dmp fit | rollout.
+// End to end through the built `skillsynth` binary: dtw, dmp fit | rollout,
+// embody, learn.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -68,7 +69,8 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, DtwOfTheDtaidistanceExampleAndItsAverage) {
-  // s1 = 0 0 1 2 1 0 1 0 0, s2 = 0 1 2 0 0 0 0 0 0 (dtaidistance README): sqrt(2).
+  // s1 = 0 0 1 2 1 0 1 0 0, s2 = 0 1 2 0 0 0 0 0 0 (dtaidistance README):
+  // sqrt(2).
   const double s1[] = {0, 0, 1, 2, 1, 0, 1, 0, 0};
   const double s2[] = {0, 1, 2, 0, 0, 0, 0, 0, 0};
   std::string a = "# series A\nt,x\n";
@@ -125,7 +127,8 @@ TEST_F(CliTest, DmpFitThenRolloutToANewGoalAndDuration) {
   const auto jr = nlohmann::json::parse(roll.out);
   EXPECT_EQ(jr["samples"], 101);
   EXPECT_NEAR(jr["duration_s"].get<double>(), 2.0, 1e-9);
-  EXPECT_NEAR(jr["final_goal_error"].get<double>(), 0.0035962, 1e-6);  // the reference: 0.0035962
+  EXPECT_NEAR(jr["final_goal_error"].get<double>(), 0.0035962,
+              1e-6);  // the reference: 0.0035962
   std::ifstream in(path("out.csv"));
   std::string comment;
   std::string header;
@@ -142,11 +145,81 @@ TEST_F(CliTest, HelpOnEveryLearningCommand) {
   const auto parent = run("dmp --help");
   EXPECT_EQ(parent.status, 0);
   EXPECT_NE(parent.out.find("rollout"), std::string::npos);
-  for (const char* c : {"dtw --help", "dmp fit --help", "dmp rollout --help"}) {
+  for (const char* c :
+       {"dtw --help", "dmp fit --help", "dmp rollout --help", "embody --help", "learn --help"}) {
     const auto r = run(c);
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("--json"), std::string::npos) << c;
   }
+}
+
+TEST_F(CliTest, EmbodyACsvSegmentOnUr5AndRefuseAnUnreachableOne) {
+  // A 30 cm arc sampled at 30 Hz, position only: the tool keeps pointing down.
+  std::string seg = "t,x,y,z\n";
+  for (int i = 0; i <= 30; ++i) {
+    const double a = i / 30.0;
+    seg += std::to_string(a) + "," + std::to_string(0.3 * a) + "," +
+           std::to_string(0.1 * std::sin(M_PI * a)) + ",0\n";
+  }
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const auto r = run("embody " + write("seg.csv", seg) + " --robot " + root +
+                     "/config/ur5.yaml -o " + path("joints.csv") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["reachable"], 31);
+  EXPECT_EQ(j["samples"], 31);
+  std::ifstream in(path("joints.csv"));
+  std::string line;
+  while (std::getline(in, line) && line.rfind('#', 0) == 0) {
+  }
+  EXPECT_EQ(line,
+            "t,shoulder_pan_rad,shoulder_lift_rad,elbow_rad,wrist_1_rad,"
+            "wrist_2_rad,wrist_3_rad");
+  // 12 m long: no offset makes it reachable; reported, nothing written.
+  std::string far = "t,x,y,z\n";
+  for (int i = 0; i <= 10; ++i) {
+    far += std::to_string(0.1 * i) + "," + std::to_string(1.2 * i) + ",0,0\n";
+  }
+  const auto f = run("embody " + write("far.csv", far) + " --robot " + root +
+                     "/config/ur5.yaml -o " + path("far_joints.csv") + " --json");
+  EXPECT_EQ(f.status, 1) << f.err;
+  const auto jf = nlohmann::json::parse(f.out);
+  EXPECT_FALSE(jf["ok"].get<bool>());
+  EXPECT_NE(jf["failures"][0].get<std::string>().find("unreachable"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("far_joints.csv")));
+  const auto bad = run("embody " + write("bad.csv", "t,x,y\n0,1,2\n") + " --robot " + root +
+                       "/config/ur5.yaml -o " + path("b.csv"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad.csv:1"), std::string::npos) << bad.err;
+}
+
+TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const fs::path data = dir_ / "demos";
+  fs::create_directories(data);
+  fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv", data / "run1.tsv");
+  std::ofstream(data / "run1_manually_segmented.json")
+      << R"([{"start index": 690, "end index": 797, "label": "approach_forward"}])";
+  const auto r = run("learn " + data.string() + " --robots ur5,ur10 --config-dir " + root +
+                     "/config -o " + path("out") + " --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["segments"], 1);
+  // Exit 0 only when every segment reached every robot.
+  EXPECT_EQ(r.status, j["robots"]["ur5"]["transferred"] == 1 ? 0 : 1);
+  // With the default CMA-ES seed the UR5 mapping of this segment ends with
+  // unreachable poses (docs/learning.md, known gaps): the report counts it.
+  EXPECT_EQ(j["robots"]["ur5"]["total"], 1);
+  EXPECT_EQ(j["robots"]["ur5"]["transferred"].get<int>() +
+                j["robots"]["ur5"]["failure_reasons"].value("unreachable", 0),
+            1);
+  EXPECT_EQ(j["robots"]["ur10"]["transferred"], 1);
+  // The DMP's tool path stays within a centimetre (average DTW) of the mapped hand path.
+  EXPECT_LT(j["robots"]["ur10"]["mean_average_dtw_m"].get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(path("out/report.json")));
+  EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_joints.csv")));
+  EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_dmp.json")));
 }
 
 }  // namespace

@@ -1,0 +1,219 @@
+// `skillsynth embody SEGMENT --robot config/ur5.yaml -o joints.csv`: maps a
+// demonstrated hand trajectory into a robot's workspace with the BesMan
+// embodiment mapping (issue 15; host/learn/embodiment.hpp) and writes the
+// joint trajectory as a recording CSV. SEGMENT is a CSV `t,x,y,z[,rx,ry,rz]`
+// (m, rotation vector) or a motion-capture TSV with --frames FIRST:LAST.
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "command_registry.hpp"
+#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/host/calib/numeric_csv.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/learn/embodiment.hpp"
+#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+using skillsynth::host::InputError;
+namespace learn = skillsynth::host::learn;
+namespace kin = skillsynth::host::kinematics;
+
+struct EmbodyCliOptions {
+  std::string segment;
+  std::string robot;
+  std::string output;
+  std::string frames;
+  std::string orientation = "fixed";
+  std::string tool_rotvec = "3.141592653589793,0,0";
+  std::string free = "offset";
+  int window = 5;
+  int max_evaluations = 0;
+  unsigned seed = 1;
+  bool write_failed = false;
+  bool json = false;
+};
+
+/// The segment as a pose trajectory (m), from a CSV or a mocap TSV.
+learn::PoseTrajectory readSegment(const EmbodyCliOptions& o, bool& has_orientation) {
+  const bool tsv = o.segment.size() > 4 && o.segment.substr(o.segment.size() - 4) == ".tsv";
+  if (tsv) {
+    const auto rec = learn::readMocapTsv(o.segment);
+    int first = rec.frames.front();
+    int last = rec.frames.back();
+    if (!o.frames.empty()) {
+      const auto colon = o.frames.find(':');
+      try {
+        if (colon == std::string::npos) {
+          throw std::invalid_argument(o.frames);
+        }
+        first = std::stoi(o.frames.substr(0, colon));
+        last = std::stoi(o.frames.substr(colon + 1));
+      } catch (const std::exception&) {
+        throw InputError("--frames: expected FIRST:LAST frame numbers, got '" + o.frames + "'");
+      }
+    }
+    has_orientation = true;
+    return learn::handPoseTrajectory(rec, first, last);
+  }
+  if (!o.frames.empty()) {
+    throw InputError("--frames applies to a motion-capture .tsv segment");
+  }
+  const auto csv = host::calib::readNumericCsv(o.segment);
+  const int t = csv.require("t");
+  const int x = csv.require("x");
+  const int y = csv.require("y");
+  const int z = csv.require("z");
+  const int rx = csv.find("rx");
+  has_orientation = rx >= 0;
+  const int ry = has_orientation ? csv.require("ry") : -1;
+  const int rz = has_orientation ? csv.require("rz") : -1;
+  learn::PoseTrajectory tr;
+  for (Eigen::Index i = 0; i < csv.values.rows(); ++i) {
+    const Eigen::Vector3d p(csv.values(i, x), csv.values(i, y), csv.values(i, z));
+    const Eigen::Vector3d r =
+        has_orientation ? Eigen::Vector3d(csv.values(i, rx), csv.values(i, ry), csv.values(i, rz))
+                        : Eigen::Vector3d::Zero();
+    const double ti = csv.values(i, t);
+    if (!tr.t_s.empty() && !(ti > tr.t_s.back())) {
+      throw InputError(host::locate(o.segment, csv.lines[static_cast<std::size_t>(i)],
+                                    "t must increase strictly"));
+    }
+    tr.t_s.push_back(ti);
+    tr.poses.push_back(kin::poseFromRotationVector(p, r));
+  }
+  if (tr.size() < 4) {
+    throw InputError(host::locate(o.segment, 0, "need at least 4 samples"));
+  }
+  return tr;
+}
+
+int run(const EmbodyCliOptions& o) {
+  const learn::EmbodimentTarget target = learn::loadEmbodimentTarget(o.robot);
+  bool has_orientation = false;
+  learn::PoseTrajectory demo = readSegment(o, has_orientation);
+  if (o.orientation == "fixed" || !has_orientation) {
+    // The tool keeps one orientation (default: pointing down, rotation vector
+    // (pi, 0, 0)).
+    const kin::Target tool = kin::parseTarget("0,0,0," + o.tool_rotvec, "--tool-rotvec");
+    for (auto& p : demo.poses) {
+      p.linear() = tool.pose.linear();
+    }
+  }
+  learn::EmbodimentOptions eo;
+  eo.free_offset = o.free.find("offset") != std::string::npos;
+  eo.free_rotation = o.free.find("rotation") != std::string::npos;
+  eo.free_scale = o.free.find("scale") != std::string::npos;
+  eo.smoothing_window = o.window;
+  eo.cma.seed = o.seed;
+  eo.cma.max_evaluations = o.max_evaluations;
+  const learn::EmbodimentResult r = learn::embodyTrajectory(demo, target, eo);
+
+  const bool write = r.ok() || o.write_failed;
+  if (write) {
+    host::Recording rec;
+    rec.comments.push_back("skillsynth embody " + o.segment + " --robot " + o.robot);
+    rec.comments.push_back(r.ok() ? "all checks passed" : "FAILED: " + r.failures.front());
+    for (const auto& name : target.joint_names) {
+      rec.columns.push_back(host::columnName(name, host::AngleUnit::kRad));
+    }
+    rec.t_s = r.mapped.t_s;
+    rec.values = r.q_rad;
+    host::writeRecording(o.output, rec);
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["segment"] = o.segment;
+    j["robot"] = target.name();
+    j["output"] = write ? nlohmann::json(o.output) : nlohmann::json(nullptr);
+    j["ok"] = r.ok();
+    j["failures"] = r.failures;
+    j["unchecked"] = r.unchecked;
+    j["samples"] = r.samples;
+    j["reachable"] = r.reachable;
+    j["colliding"] = r.colliding;
+    j["offset_m"] = {r.parameters.offset_m.x(), r.parameters.offset_m.y(),
+                     r.parameters.offset_m.z()};
+    j["euler_rad"] = {r.parameters.euler_rad.x(), r.parameters.euler_rad.y(),
+                      r.parameters.euler_rad.z()};
+    j["scale"] = r.parameters.scale;
+    j["objective"] = r.terms.value;
+    j["reachable_fraction_objective"] = r.terms.reachable_fraction;
+    j["max_deviation_m"] = r.max_deviation_m;
+    j["max_velocity_rad_s"] = std::vector<double>(
+        r.max_velocity_rad_s.data(), r.max_velocity_rad_s.data() + r.max_velocity_rad_s.size());
+    j["evaluations"] = r.evaluations;
+    j["optimisation_s"] = r.optimisation_s;
+    j["total_s"] = r.total_s;
+    std::cout << j.dump() << "\n";
+  } else {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "embody: %s -> %s, %d samples; b = (%.3f, %.3f, %.3f) m, s = %.3f\n",
+                  o.segment.c_str(), target.name().c_str(), r.samples, r.parameters.offset_m.x(),
+                  r.parameters.offset_m.y(), r.parameters.offset_m.z(), r.parameters.scale);
+    std::cout << line;
+    std::snprintf(line, sizeof line,
+                  "  reachable %d of %d, self-colliding %d, largest deviation "
+                  "after smoothing "
+                  "%.1f mm\n  CMA-ES %ld evaluations, %.3f s (total %.3f s)\n",
+                  r.reachable, r.samples, r.colliding, 1000.0 * r.max_deviation_m, r.evaluations,
+                  r.optimisation_s, r.total_s);
+    std::cout << line;
+    for (const auto& f : r.failures) {
+      std::cout << "  FAILED " << f << "\n";
+    }
+    for (const auto& u : r.unchecked) {
+      std::cout << "  not checked: " << u << "\n";
+    }
+    std::cout << (write ? "  wrote " + o.output : "  nothing written (--write-failed writes it)")
+              << "\n";
+  }
+  return r.ok() ? kExitOk : kExitFailed;
+}
+
+const CommandRegistration kRegistration{
+    "embody",
+    "map a demonstrated hand trajectory into a robot's workspace (CMA-ES, IK, "
+    "checks)",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<EmbodyCliOptions>();
+      sub.add_option("SEGMENT", o->segment,
+                     "CSV t,x,y,z[,rx,ry,rz] (m, rotation vector) or mocap .tsv")
+          ->required();
+      sub.add_option("--robot", o->robot, "robot description YAML (kinematics: ur or chain)")
+          ->required();
+      sub.add_option("-o,--output", o->output, "joint trajectory (recording CSV, rad)")->required();
+      sub.add_option("--frames", o->frames, "mocap .tsv: FIRST:LAST frame numbers");
+      sub.add_option("--orientation", o->orientation,
+                     "fixed (the tool keeps --tool-rotvec) or demo (the "
+                     "segment's orientation)")
+          ->check(CLI::IsMember({"fixed", "demo"}));
+      sub.add_option("--tool-rotvec", o->tool_rotvec, "fixed tool orientation rx,ry,rz (rad)");
+      sub.add_option("--free", o->free,
+                     "free map parameters: offset, rotation, scale, "
+                     "comma-separated (default offset)");
+      sub.add_option("--window", o->window, "mean filter window in samples (odd, 1 = off)")
+          ->check(CLI::Range(1, 101));
+      sub.add_option("--max-evaluations", o->max_evaluations, "CMA-ES budget (0: 100 (k + 1))");
+      sub.add_option("--seed", o->seed, "CMA-ES seed");
+      sub.add_flag("--write-failed", o->write_failed,
+                   "write the joint trajectory even when a check fails (it "
+                   "says so in a comment)");
+      sub.add_flag("--json", o->json, "print one JSON object on standard output");
+      return [o]() -> int {
+        if (o->window % 2 == 0) {
+          throw InputError("--window: must be odd");
+        }
+        return run(*o);
+      };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

@@ -1,0 +1,274 @@
+// `skillsynth learn DIR --robots ur5,ur10,iiwa7 -o OUT/`: every labelled
+// segment of every demonstration in DIR mapped onto each robot (embodiment
+// mapping), imitated by a DMP, and compared with the demonstration by the
+// average DTW distance (issue 15). The segments come from the manual
+// segmentation beside each recording (`<run>_manually_segmented.json`):
+// automatic segmentation (vMCI) and 1-NN labelling are not implemented yet.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/learn/dmp.hpp"
+#include "skillsynth/host/learn/dtw.hpp"
+#include "skillsynth/host/learn/embodiment.hpp"
+#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using skillsynth::host::InputError;
+namespace learn = skillsynth::host::learn;
+
+struct LearnCliOptions {
+  std::string dir;
+  std::string robots = "ur5,ur10,iiwa7";
+  std::string config_dir = "config";
+  std::string output;
+  int max_segments = 0;
+  bool json = false;
+};
+
+struct Segment {
+  std::string run;
+  int index = 0;
+  int first_frame = 0;
+  int last_frame = 0;
+  std::string label;
+};
+
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) {
+      out.push_back(item);
+    }
+  }
+  return out;
+}
+
+void progressBar(std::size_t done, std::size_t total) {
+  const int width = 40;
+  const auto filled = static_cast<int>(total > 0 ? width * done / total : width);
+  std::fprintf(stderr, "\r  [%s%s] %zu/%zu",
+               std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total);
+  if (done == total) {
+    std::fprintf(stderr, "\n");
+  }
+}
+
+int run(const LearnCliOptions& o) {
+  if (!fs::is_directory(o.dir)) {
+    throw InputError(o.dir + ": not a directory");
+  }
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(o.dir)) {
+    if (e.path().extension() == ".tsv") {
+      runs.push_back(e.path());
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty()) {
+    throw InputError(o.dir + ": no .tsv recordings");
+  }
+  std::vector<learn::EmbodimentTarget> targets;
+  for (const auto& name : splitCommas(o.robots)) {
+    targets.push_back(
+        learn::loadEmbodimentTarget((fs::path(o.config_dir) / (name + ".yaml")).string()));
+  }
+  if (targets.empty()) {
+    throw InputError("--robots: no robot named");
+  }
+  fs::create_directories(o.output);
+  // Recordings and their segments.
+  std::map<std::string, learn::MocapRecording> recordings;
+  std::vector<Segment> segments;
+  for (const auto& path : runs) {
+    const std::string stem = path.stem().string();
+    const fs::path seg_path = path.parent_path() / (stem + "_manually_segmented.json");
+    if (!fs::exists(seg_path)) {
+      std::cerr << "skillsynth learn: " << path.string() << ": no " << seg_path.filename().string()
+                << ", skipped (automatic segmentation is not implemented)\n";
+      continue;
+    }
+    recordings.emplace(stem, learn::readMocapTsv(path.string()));
+    std::ifstream in(seg_path);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(seg_path.string() + ": " + e.what());
+    }
+    int index = 0;
+    for (const auto& s : j) {
+      Segment seg;
+      seg.run = stem;
+      seg.index = index++;
+      seg.first_frame = s.at("start index").get<int>();
+      seg.last_frame = s.at("end index").get<int>();
+      seg.label = s.value("label", "");
+      segments.push_back(seg);
+    }
+  }
+  if (o.max_segments > 0 && static_cast<int>(segments.size()) > o.max_segments) {
+    segments.resize(static_cast<std::size_t>(o.max_segments));
+  }
+  struct RobotStats {
+    int transferred = 0;
+    int total = 0;
+    std::map<std::string, int> reasons;
+    double dtw_sum = 0.0;
+    int dtw_count = 0;
+    double seconds = 0.0;
+  };
+  std::vector<RobotStats> stats(targets.size());
+  nlohmann::json per_segment = nlohmann::json::array();
+  std::size_t done = 0;
+  const std::size_t total = segments.size() * targets.size();
+  std::cerr << "skillsynth learn: " << segments.size() << " segments from " << recordings.size()
+            << " recordings onto " << targets.size() << " robots\n";
+  for (const auto& seg : segments) {
+    learn::PoseTrajectory demo;
+    try {
+      demo = learn::handPoseTrajectory(recordings.at(seg.run), seg.first_frame, seg.last_frame);
+    } catch (const InputError& e) {
+      throw InputError(seg.run + " segment " + std::to_string(seg.index) + ": " + e.what());
+    }
+    for (auto& p : demo.poses) {
+      p.linear() = skillsynth::host::kinematics::rotationFromVector(Eigen::Vector3d(M_PI, 0, 0));
+    }
+    for (std::size_t r = 0; r < targets.size(); ++r) {
+      const auto& target = targets[r];
+      auto& st = stats[r];
+      ++st.total;
+      nlohmann::json entry = {
+          {"run", seg.run}, {"segment", seg.index}, {"label", seg.label}, {"robot", target.name()}};
+      if (demo.size() < 4) {
+        entry["ok"] = false;
+        entry["failures"] = {"too short: fewer than 4 samples"};
+        ++st.reasons["too short"];
+      } else {
+        const auto res = learn::embodyTrajectory(demo, target);
+        st.seconds += res.total_s;
+        entry["ok"] = res.ok();
+        entry["failures"] = res.failures;
+        if (res.ok()) {
+          ++st.transferred;
+          // DMP of the joint trajectory, rolled out at the demonstration's
+          // rate; the tool path it gives against the mapped demonstration.
+          const learn::Dmp dmp =
+              learn::imitateDmp(res.mapped.t_s, res.q_rad, {}, target.joint_names);
+          learn::DmpRolloutOptions ro;
+          ro.dt_s = (res.mapped.t_s.back() - res.mapped.t_s.front()) /
+                    static_cast<double>(res.mapped.t_s.size() - 1);
+          const auto roll = learn::rolloutDmp(dmp, ro);
+          Eigen::MatrixXd tool(roll.y.rows(), 3);
+          for (Eigen::Index i = 0; i < roll.y.rows(); ++i) {
+            const skillsynth::host::kinematics::JointVector q = roll.y.row(i).transpose();
+            tool.row(i) = target.kinematics.chain.forward(q).translation().transpose();
+          }
+          const double avg =
+              learn::dynamicTimeWarping(tool, learn::positions(res.mapped)).average_distance;
+          entry["average_dtw_m"] = avg;
+          st.dtw_sum += avg;
+          ++st.dtw_count;
+          const std::string base = seg.run + "_" + std::to_string(seg.index) + "_" + target.name();
+          host::Recording rec;
+          rec.comments.push_back("skillsynth learn: " + seg.run + " segment " +
+                                 std::to_string(seg.index) + " (" + seg.label + ") on " +
+                                 target.name());
+          for (const auto& n : target.joint_names) {
+            rec.columns.push_back(host::columnName(n, host::AngleUnit::kRad));
+          }
+          rec.t_s = res.mapped.t_s;
+          rec.values = res.q_rad;
+          host::writeRecording((fs::path(o.output) / (base + "_joints.csv")).string(), rec);
+          host::writeFileAtomically((fs::path(o.output) / (base + "_dmp.json")).string(),
+                                    learn::dmpToJson(dmp));
+        } else {
+          for (const auto& f : res.failures) {
+            ++st.reasons[f.substr(0, f.find(':'))];
+          }
+        }
+      }
+      per_segment.push_back(entry);
+      progressBar(++done, total);
+    }
+  }
+  nlohmann::json report;
+  report["directory"] = o.dir;
+  report["segmentation"] = "manual (vMCI not implemented)";
+  report["segments"] = segments.size();
+  report["robots"] = nlohmann::json::object();
+  bool all = true;
+  for (std::size_t r = 0; r < targets.size(); ++r) {
+    const auto& st = stats[r];
+    all = all && st.transferred == st.total;
+    report["robots"][targets[r].name()] = {
+        {"transferred", st.transferred},
+        {"total", st.total},
+        {"failure_reasons", st.reasons},
+        {"mean_average_dtw_m",
+         st.dtw_count > 0 ? nlohmann::json(st.dtw_sum / st.dtw_count) : nlohmann::json(nullptr)},
+        {"mapping_s_total", st.seconds}};
+  }
+  report["per_segment"] = per_segment;
+  host::writeFileAtomically((fs::path(o.output) / "report.json").string(), report.dump(2) + "\n");
+  if (o.json) {
+    nlohmann::json brief = report;
+    brief.erase("per_segment");
+    std::cout << brief.dump() << "\n";
+  } else {
+    std::cout << "learn: " << segments.size() << " segments, report in "
+              << (fs::path(o.output) / "report.json").string() << "\n";
+    for (std::size_t r = 0; r < targets.size(); ++r) {
+      const auto& st = stats[r];
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "  %-8s transferred %d / %d, mean average DTW %.1f mm, %.1f s\n",
+                    targets[r].name().c_str(), st.transferred, st.total,
+                    st.dtw_count > 0 ? 1000.0 * st.dtw_sum / st.dtw_count : 0.0, st.seconds);
+      std::cout << line;
+      for (const auto& [reason, count] : st.reasons) {
+        std::cout << "    " << reason << ": " << count << "\n";
+      }
+    }
+  }
+  return all ? kExitOk : kExitFailed;
+}
+
+const CommandRegistration kRegistration{
+    "learn", "map every labelled demonstration segment onto robots, imitate by DMPs, report DTW",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<LearnCliOptions>();
+      sub.add_option("DIR", o->dir, "folder of mocap .tsv files with <run>_manually_segmented.json")
+          ->required();
+      sub.add_option("--robots", o->robots, "robot names, comma-separated (config/<name>.yaml)");
+      sub.add_option("--config-dir", o->config_dir,
+                     "where the robot YAML files are (default config)");
+      sub.add_option("-o,--output", o->output, "output folder (joints, DMPs, report.json)")
+          ->required();
+      sub.add_option("--max-segments", o->max_segments, "use only the first N segments (0: all)");
+      sub.add_flag("--json", o->json,
+                   "print one JSON object (the report without per-segment rows)");
+      return [o]() -> int { return run(*o); };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

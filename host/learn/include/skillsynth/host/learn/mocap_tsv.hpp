@@ -1,0 +1,43 @@
+#pragma once
+// Qualisys motion-capture TSV files (the BesMan pick-and-place recordings):
+// `KEY<TAB>value` header lines (NO_OF_FRAMES, FREQUENCY, MARKER_NAMES, ...),
+// then a row `Frame<TAB>Time<TAB><marker> X<TAB><marker> Y<TAB><marker> Z...`
+// and one row per frame, positions in mm. Markers are found by name, since
+// their order differs between recordings. Non-RT host code.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "skillsynth/host/learn/embodiment_map.hpp"
+
+namespace skillsynth::host::learn {
+
+struct MocapRecording {
+  std::string source;
+  double frequency_hz = 0.0;
+  std::vector<std::string> markers;
+  std::vector<int> frames;         ///< the Frame column
+  std::vector<double> t_s;         ///< the Time column
+  Eigen::MatrixXd xyz_m;           ///< samples x (3 markers), metres
+  std::vector<std::size_t> lines;  ///< file line of each sample
+
+  /// Index of a marker; throws InputError naming the file when absent.
+  [[nodiscard]] int marker(const std::string& name) const;
+  /// Sample index of a Frame value; throws InputError when absent.
+  [[nodiscard]] int sampleOfFrame(int frame) const;
+};
+
+/// Throws InputError ("file:line: what") for a missing file, no marker header,
+/// a row with the wrong field count or a field that is not a number.
+[[nodiscard]] MocapRecording readMocapTsv(const std::string& path);
+
+/// The hand's pose trajectory over frames [first_frame, last_frame]: position
+/// the centroid of the markers `Hand top`, `Hand left`, `Hand right`;
+/// orientation x from left to right, z normal to the plane of the three
+/// markers (towards the back of the hand: x cross (top - mid(left, right))),
+/// y = z cross x. Times start at 0.
+[[nodiscard]] PoseTrajectory handPoseTrajectory(const MocapRecording& recording, int first_frame,
+                                                int last_frame);
+
+}  // namespace skillsynth::host::learn

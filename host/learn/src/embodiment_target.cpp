@@ -1,0 +1,134 @@
+#include "skillsynth/host/learn/embodiment_target.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/kinematics/chain_ik.hpp"
+#include "skillsynth/host/kinematics/ur_ik.hpp"
+
+namespace skillsynth::host::learn {
+
+EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
+  EmbodimentTarget target;
+  target.kinematics = kinematics::loadRobotKinematics(path);
+  if (target.kinematics.model == kinematics::KinematicsModel::kGifuHand) {
+    throw InputError(
+        locate(path, 0, "kinematics: a hand is not an embodiment target (arm chains only)"));
+  }
+  const auto& chain = target.kinematics.chain;
+  for (const auto& j : chain.joints()) {
+    target.joint_names.push_back(j.name);
+    target.reach_m += std::abs(j.a_m) + std::abs(j.d_m);
+  }
+  target.reach_m += chain.tool().translation().norm();
+  target.capsules = loadCapsuleModel(path, chain.dof());
+
+  // Velocity limits from the HAL part when the file has one (a YAML with only
+  // a kinematics section is a valid target without them).
+  std::optional<hal::RobotConfig> hal_config;
+  try {
+    hal_config = hal::loadRobotConfig(path);
+  } catch (const std::exception&) {
+    hal_config.reset();
+  }
+  if (hal_config) {
+    Eigen::VectorXd v(chain.dof());
+    bool all = true;
+    for (int i = 0; i < chain.dof(); ++i) {
+      bool found = false;
+      for (const auto& a : hal_config->actuators) {
+        if (a.name == target.joint_names[static_cast<std::size_t>(i)]) {
+          v[i] = a.limits.velocity_max_rad_s;
+          found = true;
+        }
+      }
+      all = all && found;
+    }
+    if (all) {
+      target.velocity_max_rad_s = v;
+    }
+  }
+  const YAML::Node root = YAML::LoadFile(path);
+  if (const YAML::Node acc = root["kinematics"]["acceleration_max_rad_s2"]) {
+    if (!acc.IsSequence() || static_cast<int>(acc.size()) != chain.dof()) {
+      throw InputError(locate(path, static_cast<std::size_t>(acc.Mark().line + 1),
+                              "acceleration_max_rad_s2: expected one value per joint"));
+    }
+    target.acceleration_max_rad_s2.resize(chain.dof());
+    for (int i = 0; i < chain.dof(); ++i) {
+      try {
+        target.acceleration_max_rad_s2[i] = acc[static_cast<std::size_t>(i)].as<double>();
+      } catch (const YAML::Exception&) {
+        throw InputError(locate(path, static_cast<std::size_t>(acc.Mark().line + 1),
+                                "acceleration_max_rad_s2: expected numbers"));
+      }
+    }
+  }
+  return target;
+}
+
+struct TrajectoryIk::Impl {
+  const EmbodimentTarget* target = nullptr;
+  std::optional<kinematics::UrKinematics> ur;
+  std::optional<kinematics::ChainIkSolver> chain_ik;
+};
+
+TrajectoryIk::TrajectoryIk(const EmbodimentTarget& target, int max_restarts)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->target = &target;
+  if (target.kinematics.model == kinematics::KinematicsModel::kUr) {
+    impl_->ur.emplace(target.kinematics.chain);
+  } else {
+    kinematics::ChainIkOptions o;
+    o.max_restarts = max_restarts;
+    o.max_iterations = 60;
+    o.position_tolerance_m = 1e-4;  // 0.1 mm: far below the demonstration's noise
+    o.orientation_tolerance_rad = 1e-3;
+    impl_->chain_ik.emplace(target.kinematics.chain, o);
+  }
+}
+
+TrajectoryIk::~TrajectoryIk() = default;
+
+Eigen::VectorXd TrajectoryIk::defaultSeed() const {
+  const auto& chain = impl_->target->kinematics.chain;
+  Eigen::VectorXd seed(chain.dof());
+  if (impl_->ur) {
+    // Elbow up, wrist pointing down: the usual UR working posture.
+    seed << 0.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966, -1.5707963267948966,
+        0.0;
+    return seed;
+  }
+  for (int i = 0; i < chain.dof(); ++i) {
+    const double lo = chain.lower()[i];
+    const double hi = chain.upper()[i];
+    // A slightly bent arm avoids the stretched singularity of q = 0.
+    seed[i] =
+        (lo <= 0.0 && hi >= 0.0) ? (i % 2 == 1 ? std::clamp(0.5, lo, hi) : 0.0) : 0.5 * (lo + hi);
+  }
+  return seed;
+}
+
+bool TrajectoryIk::solve(const kinematics::Pose& target, const Eigen::VectorXd& seed,
+                         Eigen::VectorXd& q) const {
+  if (impl_->ur) {
+    const kinematics::UrJoints s = seed;
+    if (const auto sol = impl_->ur->solveNearest(target, s)) {
+      q = *sol;
+      return true;
+    }
+    q = seed;
+    return false;
+  }
+  const kinematics::JointVector s = seed;
+  const auto r = impl_->chain_ik->solve(target, s);
+  q = r.q;
+  return r.success;
+}
+
+}  // namespace skillsynth::host::learn

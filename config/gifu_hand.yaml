@@ -13,6 +13,8 @@
 #   joints:             kinematic joint names: every actuator plus the coupled joints.
 #   couplings:          a kinematic joint that follows an actuator, q_joint = ratio * q_actuator.
 #   kinematics:         owned by the host kinematics code; the HAL loader skips it.
+#   daq:                the DAQ board layout for `skillsynth-rt --hal daq` (drivers/daq);
+#                       here a file name, relative to this file. The HAL loader skips it.
 #
 # Units are SI (rad, rad/s, A, V, N m, kg m^2, s) unless the key says otherwise.
 #
@@ -176,6 +178,9 @@ couplings:
   - {joint: middle_dist, actuator: middle_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: ring_dist, actuator: ring_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: little_dist, actuator: little_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
+
+# Counter, A/D and D/A channels of every actuator on the PC's comedi boards.
+daq: gifu_hand_daq.yaml
 
 # Host kinematics (host/kinematics/kinematics_config.hpp; the HAL loader skips this key).
 # Hand frame: origin at the wrist end of the palm, x towards the fingertips, y towards

@@ -378,9 +378,8 @@ void checkEveryJointIsDriven(const YamlContext& ctx, const MapView& root,
 
 std::vector<std::string_view> rootKeys() {
   std::vector<std::string_view> keys = keysOf(kRobotScalarFields);
-  keys.insert(keys.end(),
-              {"safety", "actuator_defaults", "actuators", "joints", "couplings", "kinematics",
-                    "can"});
+  keys.insert(keys.end(), {"safety", "actuator_defaults", "actuators", "joints", "couplings",
+                           "kinematics", "can", "daq"});
   return keys;
 }
 
@@ -415,7 +414,8 @@ RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
   robot.couplings = readCouplings(ctx, root, robot.actuators, robot.joints);
   checkEveryJointIsDriven(ctx, root, robot);
   // `kinematics:` is accepted as a key and left to the host kinematics code,
-  // `can:` to drivers/can (can_config_loader.hpp).
+  // `can:` to drivers/can (can_config_loader.hpp), `daq:` (the Comedi board
+  // layout) to drivers/daq (daq_config_loader.hpp).
   return robot;
 }
 

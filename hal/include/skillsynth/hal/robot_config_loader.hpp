@@ -18,7 +18,8 @@ namespace skillsynth::hal {
 /// hold (limits ordered, couplings reference existing actuators and joints,
 /// every actuator is a joint, unique names, ...), and unknown keys are errors
 /// so that a typo cannot silently fall back to a default. The `kinematics:`
-/// section is skipped (the host kinematics code reads it). `actuator_defaults:`
+/// section is skipped (the host kinematics code reads it), and so is `daq:`
+/// (drivers/daq/daq_config_loader.hpp reads it). `actuator_defaults:`
 /// is merged key by key under every entry of `actuators:`.
 ///
 /// @throws ConfigError `file:line: field: problem` for the first problem found,

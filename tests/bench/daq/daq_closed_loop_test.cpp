@@ -1,0 +1,198 @@
+// The whole loop through the DAQ driver: controller -> DaqHardware -> fake
+// boards -> the bench plant (hal/mock) -> fake boards -> DaqHardware ->
+// controller. The D/A codes the driver writes are turned back into volts with
+// the board's range and drive the plant; the plant's encoder counts and A/D
+// codes become the boards' inputs. A step on every Gifu joint settles as it
+// does on the mock alone, and a counter that stops while its motor is driven
+// ends in FAULT with every output at the safe value.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "skillsynth/drivers/daq/daq_config_loader.hpp"
+#include "skillsynth/drivers/daq/daq_hardware.hpp"
+#include "skillsynth/drivers/daq/fake/fake_layout.hpp"
+#include "skillsynth/hal/mock/mock_hardware.hpp"
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/rt/controller.hpp"
+#include "skillsynth/rt/cyclic_executive.hpp"
+
+namespace skillsynth::drivers::daq {
+namespace {
+
+hal::RobotConfig gifuRobot() {
+  const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
+  return hal::loadRobotConfig(std::filesystem::path(src != nullptr ? src : ".") / "config" /
+                              "gifu_hand.yaml");
+}
+
+// The plant's simulated time as the driver's sampling clock.
+class PlantClock final : public SampleClock {
+ public:
+  [[nodiscard]] std::uint64_t nowNs() const noexcept override { return stamp_ns; }
+  std::uint64_t stamp_ns = 0;
+};
+
+class DaqLoopRig {
+ public:
+  static constexpr std::int64_t kStartNs = 1'000'000'000;
+
+  DaqLoopRig()
+      : robot_(gifuRobot()),
+        config_(loadDaqConfig(robot_)),
+        boards_(fake::fakeBoardsFor(config_, robot_)),
+        plant_(std::make_unique<hal::mock::MockHardware>(robot_, hal::mock::MockOptions{})),
+        hw_(std::make_unique<DaqHardware>(robot_, config_, boards_.opener(),
+                                          DaqHardwareOptions{false, &clock_})),
+        controller_(std::make_unique<rt::Controller>(robot_, rt::ControllerOptions{})),
+        channels_(std::make_unique<rt::ControllerChannels>()) {
+    for (auto& b : boards_.boards) {
+      b->keepHistory(false);
+    }
+    plant_->start();
+    feedInputs();
+    // The D/A board's writes step the plant one period, as the amplifiers
+    // and motors would during the cycle.
+    boards_.board(config_.dac[0].device).onWriteList([this](fake::FakeBoard& dac) {
+      hal::OutputFrame volts;
+      volts.actuator_count = robot_.actuators.size();
+      for (std::size_t a = 0; a < volts.actuator_count; ++a) {
+        volts.output[a] = toPhysical(hw_->ranges().dac[a],
+                                     dac.output(config_.dac[a].subdevice, config_.dac[a].channel));
+      }
+      (void)plant_->writeFromRt(volts);
+      writes_ += 1;
+      feedInputs();
+    });
+    hw_->start();
+    rt::ExecutiveOptions options;
+    options.mode = rt::ClockMode::kFreeRun;
+    options.period_ns = robot_.period_ns;
+    options.status_every_cycles = 1;
+    options.free_run_start_ns = kStartNs;
+    executive_ = std::make_unique<rt::CyclicExecutive>(*controller_, *hw_, *channels_, options);
+  }
+
+  void cycles(int n, const hal::JointVector& target) {
+    for (int k = 0; k < n; ++k) {
+      if (k % 16 == 0) {  // a 30 Hz-ish stream
+        setpoint_.sequence += 1;
+        setpoint_.stamp_ns = nextCycleNs();
+        setpoint_.mode = rt::SetpointMode::kPosition;
+        setpoint_.joint_count = static_cast<std::uint32_t>(robot_.actuators.size());
+        setpoint_.position_rad = target;
+        channels_->setpoints.write(setpoint_);
+      }
+      executive_->runOnCallingThread(1);
+      rt::StateSample s;
+      while (channels_->states.tryPop(s)) {
+        last_ = s;
+      }
+    }
+  }
+  void command(rt::CommandKind kind) {
+    ASSERT_TRUE(channels_->commands.tryPush(rt::Command{kind, ++command_sequence_}));
+  }
+  [[nodiscard]] std::int64_t nextCycleNs() const {
+    return executive_->stats().cycles == 0 ? kStartNs
+                                           : executive_->stats().last_cycle_ns + robot_.period_ns;
+  }
+
+  const hal::RobotConfig& robot() const { return robot_; }
+  const DaqConfig& config() const { return config_; }
+  fake::FakeBoard& board(std::size_t d) { return boards_.board(d); }
+  hal::mock::MockHardware& plant() { return *plant_; }
+  DaqHardware& hw() { return *hw_; }
+  const rt::StateSample& last() const { return last_; }
+  const rt::StatusSnapshot& status() const { return controller_->status(); }
+  [[nodiscard]] std::size_t plantSteps() const { return writes_; }
+
+ private:
+  void feedInputs() {
+    hal::SensorFrame frame;
+    (void)plant_->readFromRt(frame);
+    clock_.stamp_ns = frame.stamp_ns;
+    for (std::size_t a = 0; a < robot_.actuators.size(); ++a) {
+      const ChannelRef& c = config_.counters[a];
+      boards_.board(c.device).setInput(c.subdevice, c.channel, frame.encoder_counts[a]);
+      const ChannelRef& i = config_.adc[a];
+      boards_.board(i.device).setInput(i.subdevice, i.channel,
+                                       static_cast<std::uint32_t>(frame.adc_codes[a]));
+    }
+  }
+
+  PlantClock clock_;
+  hal::RobotConfig robot_;
+  DaqConfig config_;
+  fake::FakeBoardSet boards_;
+  std::unique_ptr<hal::mock::MockHardware> plant_;
+  std::unique_ptr<DaqHardware> hw_;
+  std::unique_ptr<rt::Controller> controller_;
+  std::unique_ptr<rt::ControllerChannels> channels_;
+  std::unique_ptr<rt::CyclicExecutive> executive_;
+  rt::Setpoint setpoint_{};
+  rt::StateSample last_{};
+  std::uint64_t command_sequence_ = 0;
+  std::size_t writes_ = 0;
+};
+
+TEST(DaqClosedLoop, StepOnEveryJointSettlesThroughTheDriver) {
+  DaqLoopRig rig;
+  const std::size_t n = rig.robot().actuators.size();
+  hal::JointVector q{};
+  rig.cycles(1, q);
+  ASSERT_EQ(rig.last().state, rt::SafetyState::kDisabled);
+  rig.command(rt::CommandKind::kEnable);
+  rig.cycles(750, q);  // 1.5 s: past the enable ramp
+  ASSERT_EQ(rig.last().state, rt::SafetyState::kEnabled);
+
+  constexpr double kStepRad = 0.2;
+  for (std::size_t a = 0; a < n; ++a) {
+    q[a] = kStepRad;
+  }
+  double peak_v = 0.0;
+  for (int k = 0; k < 500; ++k) {  // 1 s
+    rig.cycles(1, q);
+    const ChannelRef& d = rig.config().dac[5];
+    peak_v = std::max(peak_v, toPhysical(rig.hw().ranges().dac[5],
+                                         rig.board(d.device).output(d.subdevice, d.channel)));
+  }
+  EXPECT_EQ(rig.last().state, rt::SafetyState::kEnabled)
+      << rt::toString(rig.status().fault) << " joint " << rig.status().fault_joint << " daq "
+      << int{rig.hw().actuatorFaults(rig.status().fault_joint)};
+  // kp * step = 0.32 A, 6.4 V at 20 V/A: the step went out through the D/A.
+  EXPECT_GT(peak_v, 5.0);
+  for (std::size_t a = 0; a < n; ++a) {
+    EXPECT_NEAR(rig.plant().truePositionRad(a), kStepRad, 0.005) << rig.robot().actuators[a].name;
+    EXPECT_EQ(rig.hw().actuatorFaults(a), kDaqFaultNone) << a;
+  }
+  EXPECT_GE(rig.plantSteps(), 1250U);
+}
+
+TEST(DaqClosedLoop, StuckCounterWhileDrivenEndsInFaultWithSafeOutputs) {
+  DaqLoopRig rig;
+  hal::JointVector q{};
+  rig.cycles(1, q);
+  rig.command(rt::CommandKind::kEnable);
+  rig.cycles(750, q);
+  ASSERT_EQ(rig.last().state, rt::SafetyState::kEnabled);
+  rig.plant().injectStuckEncoder(6);
+  for (std::size_t a = 0; a < rig.robot().actuators.size(); ++a) {
+    q[a] = 0.3;  // kp * 0.3 = 0.48 A: driven well past the stuck threshold
+  }
+  rig.cycles(250, q);  // 0.5 s, more than the 0.2 s stuck time
+  EXPECT_EQ(rig.last().state, rt::SafetyState::kFault);
+  EXPECT_TRUE(rig.hw().safeOutputLatched());
+  EXPECT_NE(rig.hw().actuatorFaults(6) & kDaqFaultCounterStuck, 0U);
+  for (std::size_t a = 0; a < rig.robot().actuators.size(); ++a) {
+    const ChannelRef& d = rig.config().dac[a];
+    EXPECT_EQ(rig.board(d.device).output(d.subdevice, d.channel), 32768U) << a;
+  }
+}
+
+}  // namespace
+}  // namespace skillsynth::drivers::daq

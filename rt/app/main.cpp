@@ -12,6 +12,9 @@
 // bench plant. --check-config validates the description and its bus set-up
 // and prints each bus's worst-case load without touching hardware.
 //
+// --hal daq runs the Gifu Hand's comedi boards (drivers/daq) laid out in the
+// description's `daq:` section: counters, A/D currents, D/A voltages.
+//
 // Exit status: 0 success; 1 the run failed (RT set-up refused without
 // --allow-non-rt, a fault was reached, the HAL did not start, a CAN
 // interface does not exist); 2 bad usage or bad input (arguments, robot
@@ -33,6 +36,9 @@
 #include "skillsynth/can/can_backend.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
 #include "skillsynth/can/sim/virtual_can_rig.hpp"
+#include "skillsynth/drivers/daq/comedi/comedi_device.hpp"
+#include "skillsynth/drivers/daq/daq_config_loader.hpp"
+#include "skillsynth/drivers/daq/daq_hardware.hpp"
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
@@ -49,6 +55,7 @@ namespace {
 
 namespace rt = skillsynth::rt;
 namespace hal = skillsynth::hal;
+namespace daq = skillsynth::drivers::daq;
 namespace can = skillsynth::can;
 
 constexpr int kExitFailed = 1;
@@ -167,10 +174,14 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
     return kExitBadInput;
   }
+  daq::DaqConfig daq_config;
   if (args.hal == "daq") {
-    std::fprintf(stderr,
-                 "skillsynth-rt: --hal daq: not built in this build (--hal mock or --hal can)\n");
-    return kExitBadInput;
+    try {
+      daq_config = daq::loadDaqConfig(config);
+    } catch (const hal::ConfigError& e) {
+      std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
+      return kExitBadInput;
+    }
   }
   can::CanConfig can_config;
   if (args.hal == "can") {
@@ -201,6 +212,7 @@ int run(const Arguments& args) {
   std::unique_ptr<hal::mock::MockHardware> mock;
   std::unique_ptr<can::CanBackend> can_backend;
   std::unique_ptr<can::sim::VirtualCanRig> can_rig;
+  std::unique_ptr<daq::DaqHardware> daq_hardware;
   hal::HardwareInterface* hardware = nullptr;
   std::unique_ptr<rt::Controller> controller;
   auto channels = std::make_unique<rt::ControllerChannels>();
@@ -215,6 +227,12 @@ int run(const Arguments& args) {
     if (args.hal == "mock") {
       mock = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
       hardware = mock.get();
+    } else if (args.hal == "daq") {
+      // The Gifu Hand's comedi boards; opened and checked in start().
+      daq_hardware = std::make_unique<daq::DaqHardware>(
+          config, daq_config,
+          [](const daq::DaqDeviceConfig& device) { return daq::openComediDevice(device.path); });
+      hardware = daq_hardware.get();
     } else if (args.can_sim) {
       can_rig = std::make_unique<can::sim::VirtualCanRig>(config, can_config);
       hardware = &can_rig->hardware();
@@ -251,8 +269,10 @@ int run(const Arguments& args) {
   // The mock plant advances exactly one period per write, whatever the wall
   // clock did: the controller must see the same grid, or wake-up jitter on a
   // loaded machine differentiates into false velocity-limit faults. The CAN
-  // drives sample on SYNC, which goes out on the same grid.
-  exec_options.control_time = rt::ControlTime::kDeadline;
+  // drives sample on SYNC, which goes out on the same grid. The DAQ boards
+  // are read when the loop wakes, and stamp the frame themselves.
+  exec_options.control_time =
+      args.hal == "daq" ? rt::ControlTime::kWake : rt::ControlTime::kDeadline;
   exec_options.status_every_cycles = args.status_every;
   exec_options.rt.priority = config.rt_priority;
   exec_options.rt.cpu = config.cpu;
@@ -384,8 +404,8 @@ int main(int argc, char** argv) {
   CLI::App app{"skillsynth-rt: the real-time PD loop of skillsynth, on a robot or a bench mock"};
   app.add_option("--robot", args.robot, "robot description (YAML)")->capture_default_str();
   app.add_option("--hal", args.hal,
-                 "hardware backend: mock, or can (the description's can: section; daq: not built "
-                 "in this build)")
+                 "hardware backend: mock (bench plant), can (the description's can: section) or "
+                 "daq (the Gifu Hand's comedi boards, the description's daq: section)")
       ->capture_default_str()
       ->check(CLI::IsMember({"mock", "daq", "can"}));
   app.add_option("--source", args.source,

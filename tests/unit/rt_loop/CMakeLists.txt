@@ -14,6 +14,7 @@ skillsynth_add_gtest(rt_executive_test LABEL unit
 # cycles each). Not under sanitizers: they interpose malloc themselves.
 if(NOT SKILLSYNTH_SANITIZE)
   skillsynth_add_gtest(rt_zero_alloc_test LABEL unit
-    SOURCES zero_alloc_test.cpp
+    SOURCES zero_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
     LIBS skillsynth_rt_loop skillsynth_hal_mock skillsynth_can_sim)
+  target_include_directories(rt_zero_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()

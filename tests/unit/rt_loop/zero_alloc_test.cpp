@@ -4,9 +4,10 @@
 // built-in sine reference polled on the loop thread).
 //
 // malloc/free/calloc/realloc, the aligned allocators and every operator
-// new/delete are interposed in this binary and counted per thread; the RT
-// thread's counts are read by the executive's loop_begin/loop_end hooks, and
-// its minor faults come from getrusage(RUSAGE_THREAD) around the loop.
+// new/delete are interposed in this binary (tests/support/alloc_counter.cpp)
+// and counted per thread; the RT thread's counts are read by the executive's
+// loop_begin/loop_end hooks, and its minor faults come from
+// getrusage(RUSAGE_THREAD) around the loop.
 
 #include <gtest/gtest.h>
 #include <malloc.h>
@@ -17,6 +18,7 @@
 #include <memory>
 #include <new>
 
+#include "alloc_counter.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
 #include "skillsynth/can/sim/virtual_can_rig.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
@@ -25,132 +27,6 @@
 #include "skillsynth/rt/cyclic_executive.hpp"
 #include "skillsynth/rt/reference_source.hpp"
 #include "skillsynth/rt/rt_setup.hpp"
-
-// ---- The interposed allocator: glibc's own entry points underneath.
-// NOLINTBEGIN(bugprone-reserved-identifier,readability-identifier-naming): glibc's names
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void __libc_free(void* ptr);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-// NOLINTEND(bugprone-reserved-identifier,readability-identifier-naming)
-
-namespace {
-// constinit primitives in the executable's static TLS: reading them from
-// inside malloc never calls back into the allocator.
-constinit thread_local std::uint64_t t_allocs = 0;
-constinit thread_local std::uint64_t t_frees = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  ++t_allocs;
-  return __libc_malloc(size);
-}
-void free(void* ptr) {
-  if (ptr != nullptr) {
-    ++t_frees;
-  }
-  __libc_free(ptr);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  ++t_allocs;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) {
-  ++t_allocs;
-  return __libc_realloc(ptr, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  ++t_allocs;
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++t_allocs;
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  ++t_allocs;
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) {
-    return ENOMEM;
-  }
-  *out = p;
-  return 0;
-}
-}
-
-namespace {
-void* countedNew(std::size_t size) {
-  ++t_allocs;
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-void* countedAlignedNew(std::size_t size, std::align_val_t alignment) {
-  ++t_allocs;
-  void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-void countedDelete(void* p) noexcept {
-  if (p != nullptr) {
-    ++t_frees;
-  }
-  __libc_free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return countedNew(size);
-}
-void* operator new[](std::size_t size) {
-  return countedNew(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++t_allocs;
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  ++t_allocs;
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-  return countedAlignedNew(size, a);
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return countedAlignedNew(size, a);
-}
-void operator delete(void* p) noexcept {
-  countedDelete(p);
-}
-void operator delete[](void* p) noexcept {
-  countedDelete(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  countedDelete(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  countedDelete(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  countedDelete(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  countedDelete(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  countedDelete(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  countedDelete(p);
-}
 
 namespace skillsynth::rt {
 namespace {
@@ -170,13 +46,13 @@ void beforeCycle(void* context, std::uint64_t /*cycle*/, std::int64_t now_ns) no
 }
 void loopBegin(void* context) noexcept {
   auto* p = static_cast<Probe*>(context);
-  p->allocs_begin = t_allocs;
-  p->frees_begin = t_frees;
+  p->allocs_begin = skillsynth::test::threadAllocations();
+  p->frees_begin = skillsynth::test::threadFrees();
 }
 void loopEnd(void* context) noexcept {
   auto* p = static_cast<Probe*>(context);
-  p->allocs_end = t_allocs;
-  p->frees_end = t_frees;
+  p->allocs_end = skillsynth::test::threadAllocations();
+  p->frees_end = skillsynth::test::threadFrees();
 }
 
 std::filesystem::path configFile(const char* name) {
@@ -189,11 +65,11 @@ std::filesystem::path gifuConfig() {
 }
 
 TEST(RtZeroAlloc, TheCounterSeesAllocations) {
-  const std::uint64_t before = t_allocs;
+  const std::uint64_t before = skillsynth::test::threadAllocations();
   auto p = std::make_unique<int>(3);
   void* q = std::malloc(10);
   std::free(q);
-  EXPECT_EQ(t_allocs - before, 2U)
+  EXPECT_EQ(skillsynth::test::threadAllocations() - before, 2U)
       << "the interposition is not in effect: the test would be vacuous";
   EXPECT_EQ(*p, 3);
 }

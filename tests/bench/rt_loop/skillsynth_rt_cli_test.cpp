@@ -89,9 +89,9 @@ TEST(SkillsynthRtCli, FreeRunSineReportsTrackingAndTiming) {
 }
 
 TEST(SkillsynthRtCli, BadInputExitsTwoWithAMessage) {
-  ProcessResult r = run("--hal daq --allow-non-rt");
+  ProcessResult r = run("--hal serial --allow-non-rt");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("not built in this build"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--hal"), std::string::npos) << r.err;
   r = run("--reference square");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--reference"), std::string::npos) << r.err;

@@ -67,7 +67,9 @@ std::filesystem::path gifuConfig() {
 TEST(RtZeroAlloc, TheCounterSeesAllocations) {
   const std::uint64_t before = skillsynth::test::threadAllocations();
   auto p = std::make_unique<int>(3);
-  void* q = std::malloc(10);
+  // volatile: without it the compiler may elide the malloc/free pair (the
+  // interposer is in another translation unit, so malloc is the builtin here).
+  void* volatile q = std::malloc(10);
   std::free(q);
   EXPECT_EQ(skillsynth::test::threadAllocations() - before, 2U)
       << "the interposition is not in effect: the test would be vacuous";

@@ -1,3 +1,7 @@
+# base/: clock, atomic file writer, raw code ranges (skillsynth_base), below
+# everything else; hal and host both link it.
+add_subdirectory(base)
+
 # skillsynth_hal: joint types, conversions, robot configuration.
 add_library(skillsynth_hal STATIC
   src/config_error.cpp
@@ -7,7 +11,7 @@ add_library(skillsynth_hal STATIC
 )
 target_include_directories(skillsynth_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # yaml-cpp is an implementation detail of the loader: no public header includes it.
-target_link_libraries(skillsynth_hal PRIVATE yaml-cpp)
+target_link_libraries(skillsynth_hal PUBLIC skillsynth_base PRIVATE yaml-cpp)
 skillsynth_target(skillsynth_hal)
 
 # mock/: the bench plant with fault injection (skillsynth_hal_mock).

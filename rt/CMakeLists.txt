@@ -1,20 +1,11 @@
-# skillsynth_rt_core: mailboxes, interpolation, PD, supervisor, the per-cycle controller.
-add_library(skillsynth_rt_core STATIC
-  src/controller.cpp
-  src/fault_monitor.cpp
-  src/safety_supervisor.cpp
-  src/setpoint_interpolator.cpp
-  src/setpoint_validator.cpp
-)
-target_include_directories(skillsynth_rt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skillsynth_rt_core PUBLIC skillsynth_hal Threads::Threads)
-skillsynth_target(skillsynth_rt_core)
-
-# loop/: RT set-up, cyclic executive, latency statistics (skillsynth_rt_loop).
-# comms/: the non-RT DDS comms thread (skillsynth_rt_comms).
-# app/: the skillsynth-rt program.
-foreach(part loop comms app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+# The RT side, one library per folder, each with its own include/ and src/.
+# Dependency order (each links only what is above it):
+#   core   controller, supervisor, validator, interpolator, PD, fault monitor,
+#          the RT<->comms channels (skillsynth_rt_core; links skillsynth_hal)
+#   loop   cyclic executive, RT set-up, run report, latency histograms, the
+#          built-in reference (skillsynth_rt_loop; links core)
+#   comms  the non-RT DDS comms thread (skillsynth_rt_comms; links core, proto)
+#   app    the skillsynth-rt program (links loop, comms, the HAL backends)
+foreach(part core loop comms app)
+  add_subdirectory(${part})
 endforeach()

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "skillsynth/base/device_codes.hpp"
+
 namespace skillsynth::hal {
 namespace {
 
@@ -13,10 +15,7 @@ constexpr unsigned clampBits(unsigned bits) noexcept {
   return std::clamp(bits, 1U, 32U);
 }
 
-constexpr std::uint32_t counterMask(unsigned bits) noexcept {
-  const unsigned b = clampBits(bits);
-  return b >= 32U ? 0xFFFF'FFFFU : ((std::uint32_t{1} << b) - 1U);
-}
+using base::counterMask;
 
 // Interprets the low `bits` of `value` as a two's complement number.
 constexpr std::int64_t signExtend(std::uint32_t value, unsigned bits) noexcept {
@@ -31,10 +30,8 @@ double radPerCountOf(const EncoderConfig& config) noexcept {
   return sign * 2.0 * std::numbers::pi / (config.counts_per_rev * config.gear_ratio);
 }
 
-// Top A/D code (comedi's maxdata): 2^bits - 1.
 std::int32_t adcTopCode(const AdcConfig& config) noexcept {
-  const unsigned b = std::clamp(config.bits, 1U, 31U);
-  return static_cast<std::int32_t>((std::uint32_t{1} << b) - 1U);
+  return base::adcTopCode(config.bits);
 }
 
 double adcVoltsPerCode(const AdcConfig& config) noexcept {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "robot_config_schema.hpp"
+#include "skillsynth/base/device_codes.hpp"
 #include "skillsynth/hal/conversions.hpp"
 #include "skillsynth/hal/joint_types.hpp"
 #include "yaml_fields.hpp"
@@ -126,7 +127,7 @@ void checkActuator(const YamlContext& ctx, const ActuatorConfig& a, const Layere
   }
   // A current the loop may command must be measurable; otherwise ADC
   // saturation (a fault) would be normal operation.
-  const auto top = static_cast<std::int32_t>((1U << a.adc.bits) - 1U);
+  const std::int32_t top = base::adcTopCode(a.adc.bits);
   const double adc_lo_a = currentFromAdcCode(a.adc, 0);
   const double adc_hi_a = currentFromAdcCode(a.adc, top);
   if (!(a.limits.current_max_a < adc_hi_a && -a.limits.current_max_a > adc_lo_a)) {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
 #include "skillsynth/host/calib/point_fit.hpp"
 #include "skillsynth/host/input_error.hpp"
@@ -69,7 +69,7 @@ int runFit(const CalibrateOptions& o) {
   for (const auto& w : fit.warnings) {
     std::cerr << "skillsynth calibrate: warning: " << w << "\n";
   }
-  host::writeFileAtomically(o.output, calib::formatCalibrationYaml(fit, o.pairs));
+  base::writeFileAtomically(o.output, calib::formatCalibrationYaml(fit, o.pairs));
   if (o.json) {
     nlohmann::json j;
     j["model"] = calib::modelName(fit.model);
@@ -119,7 +119,7 @@ int runApply(const CalibrateOptions& o) {
         << g(i, 0) << "," << g(i, 1) << "," << g(i, 2) << "\n";
   }
   if (!o.output.empty()) {
-    host::writeFileAtomically(o.output, csv.str());
+    base::writeFileAtomically(o.output, csv.str());
   }
   if (o.json) {
     nlohmann::json j;

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
@@ -169,7 +169,7 @@ int runMonitor(const MonitorOptions& o) {
     }
   }
   if (!o.csv.empty()) {
-    host::writeFileAtomically(o.csv, csv.str());
+    base::writeFileAtomically(o.csv, csv.str());
     std::cerr << "skillsynth monitor: " << csv_rows << " state samples -> " << o.csv << "\n";
   }
   if (o.json) {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"
 #include "skillsynth/host/traj/trajectory_plot.hpp"
@@ -173,7 +173,7 @@ int run(const PrepareCliOptions& o) {
   // Every output is complete before it appears (temporary file + rename).
   host::writeRecording(o.output, p.output);
   if (!o.kicks_out.empty()) {
-    host::writeFileAtomically(o.kicks_out, host::traj::formatKicksCsv(p));
+    base::writeFileAtomically(o.kicks_out, host::traj::formatKicksCsv(p));
   }
   if (!o.plot.empty()) {
     host::traj::plotPreparedRecording(

@@ -1,8 +1,7 @@
-# skillsynth_host_common: input errors, atomic output files, the recording CSV format.
+# skillsynth_host_common: input errors, the recording CSV format (atomic output files: skillsynth_base).
 add_library(skillsynth_host_common STATIC
-  src/atomic_file.cpp
   src/recording.cpp
 )
 target_include_directories(skillsynth_host_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skillsynth_host_common PUBLIC Eigen3::Eigen)
+target_link_libraries(skillsynth_host_common PUBLIC skillsynth_base Eigen3::Eigen)
 skillsynth_target(skillsynth_host_common)

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/can/bus_load_report.hpp"
 #include "skillsynth/can/can_backend.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
@@ -36,7 +37,6 @@
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
-#include "skillsynth/rt/atomic_file.hpp"
 #include "skillsynth/rt/comms/dds_comms.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/cyclic_executive.hpp"
@@ -355,7 +355,7 @@ int run(const Arguments& args) {
       rt::writeCyclictestHistogramFile(args.histogram_path, executive->wakeupLatency());
     }
     if (!args.report_path.empty()) {
-      rt::writeFileAtomically(args.report_path, rt::toJson(report));
+      skillsynth::base::writeFileAtomically(args.report_path, rt::toJson(report));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());

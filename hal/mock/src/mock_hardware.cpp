@@ -1,10 +1,10 @@
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 
-#include <time.h>  // NOLINT(modernize-deprecated-headers): clock_gettime is POSIX
-
 #include <algorithm>
 #include <stdexcept>
 
+#include "skillsynth/base/device_codes.hpp"
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/hal/conversions.hpp"
 
 namespace skillsynth::hal::mock {
@@ -12,22 +12,9 @@ namespace {
 
 constexpr auto kOrder = std::memory_order_relaxed;
 
-std::uint32_t counterMask(unsigned bits) noexcept {
-  const unsigned b = std::clamp(bits, 1U, 32U);
-  return b >= 32U ? 0xFFFF'FFFFU : ((std::uint32_t{1} << b) - 1U);
-}
-
-// The converter's top code (comedi's maxdata), as conversions.cpp defines it.
-std::int32_t adcTopCode(unsigned bits) noexcept {
-  const unsigned b = std::clamp(bits, 1U, 31U);
-  return static_cast<std::int32_t>((std::uint32_t{1} << b) - 1U);
-}
-
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using base::adcTopCode;
+using base::counterMask;
+using base::monotonicNs;
 
 // Spins rather than sleeps: the point is a cycle that overruns on the CPU, as
 // a slow device or a preempted driver would make it.

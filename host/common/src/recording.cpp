@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
 
 namespace skillsynth::host {
@@ -293,7 +293,7 @@ std::string formatRecording(const Recording& rec) {
 }
 
 void writeRecording(const std::string& path, const Recording& rec) {
-  writeFileAtomically(path, formatRecording(rec));
+  base::writeFileAtomically(path, formatRecording(rec));
 }
 
 }  // namespace skillsynth::host

@@ -1,7 +1,5 @@
 #include "skillsynth/host/dds/domain.hpp"
 
-#include <time.h>
-
 #include "skillsynth/proto/ControllerCommand.h"
 #include "skillsynth/proto/ControllerStatus.h"
 #include "skillsynth/proto/JointSetpoint.h"
@@ -9,12 +7,6 @@
 #include "skillsynth/proto/topics.h"
 
 namespace skillsynth::host::dds {
-
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 Domain::Domain(std::uint32_t domain_id)
     : domain_id_(domain_id),

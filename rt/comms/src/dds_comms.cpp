@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/proto/entity.hpp"
 #include "skillsynth/proto/topics.h"
 #include "skillsynth/rt/setpoint_validator.hpp"
@@ -22,11 +23,7 @@ namespace {
 
 using proto::Entity;
 
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using base::monotonicNs;
 
 /// Samples taken per dds_take call; deserialised into these fixed buffers.
 constexpr std::size_t kTakeBatch = 8;

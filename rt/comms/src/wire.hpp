@@ -10,7 +10,7 @@
 #include "skillsynth/proto/ControllerStatus.h"
 #include "skillsynth/proto/JointSetpoint.h"
 #include "skillsynth/proto/JointState.h"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt::wire {
 

@@ -1,3 +1,3 @@
 skillsynth_add_gtest(test_host_common LABEL unit
-  SOURCES recording_test.cpp atomic_file_test.cpp
+  SOURCES recording_test.cpp
   LIBS skillsynth_host_common)

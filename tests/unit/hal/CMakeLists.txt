@@ -5,3 +5,7 @@ skillsynth_add_gtest(hal_conversions_test LABEL unit
 skillsynth_add_gtest(hal_config_test LABEL unit
   SOURCES config_test.cpp
   LIBS skillsynth_hal)
+
+skillsynth_add_gtest(base_atomic_file_test LABEL unit
+  SOURCES atomic_file_test.cpp
+  LIBS skillsynth_base)

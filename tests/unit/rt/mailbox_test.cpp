@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/spsc_ring.hpp"
 #include "skillsynth/rt/triple_buffer.hpp"
 

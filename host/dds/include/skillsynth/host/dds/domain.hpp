@@ -7,12 +7,13 @@
 #include <cstdint>
 #include <string>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/proto/entity.hpp"
 
 namespace skillsynth::host::dds {
 
-/// CLOCK_MONOTONIC, ns: the clock of every stamp on the wire.
-[[nodiscard]] std::int64_t monotonicNs() noexcept;
+/// CLOCK_MONOTONIC, ns: the clock of every stamp on the wire (base/monotonic_clock.hpp).
+using base::monotonicNs;
 
 /// A DDS participant on one domain with the skillsynth topics created.
 class Domain {

@@ -15,7 +15,7 @@
 
 #include "skillsynth/hal/robot_config.hpp"
 #include "skillsynth/rt/comms_endpoint.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt {
 

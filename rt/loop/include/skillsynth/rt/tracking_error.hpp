@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "skillsynth/hal/joint_types.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt {
 

@@ -16,7 +16,7 @@
 
 #include "skillsynth/hal/robot_config.hpp"
 #include "skillsynth/rt/comms_endpoint.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/setpoint_validator.hpp"
 
 namespace skillsynth::rt {

@@ -9,7 +9,7 @@
 
 #include "skillsynth/hal/hardware_interface.hpp"
 #include "skillsynth/hal/robot_config.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt {
 

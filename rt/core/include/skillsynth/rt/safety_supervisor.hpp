@@ -17,7 +17,7 @@
 
 #include <cstdint>
 
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/safety_state.hpp"
 
 namespace skillsynth::rt {

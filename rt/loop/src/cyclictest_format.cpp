@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "skillsynth/rt/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 
 namespace skillsynth::rt {
 namespace {
@@ -53,7 +53,7 @@ void writeCyclictestHistogramFile(const std::string& path, const LatencyHistogra
                                   std::size_t bins) {
   std::ostringstream text;
   writeCyclictestHistogram(text, histogram, bins);
-  writeFileAtomically(path, text.str());
+  base::writeFileAtomically(path, text.str());
 }
 
 }  // namespace skillsynth::rt

@@ -10,7 +10,7 @@
 
 #include "skillsynth/hal/joint_types.hpp"
 #include "skillsynth/hal/robot_config.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt {
 

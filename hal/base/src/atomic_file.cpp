@@ -1,4 +1,4 @@
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace skillsynth::host {
+namespace skillsynth::base {
 
 namespace {
 
@@ -69,4 +69,4 @@ void writeFileAtomically(const std::string& path, std::string_view content) {
   }
 }
 
-}  // namespace skillsynth::host
+}  // namespace skillsynth::base

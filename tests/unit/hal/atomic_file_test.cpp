@@ -1,4 +1,4 @@
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace skillsynth::host {
+namespace skillsynth::base {
 namespace {
 
 std::string slurp(const std::filesystem::path& p) {
@@ -42,4 +42,4 @@ TEST(AtomicFile, MissingDirectoryFailsWithThePath) {
 }
 
 }  // namespace
-}  // namespace skillsynth::host
+}  // namespace skillsynth::base

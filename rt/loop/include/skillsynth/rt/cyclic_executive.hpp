@@ -31,7 +31,7 @@
 
 #include "skillsynth/hal/hardware_interface.hpp"
 #include "skillsynth/rt/controller.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/latency_histogram.hpp"
 #include "skillsynth/rt/rt_setup.hpp"
 #include "skillsynth/rt/tracking_error.hpp"

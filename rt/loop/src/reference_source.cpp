@@ -9,16 +9,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "skillsynth/base/monotonic_clock.hpp"
+
 namespace skillsynth::rt {
 namespace {
 
-constexpr std::int64_t kNsPerS = 1'000'000'000;
-
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
+using base::kNsPerS;
+using base::monotonicNs;
 
 }  // namespace
 

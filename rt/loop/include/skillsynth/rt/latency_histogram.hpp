@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 
 namespace skillsynth::rt {
 

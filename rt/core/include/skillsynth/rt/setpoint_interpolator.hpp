@@ -19,7 +19,7 @@
 #include <span>
 
 #include "skillsynth/rt/controller.hpp"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/joint_reference.hpp"
 
 namespace skillsynth::rt {

@@ -41,14 +41,82 @@ void FaultInjector::injectLateCycle(std::int64_t delay_ns) noexcept {
   late_cycle_ns_.store(delay_ns > 0 ? delay_ns : 0, kOrder);
 }
 
+void FaultInjector::injectLostFrames(std::size_t actuator, std::uint32_t frames) noexcept {
+  if (actuator < kMaxJoints) {
+    lost_frames_[actuator].store(frames, kOrder);
+  }
+}
+
+void FaultInjector::injectDeviceError(std::size_t actuator) noexcept {
+  if (actuator < kMaxJoints) {
+    device_error_[actuator].store(true, kOrder);
+  }
+}
+
+void FaultInjector::injectReadError(HalStatus status, std::uint32_t reads) noexcept {
+  read_error_status_.store(status, kOrder);
+  read_errors_.store(status == HalStatus::kOk ? 0 : reads, kOrder);
+}
+
+void FaultInjector::injectWriteError(std::uint32_t writes) noexcept {
+  write_errors_.store(writes, kOrder);
+}
+
+void FaultInjector::injectCurrentOffset(std::size_t actuator, double current_a) noexcept {
+  if (actuator < kMaxJoints) {
+    current_offset_a_[actuator].store(current_a, kOrder);
+  }
+}
+
 void FaultInjector::clearFaults() noexcept {
   for (std::size_t i = 0; i < kMaxJoints; ++i) {
     stuck_encoder_[i].store(false, kOrder);
     encoder_offset_counts_[i].store(0, kOrder);
     adc_saturated_[i].store(false, kOrder);
     dead_actuator_[i].store(false, kOrder);
+    lost_frames_[i].store(0, kOrder);
+    device_error_[i].store(false, kOrder);
+    current_offset_a_[i].store(0.0, kOrder);
   }
   late_cycle_ns_.store(0, kOrder);
+  read_errors_.store(0, kOrder);
+  write_errors_.store(0, kOrder);
+}
+
+namespace {
+
+// Counts a pending count down by one; true when one was pending. Only the RT
+// thread decrements, so a load and a store are enough (a setter racing it
+// replaces the count, which is what a new injection means).
+bool takeOne(std::atomic<std::uint32_t>& pending) noexcept {
+  const std::uint32_t n = pending.load(kOrder);
+  if (n == 0) {
+    return false;
+  }
+  pending.store(n - 1, kOrder);
+  return true;
+}
+
+}  // namespace
+
+bool FaultInjector::takeLostFrameFromRt(std::size_t actuator) noexcept {
+  return actuator < kMaxJoints && takeOne(lost_frames_[actuator]);
+}
+
+bool FaultInjector::deviceErrorFromRt(std::size_t actuator) const noexcept {
+  return actuator < kMaxJoints && device_error_[actuator].load(kOrder);
+}
+
+HalStatus FaultInjector::takeReadErrorFromRt() noexcept {
+  return takeOne(read_errors_) ? read_error_status_.load(kOrder) : HalStatus::kOk;
+}
+
+bool FaultInjector::takeWriteErrorFromRt() noexcept {
+  return takeOne(write_errors_);
+}
+
+double FaultInjector::currentOffsetAFromRt(std::size_t actuator) const noexcept {
+  return actuator < kMaxJoints ? current_offset_a_[actuator].load(kOrder) : 0.0;
 }
 
 bool FaultInjector::encoderStuckFromRt(std::size_t actuator) const noexcept {

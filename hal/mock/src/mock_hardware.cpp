@@ -51,6 +51,8 @@ MockHardware::MockHardware(const RobotConfig& config, const MockOptions& options
     counter_masks_[i] = counterMask(act.encoder.counter_bits);
     adc_top_codes_[i] = adcTopCode(act.adc.bits);
     adc_noise_a_[i] = act.plant.adc_noise_a;
+    outputs_config_[i] = act.output;
+    safe_output_[i] = std::min(std::max(options.safe_output[i], act.output.min), act.output.max);
     plants_[i].configure(plantParamsFromConfig(config, i, options.hard_stops),
                          static_cast<double>(period_ns_) * 1e-9, substeps_,
                          options.initial_position_rad[i], options.initial_velocity_rad_s[i]);
@@ -110,19 +112,30 @@ std::size_t MockHardware::actuatorCount() const noexcept {
   return count_;
 }
 
-void MockHardware::start() {
+double MockHardware::safeOutput(std::size_t actuator) const noexcept {
+  return actuator < count_ ? safe_output_[actuator] : 0.0;
+}
+
+void MockHardware::applyOutputs(const OutputFrame* frame) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
-    plants_[i].setDrive(0.0, true);
+    const double out =
+        frame != nullptr
+            ? std::min(std::max(frame->output[i], outputs_config_[i].min), outputs_config_[i].max)
+            : safe_output_[i];
+    plants_[i].setDrive(out, !faults_.actuatorDeadFromRt(i));
+    published_output_[i].store(out, kTruthOrder);
   }
+}
+
+void MockHardware::start() {
+  applyOutputs(nullptr);
   publishTruth();
   started_.store(true, std::memory_order_release);
 }
 
 void MockHardware::stop() noexcept {
   started_.store(false, std::memory_order_release);
-  for (std::size_t i = 0; i < count_; ++i) {
-    plants_[i].setDrive(0.0, true);
-  }
+  applyOutputs(nullptr);
   publishTruth();
 }
 
@@ -141,7 +154,8 @@ std::uint32_t MockHardware::encoderCounts(std::size_t i) noexcept {
 std::int32_t MockHardware::adcCode(std::size_t i) noexcept {
   // Draw the noise even when the code is pinned, so a fault on one channel
   // does not change the noise every other channel sees.
-  const double measured_a = plants_[i].currentA() + noise_.next(adc_noise_a_[i]);
+  const double measured_a =
+      plants_[i].currentA() + faults_.currentOffsetAFromRt(i) + noise_.next(adc_noise_a_[i]);
   if (faults_.adcSaturatedFromRt(i)) {
     return adc_top_codes_[i];
   }
@@ -156,11 +170,31 @@ HalStatus MockHardware::readFromRt(SensorFrame& frame) noexcept {
   if (late_ns > 0) {
     busyWaitNs(late_ns);
   }
+  const HalStatus failed = faults_.takeReadErrorFromRt();
+  if (failed != HalStatus::kOk) {
+    return failed;  // the frame is left as it was: a failed read delivers nothing
+  }
   frame.stamp_ns = static_cast<std::uint64_t>(sim_time_ns_) + stamp_offset_ns_;
   frame.actuator_count = count_;
   for (std::size_t i = 0; i < count_; ++i) {
+    if (faults_.takeLostFrameFromRt(i)) {
+      // Nothing arrived: the values are the last ones, as a backend that
+      // keeps its receive buffer would show them.
+      frame.encoder_counts[i] = last_counts_[i];
+      frame.adc_codes[i] = last_adc_codes_[i];
+      frame.status[i] = ActuatorStatus::kNoData;
+      continue;
+    }
     frame.encoder_counts[i] = encoderCounts(i);
     frame.adc_codes[i] = adcCode(i);
+    last_adc_codes_[i] = frame.adc_codes[i];
+    if (faults_.deviceErrorFromRt(i)) {
+      frame.status[i] = ActuatorStatus::kDeviceError;
+    } else if (isAdcSaturated(adcs_[i], frame.adc_codes[i])) {
+      frame.status[i] = ActuatorStatus::kSaturated;
+    } else {
+      frame.status[i] = ActuatorStatus::kOk;
+    }
   }
   return HalStatus::kOk;
 }
@@ -170,15 +204,15 @@ HalStatus MockHardware::writeFromRt(const OutputFrame& frame) noexcept {
     return HalStatus::kNotStarted;
   }
   const bool valid = frame.actuator_count == count_;
-  for (std::size_t i = 0; i < count_; ++i) {
-    plants_[i].setDrive(valid ? frame.output[i] : 0.0, !faults_.actuatorDeadFromRt(i));
-  }
+  applyOutputs(valid ? &frame : nullptr);
   for (std::size_t i = 0; i < count_; ++i) {
     plants_[i].advancePeriod();
   }
   sim_time_ns_ += period_ns_;
+  writes_.fetch_add(1, kTruthOrder);
   publishTruth();
-  return valid ? HalStatus::kOk : HalStatus::kDeviceError;
+  const bool write_failed = faults_.takeWriteErrorFromRt();
+  return valid && !write_failed ? HalStatus::kOk : HalStatus::kDeviceError;
 }
 
 void MockHardware::publishTruth() noexcept {
@@ -204,6 +238,10 @@ double MockHardware::trueVelocityRadS(std::size_t actuator) const noexcept {
 
 double MockHardware::trueCurrentA(std::size_t actuator) const noexcept {
   return actuator < count_ ? published_current_a_[actuator].load(kOrder) : 0.0;
+}
+
+double MockHardware::appliedOutput(std::size_t actuator) const noexcept {
+  return actuator < count_ ? published_output_[actuator].load(kTruthOrder) : 0.0;
 }
 
 double MockHardware::trueKinematicPositionRad(std::size_t joint) const noexcept {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/hal/conversions.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "test_plant.hpp"
@@ -94,11 +95,7 @@ TEST(MockFaults, DeadActuatorIgnoresItsOutput) {
   EXPECT_GT(mock.truePositionRad(0), 0.25);
 }
 
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using base::monotonicNs;
 
 TEST(MockFaults, LateCycleDelaysExactlyTheNextRead) {
   MockHardware mock(freeConfig(), MockOptions{});

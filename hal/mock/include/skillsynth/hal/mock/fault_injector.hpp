@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "skillsynth/hal/cyclic_io.hpp"
 #include "skillsynth/hal/joint_types.hpp"
 
 namespace skillsynth::hal::mock {
@@ -28,6 +29,19 @@ class FaultInjector {
   void injectDeadActuator(std::size_t actuator) noexcept;
   /// The next read busy-waits `delay_ns` of CLOCK_MONOTONIC before sampling.
   void injectLateCycle(std::int64_t delay_ns) noexcept;
+  /// The next `frames` reads deliver nothing from this actuator
+  /// (ActuatorStatus::kNoData, stale values), as a lost bus frame would.
+  void injectLostFrames(std::size_t actuator, std::uint32_t frames) noexcept;
+  /// The actuator's device reports an error (ActuatorStatus::kDeviceError)
+  /// until clearFaults().
+  void injectDeviceError(std::size_t actuator) noexcept;
+  /// The next `reads` reads fail as a whole with `status`.
+  void injectReadError(HalStatus status, std::uint32_t reads) noexcept;
+  /// The next `writes` writes fail with kDeviceError (the outputs still apply).
+  void injectWriteError(std::uint32_t writes) noexcept;
+  /// The measured current reads `current_a` more than the winding carries
+  /// (a shorted winding or a failing sensor path), until clearFaults().
+  void injectCurrentOffset(std::size_t actuator, double current_a) noexcept;
   /// Back to a healthy plant. The encoder offset goes too, so a jumped counter
   /// reads the true angle again (the decoder sees a jump back).
   void clearFaults() noexcept;
@@ -40,6 +54,14 @@ class FaultInjector {
   [[nodiscard]] std::int64_t takeLateCycleNsFromRt() noexcept;
   /// Pending late-cycle delay without taking it, ns (0 = none).
   [[nodiscard]] std::int64_t pendingLateCycleNs() const noexcept;
+  /// True when this read of `actuator` is a lost frame (counts one down).
+  [[nodiscard]] bool takeLostFrameFromRt(std::size_t actuator) noexcept;
+  [[nodiscard]] bool deviceErrorFromRt(std::size_t actuator) const noexcept;
+  /// kOk, or the status this read fails with (counts one down).
+  [[nodiscard]] HalStatus takeReadErrorFromRt() noexcept;
+  /// True when this write fails (counts one down).
+  [[nodiscard]] bool takeWriteErrorFromRt() noexcept;
+  [[nodiscard]] double currentOffsetAFromRt(std::size_t actuator) const noexcept;
 
  private:
   PerJoint<std::atomic<bool>> stuck_encoder_;
@@ -47,6 +69,12 @@ class FaultInjector {
   PerJoint<std::atomic<bool>> adc_saturated_;
   PerJoint<std::atomic<bool>> dead_actuator_;
   std::atomic<std::int64_t> late_cycle_ns_{0};
+  PerJoint<std::atomic<std::uint32_t>> lost_frames_;
+  PerJoint<std::atomic<bool>> device_error_;
+  PerJoint<std::atomic<double>> current_offset_a_;
+  std::atomic<std::uint32_t> read_errors_{0};
+  std::atomic<HalStatus> read_error_status_{HalStatus::kOk};
+  std::atomic<std::uint32_t> write_errors_{0};
 };
 
 }  // namespace skillsynth::hal::mock

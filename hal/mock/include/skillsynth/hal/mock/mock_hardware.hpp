@@ -35,13 +35,18 @@ class MockHardware final : public HardwareInterface {
   MockHardware(const RobotConfig& config, const MockOptions& options);
 
   [[nodiscard]] std::size_t actuatorCount() const noexcept override;
-  /// Arms the plant with zero outputs. Non-RT.
+  /// MockOptions::safe_output (zero by default).
+  [[nodiscard]] double safeOutput(std::size_t actuator) const noexcept override;
+  /// Arms the plant at the safe outputs. Non-RT.
   void start() override;
-  /// Zeroes the outputs; later reads/writes return kNotStarted. Non-RT, after
-  /// the loop has stopped calling read/write (as with real devices).
+  /// Applies the safe outputs; later reads/writes return kNotStarted. Non-RT,
+  /// after the loop has stopped calling read/write (as with real devices).
   void stop() noexcept override;
 
-  /// Encoder counts and current codes at the current simulated time. RT.
+  /// Encoder counts and current codes at the current simulated time, and a
+  /// status per actuator (kNoData for an injected lost frame: the frame then
+  /// repeats the last values; kDeviceError; kSaturated when the A/D code is
+  /// at a range end). RT.
   [[nodiscard]] HalStatus readFromRt(SensorFrame& frame) noexcept override;
   /// Latches the outputs (clamped to the DAC range) and integrates one period.
   /// A frame whose actuator_count differs is rejected (kDeviceError) and the
@@ -56,6 +61,17 @@ class MockHardware final : public HardwareInterface {
   void injectAdcSaturation(std::size_t actuator) noexcept { faults_.injectAdcSaturation(actuator); }
   void injectDeadActuator(std::size_t actuator) noexcept { faults_.injectDeadActuator(actuator); }
   void injectLateCycle(std::int64_t delay_ns) noexcept { faults_.injectLateCycle(delay_ns); }
+  void injectLostFrames(std::size_t actuator, std::uint32_t frames) noexcept {
+    faults_.injectLostFrames(actuator, frames);
+  }
+  void injectDeviceError(std::size_t actuator) noexcept { faults_.injectDeviceError(actuator); }
+  void injectReadError(HalStatus status, std::uint32_t reads) noexcept {
+    faults_.injectReadError(status, reads);
+  }
+  void injectWriteError(std::uint32_t writes) noexcept { faults_.injectWriteError(writes); }
+  void injectCurrentOffset(std::size_t actuator, double current_a) noexcept {
+    faults_.injectCurrentOffset(actuator, current_a);
+  }
   void clearFaults() noexcept { faults_.clearFaults(); }
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
 
@@ -66,6 +82,11 @@ class MockHardware final : public HardwareInterface {
   [[nodiscard]] double trueVelocityRadS(std::size_t actuator) const noexcept;
   /// Winding current, A, without noise or quantisation.
   [[nodiscard]] double trueCurrentA(std::size_t actuator) const noexcept;
+  /// The output the plant is driven with now: the last written (clamped to
+  /// the output range), or the safe output after start()/stop().
+  [[nodiscard]] double appliedOutput(std::size_t actuator) const noexcept;
+  /// Writes that reached the plant since construction.
+  [[nodiscard]] std::uint64_t writes() const noexcept { return writes_.load(kTruthOrder); }
   /// Kinematic joints (config.joints: actuated ones and coupled ones, e.g.
   /// index_dist = ratio * index_mid), rad.
   [[nodiscard]] std::size_t kinematicJointCount() const noexcept { return kinematic_count_; }
@@ -78,7 +99,10 @@ class MockHardware final : public HardwareInterface {
   [[nodiscard]] double substepS() const noexcept { return substep_s_; }
 
  private:
+  static constexpr auto kTruthOrder = std::memory_order_relaxed;
+
   void publishTruth() noexcept;
+  void applyOutputs(const OutputFrame* frame) noexcept;
   [[nodiscard]] std::uint32_t encoderCounts(std::size_t i) noexcept;
   [[nodiscard]] std::int32_t adcCode(std::size_t i) noexcept;
 
@@ -94,7 +118,10 @@ class MockHardware final : public HardwareInterface {
   PerJoint<std::int32_t> adc_top_codes_{};
   PerJoint<double> adc_noise_a_{};
   PerJoint<ActuatorPlant> plants_{};
-  PerJoint<std::uint32_t> last_counts_{};  // what the counter showed last (stuck encoder)
+  PerJoint<std::uint32_t> last_counts_{};    // what the counter showed last (stuck encoder)
+  PerJoint<std::int32_t> last_adc_codes_{};  // repeated in a lost frame
+  PerJoint<OutputConfig> outputs_config_{};
+  JointVector safe_output_{};
 
   std::size_t kinematic_count_ = 0;
   PerJoint<std::size_t> kinematic_actuator_{};  // actuator a kinematic joint follows
@@ -111,6 +138,8 @@ class MockHardware final : public HardwareInterface {
   PerJoint<std::atomic<double>> published_position_rad_{};
   PerJoint<std::atomic<double>> published_velocity_rad_s_{};
   PerJoint<std::atomic<double>> published_current_a_{};
+  PerJoint<std::atomic<double>> published_output_{};
+  std::atomic<std::uint64_t> writes_{0};
 };
 
 }  // namespace skillsynth::hal::mock

@@ -22,6 +22,9 @@ struct MockOptions {
   /// SensorFrame::stamp_ns = simulated time + this, ns. Set it to the loop's
   /// CLOCK_MONOTONIC start time to make stamps comparable with wall time.
   std::uint64_t stamp_offset_ns = 0;
+  /// The backend's declared safe output per actuator (output units; zero by
+  /// default), as a drive whose zero is not its safe value would declare.
+  JointVector safe_output{};
 };
 
 }  // namespace skillsynth::hal::mock

@@ -41,6 +41,9 @@ safety:
   position_margin_rad: 0.05
   enable_ramp_s: 0.5
   hold_damping_a_s_per_rad: 0.0  # 0 = use kd
+  stall_fault_s: 0.1             # one cycle 50 periods late is a FAULT (bench runs are not RT)
+  lost_frame_tolerance: 2        # a 16-bit counter board answering late twice in a row, at most
+  current_filter_s: 0.01
 
 actuator_defaults:
   # NOMINAL: 128-line quadrature encoder on the motor (512 counts/rev) through a
@@ -75,6 +78,9 @@ actuator_defaults:
     position_max_rad: 1.57
     velocity_max_rad_s: 6.0   # motor no-load speed at 10 V is 12.5 rad/s at the joint
     current_max_a: 0.5        # NOMINAL: small coreless motor, continuous rating class
+    # Reference bound: below the 770 rad/s^2 that 0.5 A gives at standstill
+    # (0.8 N m/A x 0.5 A / 5.2e-4 kg m^2, see the gains below). NOMINAL.
+    acceleration_max_rad_s2: 600.0
   # PD gains, derived for the nominal plant below (same for every joint because
   # the reflected rotor inertia dominates the link inertia):
   #   N = 100, kt = ke = 8e-3 N m/A, R = 20 ohm, J_rotor = 5e-8 kg m^2

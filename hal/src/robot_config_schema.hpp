@@ -46,8 +46,9 @@ inline const std::array<FieldSpec<EncoderConfig>, 5> kEncoderFields{{
      [](const YamlContext& c, const Field& f, EncoderConfig& s) {
        s.counts_per_rev = c.positive(f);
      }},
+    // > 0: the direction of a joint is the encoder's `sign`, never the ratio's.
     {"gear_ratio", true,
-     [](const YamlContext& c, const Field& f, EncoderConfig& s) { s.gear_ratio = c.nonZero(f); }},
+     [](const YamlContext& c, const Field& f, EncoderConfig& s) { s.gear_ratio = c.positive(f); }},
     {"sign", true,
      [](const YamlContext& c, const Field& f, EncoderConfig& s) {
        const std::int64_t v = c.integer(f, -kAnyInt, kAnyInt);
@@ -95,7 +96,12 @@ inline const std::array<FieldSpec<OutputConfig>, 3> kOutputFields{{
      [](const YamlContext& c, const Field& f, OutputConfig& s) { s.max = c.number(f); }},
 }};
 
-inline const std::array<FieldSpec<LimitsConfig>, 4> kLimitsFields{{
+// Times become integer nanoseconds (llround(s * 1e9)) and gains multiply
+// errors: both are bounded so the conversion and the products stay finite.
+inline constexpr double kMaxTimeS = 3600.0;
+inline constexpr double kMaxGain = 1e6;
+
+inline const std::array<FieldSpec<LimitsConfig>, 8> kLimitsFields{{
     {"position_min_rad", true,
      [](const YamlContext& c, const Field& f, LimitsConfig& s) {
        s.position_min_rad = c.number(f);
@@ -112,16 +118,32 @@ inline const std::array<FieldSpec<LimitsConfig>, 4> kLimitsFields{{
      [](const YamlContext& c, const Field& f, LimitsConfig& s) {
        s.current_max_a = c.positive(f);
      }},
+    {"acceleration_max_rad_s2", false,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.acceleration_max_rad_s2 = c.positive(f);
+     }},
+    {"current_fault_a", false,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.current_fault_a = c.positive(f);
+     }},
+    {"i2t_continuous_a", false,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.i2t_continuous_a = c.positive(f);
+     }},
+    {"i2t_peak_time_s", false,
+     [](const YamlContext& c, const Field& f, LimitsConfig& s) {
+       s.i2t_peak_time_s = c.positiveAtMost(f, kMaxTimeS);
+     }},
 }};
 
 inline const std::array<FieldSpec<PdGainsConfig>, 2> kGainsFields{{
     {"kp_a_per_rad", true,
      [](const YamlContext& c, const Field& f, PdGainsConfig& s) {
-       s.kp_a_per_rad = c.nonNegative(f);
+       s.kp_a_per_rad = c.nonNegativeAtMost(f, kMaxGain);
      }},
     {"kd_a_s_per_rad", true,
      [](const YamlContext& c, const Field& f, PdGainsConfig& s) {
-       s.kd_a_s_per_rad = c.nonNegative(f);
+       s.kd_a_s_per_rad = c.nonNegativeAtMost(f, kMaxGain);
      }},
 }};
 
@@ -164,10 +186,10 @@ inline const std::array<FieldSpec<PlantConfig>, 9> kPlantFields{{
 
 // --- robot-wide sections ---------------------------------------------------------
 
-inline const std::array<FieldSpec<SafetyConfig>, 8> kSafetyFields{{
+inline const std::array<FieldSpec<SafetyConfig>, 11> kSafetyFields{{
     {"setpoint_timeout_s", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
-       s.setpoint_timeout_s = c.positive(f);
+       s.setpoint_timeout_s = c.positiveAtMost(f, kMaxTimeS);
      }},
     {"overrun_fault_limit", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
@@ -179,7 +201,7 @@ inline const std::array<FieldSpec<SafetyConfig>, 8> kSafetyFields{{
      }},
     {"stuck_encoder_time_s", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
-       s.stuck_encoder_time_s = c.positive(f);
+       s.stuck_encoder_time_s = c.positiveAtMost(f, kMaxTimeS);
      }},
     {"stuck_encoder_current_a", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
@@ -189,13 +211,30 @@ inline const std::array<FieldSpec<SafetyConfig>, 8> kSafetyFields{{
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
        s.position_margin_rad = c.nonNegative(f);
      }},
+    // > 0: a zero would silently switch the ramp off (the velocity and
+    // acceleration limits still bound the reference, but not its jerk).
     {"enable_ramp_s", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
-       s.enable_ramp_s = c.nonNegative(f);
+       s.enable_ramp_s = c.positiveAtMost(f, kMaxTimeS);
      }},
     {"hold_damping_a_s_per_rad", false,
      [](const YamlContext& c, const Field& f, SafetyConfig& s) {
-       s.hold_damping_a_s_per_rad = c.nonNegative(f);
+       s.hold_damping_a_s_per_rad = c.nonNegativeAtMost(f, kMaxGain);
+     }},
+    {"stall_fault_s", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.stall_fault_s = c.positiveAtMost(f, 10.0);
+       if (s.stall_fault_s < 1e-3) {
+         c.fail(f, "must be at least 0.001 s");
+       }
+     }},
+    {"lost_frame_tolerance", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.lost_frame_tolerance = static_cast<unsigned>(c.integer(f, 0, 1000));
+     }},
+    {"current_filter_s", false,
+     [](const YamlContext& c, const Field& f, SafetyConfig& s) {
+       s.current_filter_s = c.positiveAtMost(f, 1.0);
      }},
 }};
 

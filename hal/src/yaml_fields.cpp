@@ -117,6 +117,22 @@ double YamlContext::nonNegative(const Field& field) const {
   return v;
 }
 
+double YamlContext::positiveAtMost(const Field& field, double max) const {
+  const double v = positive(field);
+  if (!(v <= max)) {
+    fail(field, "must be <= " + formatNumber(max) + ", got " + formatNumber(v));
+  }
+  return v;
+}
+
+double YamlContext::nonNegativeAtMost(const Field& field, double max) const {
+  const double v = nonNegative(field);
+  if (!(v <= max)) {
+    fail(field, "must be <= " + formatNumber(max) + ", got " + formatNumber(v));
+  }
+  return v;
+}
+
 double YamlContext::nonZero(const Field& field) const {
   const double v = number(field);
   if (v == 0.0) {

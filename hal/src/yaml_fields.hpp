@@ -45,6 +45,10 @@ class YamlContext {
   [[nodiscard]] double positive(const Field& field) const;     ///< number > 0
   [[nodiscard]] double nonNegative(const Field& field) const;  ///< number >= 0
   [[nodiscard]] double nonZero(const Field& field) const;      ///< number != 0
+  /// number in (0, max]: times (converted to ns) and gains must stay bounded.
+  [[nodiscard]] double positiveAtMost(const Field& field, double max) const;
+  /// number in [0, max].
+  [[nodiscard]] double nonNegativeAtMost(const Field& field, double max) const;
   /// A plain decimal integer in [lo, hi].
   [[nodiscard]] std::int64_t integer(const Field& field, std::int64_t lo, std::int64_t hi) const;
   /// A name usable as a CSV column and DDS field: [A-Za-z_][A-Za-z0-9_]*, at most 63 characters.

@@ -12,20 +12,33 @@
 // bench plant. --check-config validates the description and its bus set-up
 // and prints each bus's worst-case load without touching hardware.
 //
+// Exit paths: SIGINT and SIGTERM are blocked in every thread before the first
+// one is spawned and taken here only (sigtimedwait in the main thread). From
+// the moment the HAL has started, a SafeStop guard owns the order of the way
+// out, whichever way it is (end of run, signal, exception in start-up, FAULT):
+// the RT thread's last cycle writes the safe outputs, the HAL is stopped,
+// and only then are the comms thread and DDS torn down.
+//
 // Exit status: 0 success; 1 the run failed (RT set-up refused without
 // --allow-non-rt, a fault was reached, the HAL did not start, a CAN
 // interface does not exist); 2 bad usage or bad input (arguments, robot
 // description, a bus above max_bus_load).
 
+#include <signal.h>
+#include <time.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,11 +67,61 @@ namespace can = skillsynth::can;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void onSignal(int /*signal*/) {
-  g_interrupted.store(true);
+// The signals that end a run. Blocked process-wide before any thread exists
+// (threads inherit the mask), so none can land in the RT thread or in a DDS
+// thread; the main thread takes them synchronously.
+sigset_t stopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
 }
+
+void blockStopSignals() {
+  const sigset_t set = stopSignals();
+  if (const int err = pthread_sigmask(SIG_BLOCK, &set, nullptr); err != 0) {
+    throw std::runtime_error(std::string("pthread_sigmask: ") + std::strerror(err));
+  }
+}
+
+/// Waits up to `timeout` for SIGINT/SIGTERM; returns the signal or 0.
+int waitForStopSignal(std::chrono::milliseconds timeout) {
+  const sigset_t set = stopSignals();
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(timeout.count() / 1000);
+  ts.tv_nsec = static_cast<long>((timeout.count() % 1000) * 1'000'000);
+  const int sig = sigtimedwait(&set, nullptr, &ts);
+  return sig > 0 ? sig : 0;
+}
+
+/// The way out once the HAL has started: RT loop's final safe cycle (in
+/// CyclicExecutive::stop: the RT thread writes the safe outputs before it
+/// ends), then the HAL stopped. Runs at most once, from release() or the
+/// destructor, so every exit path (return, exception) passes through it
+/// before the comms thread and DDS are torn down.
+class SafeStop {
+ public:
+  SafeStop(rt::CyclicExecutive& executive, hal::HardwareInterface& hardware) noexcept
+      : executive_(executive), hardware_(hardware) {}
+  ~SafeStop() { release(); }
+  SafeStop(const SafeStop&) = delete;
+  SafeStop& operator=(const SafeStop&) = delete;
+
+  void release() noexcept {
+    if (done_) {
+      return;
+    }
+    done_ = true;
+    executive_.stop();
+    hardware_.stop();
+  }
+
+ private:
+  rt::CyclicExecutive& executive_;
+  hal::HardwareInterface& hardware_;
+  bool done_ = false;
+};
 
 struct Arguments {
   std::string robot = "config/gifu_hand.yaml";
@@ -76,8 +139,9 @@ struct Arguments {
   bool allow_non_rt = false;
   bool free_run = false;
   bool json = false;
-  int priority = -1;  // -1: from the robot description
-  int cpu = -2;       // -2: from the robot description
+  bool auto_enable = false;  // --auto-enable: the built-in reference enables by itself
+  int priority = -1;         // -1: from the robot description
+  int cpu = -2;              // -2: from the robot description
   double step_rad = 0.2;
   double sine_amplitude_rad = 0.2;
   double sine_hz = 0.5;
@@ -188,7 +252,19 @@ int run(const Arguments& args) {
     config.cpu = args.cpu;
   }
 
+  // --source reference enables the robot by itself: on the bench mock (and
+  // the simulated CAN buses) by default, on real hardware only when the
+  // operator says so.
+  const bool auto_enable = args.hal == "mock" || args.can_sim || args.auto_enable;
+  if (args.source == "reference" && !auto_enable) {
+    std::fprintf(stderr,
+                 "skillsynth-rt: --source reference on --hal %s enables the robot by itself: "
+                 "pass --auto-enable to allow it\n",
+                 args.hal.c_str());
+    return kExitBadInput;
+  }
   rt::ReferenceOptions ref_options;
+  ref_options.auto_enable = auto_enable;
   ref_options.kind = args.reference == "sine" ? rt::ReferenceKind::kSine : rt::ReferenceKind::kStep;
   ref_options.step_rad = args.step_rad;
   ref_options.amplitude_rad = args.sine_amplitude_rad;
@@ -287,6 +363,8 @@ int run(const Arguments& args) {
     std::fprintf(stderr, "skillsynth-rt: hal %s did not start: %s\n", args.hal.c_str(), e.what());
     return kExitFailed;
   }
+  // From here every way out passes through the guard first.
+  SafeStop safe_stop(*executive, *hardware);
 
   const rt::RtSetupReport thread_setup = executive->start(args.allow_non_rt);
   for (const rt::RtStepResult& s : thread_setup.steps) {
@@ -298,7 +376,6 @@ int run(const Arguments& args) {
       std::fprintf(stderr,
                    "skillsynth-rt: not running without real-time guarantees "
                    "(pass --allow-non-rt for bench work)\n");
-      hardware->stop();
       return kExitFailed;
     }
   }
@@ -307,30 +384,39 @@ int run(const Arguments& args) {
                  "skillsynth-rt: warning: running WITHOUT real-time guarantees "
                  "(--allow-non-rt); latency figures are not those of an RT box\n");
   }
-  if (use_dds) {
-    comms->start();  // non-RT thread; throws naming the DDS call that failed
-  } else if (!args.free_run) {
-    reference->start();
+  try {
+    if (use_dds) {
+      comms->start();  // non-RT thread; throws naming the DDS call that failed
+    } else if (!args.free_run) {
+      reference->start();
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
+    safe_stop.release();
+    if (comms) {
+      comms->stop();
+    }
+    return kExitFailed;
   }
 
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
   const auto t_end = std::chrono::steady_clock::now() + std::chrono::nanoseconds(duration_ns);
-  while (!g_interrupted.load()) {
-    if (executive->waitForEnd(std::chrono::milliseconds(50))) {
+  int stop_signal = 0;
+  while (stop_signal == 0) {
+    if (executive->waitForEnd(std::chrono::milliseconds(1))) {
       break;
     }
     const bool until_signal = use_dds && !args.duration_given;
     if (!args.free_run && !until_signal && std::chrono::steady_clock::now() >= t_end) {
       break;
     }
+    stop_signal = waitForStopSignal(std::chrono::milliseconds(50));
   }
-  executive->stop();
+  // Safe outputs and the HAL stopped before anything else goes away.
+  safe_stop.release();
   if (comms) {
     comms->stop();
   }
   reference->stop();
-  hardware->stop();
   dma_hold.release();
 
   rt::RunReport report;
@@ -349,6 +435,14 @@ int run(const Arguments& args) {
     report.setpoints_rejected = c.setpoints_rejected;
   }
   rt::fillFromExecutive(report, *executive, controller->status(), config);
+  report.stop_signal = stop_signal;
+  report.final_outputs_safe = executive->stats().final_safe_cycle;
+  // Only the bench mock can say what its actuators got last; on other
+  // backends the report says the final safe cycle was written.
+  for (std::size_t i = 0; mock && i < mock->actuatorCount(); ++i) {
+    report.final_outputs_safe =
+        report.final_outputs_safe && mock->appliedOutput(i) == mock->safeOutput(i);
+  }
 
   try {
     if (!args.histogram_path.empty()) {
@@ -421,6 +515,9 @@ int main(int argc, char** argv) {
                "run even when an RT set-up step is refused (bench work)");
   app.add_flag("--free-run", args.free_run, "no sleep: simulated time, as fast as the CPU goes");
   app.add_flag("--json", args.json, "print the report JSON on stdout");
+  app.add_flag("--auto-enable", args.auto_enable,
+               "--source reference: let the built-in reference enable the robot (implied on "
+               "--hal mock; required on real hardware)");
   app.add_option("--priority", args.priority,
                  "SCHED_FIFO priority (default: rt_priority of the robot description)")
       ->check(CLI::Range(1, 99));
@@ -467,6 +564,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
+    blockStopSignals();  // before any thread exists: every thread inherits the mask
     return run(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());

@@ -3,7 +3,9 @@
 
 #include "skillsynth/rt/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -14,6 +16,7 @@
 #include "skillsynth/rt/fault_monitor.hpp"
 #include "skillsynth/rt/joint_reference.hpp"
 #include "skillsynth/rt/pd_controller.hpp"
+#include "skillsynth/rt/reference_limiter.hpp"
 #include "skillsynth/rt/safety_supervisor.hpp"
 #include "skillsynth/rt/setpoint_interpolator.hpp"
 #include "skillsynth/rt/velocity_filter.hpp"
@@ -21,8 +24,23 @@
 namespace skillsynth::rt {
 namespace {
 
+// Loader-validated times are at most an hour; the clamp keeps llround defined
+// for a config built in code.
 std::int64_t secondsToNs(double s) {
-  return static_cast<std::int64_t>(std::llround(s * 1e9));
+  return static_cast<std::int64_t>(std::llround(std::clamp(s, 0.0, 1e9) * 1e9));
+}
+
+// A stream's stamps may not leap further than this between two setpoints.
+constexpr std::int64_t kMaxStampLeapNs = 3'600'000'000'000;
+
+// Cycles of outage after which the counter may have moved half its range at
+// twice the velocity limit: the unwrap can no longer tell which way it went.
+std::uint32_t bridgeableCycles(const hal::ActuatorConfig& a, double period_s) {
+  const double rad_per_count = std::abs(hal::EncoderDecoder(a.encoder).radPerCount());
+  const double half_range = std::ldexp(1.0, static_cast<int>(a.encoder.counter_bits) - 1);
+  const double counts_per_cycle = 2.0 * a.limits.velocity_max_rad_s * period_s / rad_per_count;
+  const double cycles = std::floor(half_range / std::max(counts_per_cycle, 1e-9));
+  return static_cast<std::uint32_t>(std::clamp(cycles, 1.0, 1e9));
 }
 
 void checkConfig(const hal::RobotConfig& config) {
@@ -45,6 +63,7 @@ struct Controller::Impl {
   Impl(const hal::RobotConfig& config, const ControllerOptions& options)
       : joint_count(static_cast<std::uint32_t>(config.actuators.size())),
         setpoint_timeout_ns(secondsToNs(config.safety.setpoint_timeout_s)),
+        lost_frame_tolerance(config.safety.lost_frame_tolerance),
         period_s(static_cast<double>(config.period_ns) * 1e-9),
         interpolator(options.interpolation, joint_count, setpoint_timeout_ns),
         ramp(config.safety.enable_ramp_s),
@@ -62,11 +81,19 @@ struct Controller::Impl {
                                  : a.gains.kd_a_s_per_rad;
       tracking[i] = PdController(gains, a.limits.current_max_a);
       holding[i] = PdController(PdGains{a.gains.kp_a_per_rad, hold_kd}, a.limits.current_max_a);
+      limiters[i] = ReferenceLimiter(a.limits.velocity_max_rad_s,
+                                     hal::accelerationMaxRadS2(a.limits), period_s);
+      feedforward_max_a[i] = a.limits.current_max_a;
+      bridge_cycles[i] = bridgeableCycles(a, period_s);
+      position_known[i] = true;
     }
   }
 
-  void decode(const hal::SensorFrame& sensors, std::int64_t now_ns) noexcept;
-  void checkFaults(bool frame_ok, bool overrun_fault, std::int64_t now_ns) noexcept;
+  void decode(const hal::SensorFrame& sensors, hal::HalStatus hal_status,
+              std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool allPositionsKnown() const noexcept;
+  void checkFaults(hal::HalStatus hal_status, const CycleTiming& timing,
+                   std::int64_t now_ns) noexcept;
   void takeSetpoint(std::int64_t now_ns) noexcept;
   void superviseStream(std::int64_t now_ns) noexcept;
   void computeCommand(std::int64_t now_ns) noexcept;
@@ -74,6 +101,7 @@ struct Controller::Impl {
   // Fixed after construction.
   std::uint32_t joint_count;
   std::int64_t setpoint_timeout_ns;
+  std::uint32_t lost_frame_tolerance;
   double period_s;
   std::vector<hal::EncoderDecoder> decoders;  // sized once, never grows
   hal::PerJoint<hal::AdcConfig> adc{};
@@ -81,6 +109,10 @@ struct Controller::Impl {
   hal::PerJoint<VelocityFilter> filters{};
   hal::PerJoint<PdController> tracking{};
   hal::PerJoint<PdController> holding{};
+  hal::PerJoint<ReferenceLimiter> limiters{};
+  hal::JointVector feedforward_max_a{};
+  hal::JointVector safe_output{};
+  hal::PerJoint<std::uint32_t> bridge_cycles{};
 
   // The pieces with state.
   SetpointInterpolator interpolator;
@@ -89,8 +121,12 @@ struct Controller::Impl {
   SafetySupervisor supervisor;
 
   // Measurements of the last cycle.
-  bool sensors_valid = false;
-  std::int64_t last_read_ns = 0;  // sampling time of the last valid read
+  bool sensors_valid = false;                            // every actuator has delivered once
+  hal::PerJoint<bool> have_data{};                       // this actuator has delivered once
+  hal::PerJoint<std::int64_t> last_read_ns{};            // its sampling time of the last fresh read
+  hal::PerJoint<hal::ActuatorStatus> actuator_status{};  // this cycle's, as the checks see it
+  hal::PerJoint<std::uint32_t> lost_frames{};            // consecutive cycles without data
+  hal::PerJoint<bool> position_known{};  // false: an outage the unwrap cannot bridge
   hal::PerJoint<std::uint32_t> last_counts{};
   hal::PerJoint<JointMeasurement> measured{};
   hal::JointVector current_a{};
@@ -106,6 +142,10 @@ struct Controller::Impl {
   std::int64_t in_force_stamp_ns = 0;
   std::int64_t in_force_applied_ns = 0;
   std::uint64_t setpoints_applied = 0;
+  std::uint64_t setpoints_refused = 0;
+  std::uint64_t reference_limited_cycles = 0;
+  bool stream_stamp_valid = false;  // stream_stamp_ns holds the stream's last stamp
+  std::int64_t stream_stamp_ns = 0;
 
   // Supervisor bookkeeping.
   std::uint64_t seen_enable_epoch = 0;
@@ -122,25 +162,53 @@ struct Controller::Impl {
   StatusSnapshot status{};
 };
 
-void Controller::Impl::decode(const hal::SensorFrame& sensors, std::int64_t now_ns) noexcept {
-  const bool first = !sensors_valid;
-  // The encoder difference spans the time since the previous valid read: one
-  // period on time, more after a late cycle or skipped periods.
-  // Measured between the frames' sampling stamps when the HAL provides them:
-  // the wake-up jitter of the RT thread is not motion (a bench mock samples on
-  // its simulated clock, a board on CLOCK_MONOTONIC at the read).
+void Controller::Impl::decode(const hal::SensorFrame& sensors, hal::HalStatus hal_status,
+                              std::int64_t now_ns) noexcept {
+  // A whole-frame failure is every actuator's: a timeout delivered nothing
+  // (lost frames, tolerated), any other failure is an error of the device.
+  const bool frame_usable =
+      hal_status == hal::HalStatus::kOk && sensors.actuator_count == joint_count;
+  const hal::ActuatorStatus frame_status = hal_status == hal::HalStatus::kTimeout
+                                               ? hal::ActuatorStatus::kNoData
+                                               : hal::ActuatorStatus::kDeviceError;
+  // The encoder difference spans the time since the actuator's previous
+  // fresh read, measured between the frames' sampling stamps when the HAL
+  // provides them: the wake-up jitter of the RT thread is not motion (a bench
+  // mock samples on its simulated clock, a board on CLOCK_MONOTONIC).
   const std::int64_t sample_ns =
       sensors.stamp_ns != 0 ? static_cast<std::int64_t>(sensors.stamp_ns) : now_ns;
-  const std::int64_t elapsed_ns = sample_ns - last_read_ns;
-  const double elapsed_s = elapsed_ns > 0 ? static_cast<double>(elapsed_ns) * 1e-9 : period_s;
-  last_read_ns = sample_ns;
+  bool all_have_data = true;
   for (std::uint32_t i = 0; i < joint_count; ++i) {
-    const std::uint32_t counts = sensors.encoder_counts[i];
+    const hal::ActuatorStatus st = frame_usable ? sensors.status[i] : frame_status;
+    actuator_status[i] = st;
     JointMeasurement& m = measured[i];
     m.command_a = command_a[i];  // what the motor got during the cycle that ended
-    m.adc_saturated = hal::isAdcSaturated(adc[i], sensors.adc_codes[i]);
+    if (st == hal::ActuatorStatus::kNoData || st == hal::ActuatorStatus::kDeviceError) {
+      // Nothing usable: the last measurement stands, and it does not move.
+      if (lost_frames[i] < std::numeric_limits<std::uint32_t>::max()) {
+        ++lost_frames[i];
+      }
+      m.step_rad = 0.0;
+      m.counts_changed = true;  // a lost frame is not a stuck encoder
+      all_have_data = all_have_data && have_data[i];
+      continue;
+    }
+    const std::uint32_t counts = sensors.encoder_counts[i];
+    m.adc_saturated =
+        st == hal::ActuatorStatus::kSaturated || hal::isAdcSaturated(adc[i], sensors.adc_codes[i]);
     current_a[i] = hal::currentFromAdcCode(adc[i], sensors.adc_codes[i]);
-    if (first) {
+    monitor.trackCurrent(i, current_a[i]);
+    const std::int64_t elapsed_ns = sample_ns - last_read_ns[i];
+    const double elapsed_s = elapsed_ns > 0 ? static_cast<double>(elapsed_ns) * 1e-9 : period_s;
+    last_read_ns[i] = sample_ns;
+    const bool bridged = lost_frames[i] < bridge_cycles[i];
+    if (!have_data[i] || !bridged) {
+      // First data, or after an outage the unwrap cannot bridge: the counter
+      // is taken as at start-up, and in the second case the angle is not
+      // trusted until an operator re-references it (reset in DISABLED).
+      if (have_data[i]) {
+        position_known[i] = false;
+      }
       decoders[i].reset(counts);
       m.position_rad = decoders[i].positionRad();
       filters[i].reset(m.position_rad);
@@ -155,27 +223,65 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, std::int64_t now_
       m.counts_changed = counts != last_counts[i];
     }
     last_counts[i] = counts;
+    lost_frames[i] = 0;
+    have_data[i] = true;
   }
-  sensors_valid = true;
+  if (all_have_data) {
+    sensors_valid = true;
+  }
 }
 
-void Controller::Impl::checkFaults(bool frame_ok, bool overrun_fault,
+bool Controller::Impl::allPositionsKnown() const noexcept {
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    if (!position_known[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void Controller::Impl::checkFaults(hal::HalStatus hal_status, const CycleTiming& timing,
                                    std::int64_t now_ns) noexcept {
   const SafetyState s = supervisor.state();
   if (s == SafetyState::kInit || s == SafetyState::kFault || s == SafetyState::kEstop) {
     monitor.resetTimers();
     return;
   }
-  if (!frame_ok) {
+  // Whole-HAL failures name no actuator (joint 0); a timeout is lost frames.
+  if (hal_status == hal::HalStatus::kDeviceError || hal_status == hal::HalStatus::kNotStarted) {
     supervisor.raiseFault(FaultCode::kHalError, 0);
     return;
   }
-  if (overrun_fault) {
+  if (timing.clock_error) {
+    supervisor.raiseFault(FaultCode::kClockError, 0);
+    return;
+  }
+  if (monitor.stallFault(timing.late_ns)) {
+    supervisor.raiseFault(FaultCode::kStall, 0);
+    return;
+  }
+  if (monitor.overrunFault(timing.overrun)) {
     supervisor.raiseFault(FaultCode::kOverruns, 0);
     return;
   }
   const bool armed = supervisor.outputsActive();
   for (std::uint32_t i = 0; i < joint_count; ++i) {
+    const hal::ActuatorStatus st = actuator_status[i];
+    if (st == hal::ActuatorStatus::kDeviceError && hal_status == hal::HalStatus::kOk) {
+      supervisor.raiseFault(FaultCode::kHalError, i);
+      return;
+    }
+    if (lost_frames[i] > lost_frame_tolerance) {
+      supervisor.raiseFault(FaultCode::kLostFrames, i);
+      return;
+    }
+    if (armed && !position_known[i]) {
+      supervisor.raiseFault(FaultCode::kPositionUnknown, i);
+      return;
+    }
+    if (lost_frames[i] > 0) {
+      continue;  // stale values: nothing new to judge
+    }
     const FaultCode code = monitor.checkJoint(i, measured[i], armed, now_ns);
     if (code != FaultCode::kNone) {
       supervisor.raiseFault(code, i);
@@ -189,7 +295,11 @@ void Controller::Impl::takeSetpoint(std::int64_t now_ns) noexcept {
     return;
   }
   offer_pending = false;
-  ++setpoints_applied;
+  // Counted only where it can act: a setpoint in DISABLED, HOLD or FAULT is
+  // received, not applied.
+  if (supervisor.state() == SafetyState::kEnabled) {
+    ++setpoints_applied;
+  }
   in_force_sequence = pending_sequence;
   in_force_stamp_ns = pending_stamp_ns;
   in_force_applied_ns = now_ns;
@@ -212,6 +322,9 @@ void Controller::Impl::superviseStream(std::int64_t now_ns) noexcept {
     }
     stream_active = has_offer && age_ns <= setpoint_timeout_ns;
     ramp.stop();
+    for (std::uint32_t i = 0; i < joint_count; ++i) {
+      limiters[i].reset(measured[i].position_rad);
+    }
   }
   if (supervisor.state() == SafetyState::kEnabled && stream_active &&
       age_ns > setpoint_timeout_ns) {
@@ -244,9 +357,20 @@ void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
           reference[i] = {enable_start_rad[i], 0.0, 0.0};
         }
       }
-      for (std::uint32_t i = 0; i < joint_count; ++i) {
-        command_a[i] = tracking[i].currentA(reference[i], measured[i].position_rad,
-                                            measured[i].velocity_rad_s);
+      {
+        bool any_limited = false;
+        for (std::uint32_t i = 0; i < joint_count; ++i) {
+          bool limited = false;
+          reference[i] = limiters[i].step(reference[i], limited);
+          any_limited = any_limited || limited;
+          reference[i].feedforward_a =
+              std::clamp(reference[i].feedforward_a, -feedforward_max_a[i], feedforward_max_a[i]);
+          command_a[i] = tracking[i].currentA(reference[i], measured[i].position_rad,
+                                              measured[i].velocity_rad_s);
+        }
+        if (any_limited) {
+          ++reference_limited_cycles;
+        }
       }
       break;
     case SafetyState::kHold:
@@ -274,7 +398,19 @@ Controller::Controller(const hal::RobotConfig& config, const ControllerOptions& 
 Controller::~Controller() = default;
 
 void Controller::applyCommand(const Command& command) noexcept {
-  impl_->supervisor.applyCommand(command.kind);
+  Impl& d = *impl_;
+  const bool known = d.allPositionsKnown();
+  if (command.kind == CommandKind::kEnable && !known) {
+    // Refused: a joint's angle is not trusted after an outage (see decode).
+  } else if (command.kind == CommandKind::kReset && !known &&
+             d.supervisor.state() == SafetyState::kDisabled) {
+    // The operator's re-reference: the counters as they read now are the angles.
+    for (std::uint32_t i = 0; i < d.joint_count; ++i) {
+      d.position_known[i] = true;
+    }
+  } else {
+    d.supervisor.applyCommand(command.kind);
+  }
   if (command.kind == CommandKind::kReset) {
     impl_->monitor.resetTimers();
   }
@@ -284,8 +420,50 @@ void Controller::applyCommand(const Command& command) noexcept {
   impl_->status.fault_joint = impl_->supervisor.faultJoint();
 }
 
-void Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept {
+void Controller::setSafeOutputs(const hal::CyclicIo& io) noexcept {
+  for (std::uint32_t i = 0; i < impl_->joint_count; ++i) {
+    impl_->safe_output[i] = io.safeOutput(i);
+  }
+}
+
+void Controller::safeOutputs(hal::OutputFrame& outputs) const noexcept {
+  outputs.actuator_count = impl_->joint_count;
+  for (std::uint32_t i = 0; i < impl_->joint_count; ++i) {
+    outputs.output[i] = impl_->safe_output[i];
+  }
+}
+
+ActuatorHealth Controller::health(std::size_t i) const noexcept {
+  const Impl& d = *impl_;
+  if (i >= d.joint_count) {
+    return {};
+  }
+  const auto j = static_cast<std::uint32_t>(i);
+  const double budget = d.monitor.i2tBudgetA2s(j);
+  return ActuatorHealth{d.lost_frames[i], d.position_known[i], d.monitor.filteredCurrentA(j),
+                        budget > 0.0 ? d.monitor.i2tA2s(j) / budget : 0.0};
+}
+
+bool Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept {
   Impl& d = *impl_;
+  // A new enable starts a new stream, possibly from another host's clock.
+  if (d.supervisor.enableEpoch() != d.seen_enable_epoch) {
+    d.stream_stamp_valid = false;
+  }
+  // Stamps are CLOCK_MONOTONIC values: never negative, strictly increasing
+  // within a stream, and no leap of more than an hour. Both operands are
+  // non-negative, so the difference cannot overflow.
+  const bool plausible =
+      setpoint.stamp_ns >= 0 &&
+      (!d.stream_stamp_valid || (setpoint.stamp_ns > d.stream_stamp_ns &&
+                                 setpoint.stamp_ns - d.stream_stamp_ns <= kMaxStampLeapNs));
+  if (!plausible) {
+    ++d.setpoints_refused;
+    d.status.setpoints_refused = d.setpoints_refused;
+    return false;
+  }
+  d.stream_stamp_valid = true;
+  d.stream_stamp_ns = setpoint.stamp_ns;
   d.has_offer = true;
   d.offered_ns = now_ns;
   d.offer_pending = true;
@@ -295,24 +473,28 @@ void Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) no
   if (!d.pending_is_hold) {
     d.interpolator.push(setpoint, now_ns);
   }
+  return true;
 }
 
 void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_status, bool overrun,
                        std::int64_t now_ns, hal::OutputFrame& outputs,
                        StateSample& state) noexcept {
+  cycle(sensors, hal_status, CycleTiming{overrun, 0, false}, now_ns, outputs, state);
+}
+
+void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_status,
+                       const CycleTiming& timing, std::int64_t now_ns, hal::OutputFrame& outputs,
+                       StateSample& state) noexcept {
   Impl& d = *impl_;
   ++d.status.cycles;
-  if (overrun) {
+  if (timing.overrun) {
     ++d.status.overruns;
   }
-  const bool overrun_fault = d.monitor.overrunFault(overrun);
-  const bool frame_ok =
-      hal_status == hal::HalStatus::kOk && sensors.actuator_count == d.joint_count;
-  if (frame_ok) {
-    d.decode(sensors, now_ns);
+  d.decode(sensors, hal_status, now_ns);
+  if (d.sensors_valid) {
     d.supervisor.sensorsValid();
   }
-  d.checkFaults(frame_ok, overrun_fault, now_ns);
+  d.checkFaults(hal_status, timing, now_ns);
   d.takeSetpoint(now_ns);
   d.superviseStream(now_ns);
   d.computeCommand(now_ns);
@@ -320,7 +502,8 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
   const bool active = d.supervisor.outputsActive();
   outputs.actuator_count = d.joint_count;
   for (std::uint32_t i = 0; i < d.joint_count; ++i) {
-    outputs.output[i] = active ? hal::outputFromCurrent(d.output[i], d.command_a[i]) : 0.0;
+    outputs.output[i] =
+        active ? hal::outputFromCurrent(d.output[i], d.command_a[i]) : d.safe_output[i];
   }
 
   state.cycle = d.status.cycles;
@@ -342,6 +525,8 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
   d.status.fault = d.supervisor.fault();
   d.status.fault_joint = d.supervisor.faultJoint();
   d.status.setpoints_applied = d.setpoints_applied;
+  d.status.setpoints_refused = d.setpoints_refused;
+  d.status.reference_limited_cycles = d.reference_limited_cycles;
 }
 
 const StatusSnapshot& Controller::status() const noexcept {

@@ -1,5 +1,6 @@
 #include "skillsynth/rt/fault_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -21,7 +22,18 @@ FaultMonitor::FaultMonitor(const hal::RobotConfig& config) {
     velocity_max_rad_s_[i] = limits.velocity_max_rad_s;
     stuck_current_a_[i] = safety.stuck_encoder_current_a > 0.0 ? safety.stuck_encoder_current_a
                                                                : 0.5 * limits.current_max_a;
+    current_fault_a_[i] = hal::currentFaultA(limits);
+    const double continuous_a = hal::i2tContinuousA(limits);
+    i2t_continuous_a2_[i] = continuous_a * continuous_a;
+    i2t_budget_a2s_[i] =
+        std::max(limits.current_max_a * limits.current_max_a - i2t_continuous_a2_[i], 0.0) *
+        limits.i2t_peak_time_s;
   }
+  period_s_ = static_cast<double>(config.period_ns) * 1e-9;
+  // Exact discretisation of a first-order lag at the loop period.
+  current_alpha_ =
+      safety.current_filter_s > 0.0 ? 1.0 - std::exp(-period_s_ / safety.current_filter_s) : 1.0;
+  stall_ns_ = static_cast<std::int64_t>(std::llround(safety.stall_fault_s * 1e9));
   encoder_jump_rad_ = safety.encoder_jump_rad;
   stuck_time_ns_ = static_cast<std::int64_t>(std::llround(safety.stuck_encoder_time_s * 1e9));
   overrun_limit_ = safety.overrun_fault_limit;
@@ -47,22 +59,49 @@ FaultCode FaultMonitor::checkJoint(std::uint32_t joint, const JointMeasurement& 
     stuck_timing_[joint] = true;
   }
 
+  const double i_f = filtered_current_a_[joint];
+  const double spent = i2t_a2s_[joint];
   if (m.adc_saturated) {
     return FaultCode::kAdcSaturation;
   }
-  if (std::abs(m.step_rad) > encoder_jump_rad_) {
+  if (!(std::abs(i_f) <= current_fault_a_[joint])) {
+    return FaultCode::kCurrentLimit;
+  }
+  if (!(spent <= i2t_budget_a2s_[joint])) {
+    return FaultCode::kI2t;
+  }
+  if (!(std::abs(m.step_rad) <= encoder_jump_rad_)) {
     return FaultCode::kEncoderJump;
   }
-  if (m.position_rad < position_low_rad_[joint] || m.position_rad > position_high_rad_[joint]) {
+  if (!(m.position_rad >= position_low_rad_[joint] &&
+        m.position_rad <= position_high_rad_[joint])) {
     return FaultCode::kPositionLimit;
   }
-  if (std::abs(m.velocity_rad_s) > velocity_max_rad_s_[joint]) {
+  if (!(std::abs(m.velocity_rad_s) <= velocity_max_rad_s_[joint])) {
     return FaultCode::kVelocityLimit;
   }
   if (stuck_condition && now_ns - stuck_since_ns_[joint] >= stuck_time_ns_) {
     return FaultCode::kEncoderStuck;
   }
   return FaultCode::kNone;
+}
+
+void FaultMonitor::trackCurrent(std::uint32_t joint, double current_a) noexcept {
+  if (joint >= joint_count_) {
+    return;
+  }
+  double& i_f = filtered_current_a_[joint];
+  double& spent = i2t_a2s_[joint];
+  if (std::isnan(current_a)) {
+    // Not a measurement: counts as over every limit until a real one comes.
+    i_f = current_a;
+    return;
+  }
+  if (std::isnan(i_f)) {
+    i_f = current_a;
+  }
+  i_f += current_alpha_ * (current_a - i_f);
+  spent = std::max(spent + (i_f * i_f - i2t_continuous_a2_[joint]) * period_s_, 0.0);
 }
 
 void FaultMonitor::resetTimers() noexcept {

@@ -19,6 +19,7 @@ SetpointLimits setpointLimitsFrom(const hal::RobotConfig& config) {
     limits.position_min_rad[i] = l.position_min_rad;
     limits.position_max_rad[i] = l.position_max_rad;
     limits.velocity_max_rad_s[i] = l.velocity_max_rad_s;
+    limits.current_max_a[i] = l.current_max_a;
   }
   return limits;
 }
@@ -41,6 +42,9 @@ SetpointVerdict validateSetpoint(const Setpoint& setpoint, const SetpointLimits&
       return SetpointVerdict::kNotFinite;
     }
   }
+  if (setpoint.stamp_ns < 0) {
+    return SetpointVerdict::kBadStamp;
+  }
   if (setpoint.sequence <= last_sequence) {
     return SetpointVerdict::kStaleSequence;
   }
@@ -49,7 +53,7 @@ SetpointVerdict validateSetpoint(const Setpoint& setpoint, const SetpointLimits&
   }
   for (std::uint32_t i = 0; i < n; ++i) {
     const double q = setpoint.position_rad[i];
-    if (q < limits.position_min_rad[i] || q > limits.position_max_rad[i]) {
+    if (!(q >= limits.position_min_rad[i] && q <= limits.position_max_rad[i])) {
       if (bad_joint != nullptr) {
         *bad_joint = i;
       }
@@ -57,11 +61,19 @@ SetpointVerdict validateSetpoint(const Setpoint& setpoint, const SetpointLimits&
     }
   }
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (std::abs(setpoint.velocity_rad_s[i]) > limits.velocity_max_rad_s[i]) {
+    if (!(std::abs(setpoint.velocity_rad_s[i]) <= limits.velocity_max_rad_s[i])) {
       if (bad_joint != nullptr) {
         *bad_joint = i;
       }
       return SetpointVerdict::kVelocityLimit;
+    }
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!(std::abs(setpoint.feedforward_a[i]) <= limits.current_max_a[i])) {
+      if (bad_joint != nullptr) {
+        *bad_joint = i;
+      }
+      return SetpointVerdict::kFeedforwardLimit;
     }
   }
   return SetpointVerdict::kOk;

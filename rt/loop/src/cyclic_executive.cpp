@@ -14,16 +14,6 @@ namespace {
 using base::kNsPerS;
 using base::monotonicNs;
 
-void sleepUntil(std::int64_t deadline_ns) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerS);
-  ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerS);
-  // clock_nanosleep returns the error instead of setting errno; a signal
-  // (EINTR) only interrupts the wait, the absolute deadline stays.
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
 struct ThreadFaults {
   std::int64_t minor = 0;
   std::int64_t major = 0;
@@ -37,9 +27,24 @@ ThreadFaults threadFaults() noexcept {
 
 }  // namespace
 
-CyclicExecutive::CyclicExecutive(Controller& controller, hal::HardwareInterface& hal,
+int sleepUntilNs(std::int64_t deadline_ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerS);
+  // clock_nanosleep returns the error instead of setting errno; a signal
+  // (EINTR) only interrupts the wait, the absolute deadline stays. Anything
+  // else means it did not sleep at all: the caller must know.
+  int err = 0;
+  do {
+    err = ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  } while (err == EINTR);
+  return err;
+}
+
+CyclicExecutive::CyclicExecutive(Controller& controller, hal::CyclicIo& hal,
                                  ControllerChannels& channels, const ExecutiveOptions& options)
     : controller_(controller), hal_(hal), channels_(channels), options_(options) {
+  controller_.setSafeOutputs(hal_);
   if (options_.period_ns <= 0) {
     throw std::invalid_argument("cyclic executive: period_ns must be positive, got " +
                                 std::to_string(options_.period_ns));
@@ -121,6 +126,7 @@ void CyclicExecutive::threadMain() noexcept {
          (options_.max_cycles == 0 || stats_.cycles < options_.max_cycles)) {
     runCycle();
   }
+  writeFinalSafeCycle();
   if (hooks_.loop_end != nullptr) {
     hooks_.loop_end(hooks_.context);
   }
@@ -148,6 +154,24 @@ void CyclicExecutive::runOnCallingThread(std::uint64_t cycles) noexcept {
   }
 }
 
+void CyclicExecutive::finishOnCallingThread() noexcept {
+  if (options_.mode != ClockMode::kFreeRun || thread_.joinable() || !loop_begun_) {
+    return;
+  }
+  writeFinalSafeCycle();
+}
+
+void CyclicExecutive::writeFinalSafeCycle() noexcept {
+  if (stats_.final_safe_cycle) {
+    return;
+  }
+  controller_.safeOutputs(outputs_);
+  if (hal_.writeFromRt(outputs_) != hal::HalStatus::kOk) {
+    ++stats_.hal_write_errors;
+  }
+  stats_.final_safe_cycle = true;
+}
+
 void CyclicExecutive::beginLoop() noexcept {
   loop_begun_ = true;
   if (options_.mode == ClockMode::kFreeRun) {
@@ -165,11 +189,16 @@ void CyclicExecutive::runCycle() noexcept {
   const std::int64_t deadline_ns = next_deadline_ns_;
   std::int64_t wake_ns = 0;
   std::int64_t now_ns = 0;
+  CycleTiming timing{pending_overrun_, pending_late_ns_, false};
   if (real_time) {
-    sleepUntil(deadline_ns);
+    if (sleepUntilNs(deadline_ns) != 0) {
+      ++stats_.sleep_errors;
+      timing.clock_error = true;
+    }
     wake_ns = monotonicNs();
     now_ns = options_.control_time == ControlTime::kDeadline ? deadline_ns : wake_ns;
     wakeup_.record(wake_ns - deadline_ns, cycle);
+    timing.late_ns += wake_ns - deadline_ns;
   } else {
     wake_ns = monotonicNs();
     now_ns = deadline_ns;
@@ -178,7 +207,7 @@ void CyclicExecutive::runCycle() noexcept {
   if (hooks_.before_cycle != nullptr) {
     hooks_.before_cycle(hooks_.context, cycle, now_ns);
   }
-  while (channels_.commands.tryPop(command_)) {
+  for (std::uint32_t k = 0; k < kMaxCommandsPerCycle && channels_.commands.tryPop(command_); ++k) {
     controller_.applyCommand(command_);
     ++stats_.commands_applied;
   }
@@ -196,7 +225,10 @@ void CyclicExecutive::runCycle() noexcept {
   const hal::HalStatus input_status = read_status == hal::HalStatus::kOk && pending_write_error_
                                           ? hal::HalStatus::kDeviceError
                                           : read_status;
-  controller_.cycle(sensors_, input_status, pending_overrun_, now_ns, outputs_, state_);
+  if (timing.late_ns > 0 && static_cast<std::uint64_t>(timing.late_ns) > stats_.max_stall_ns) {
+    stats_.max_stall_ns = static_cast<std::uint64_t>(timing.late_ns);
+  }
+  controller_.cycle(sensors_, input_status, timing, now_ns, outputs_, state_);
   const hal::HalStatus write_status = hal_.writeFromRt(outputs_);
   pending_write_error_ = write_status != hal::HalStatus::kOk;
   if (pending_write_error_) {
@@ -228,11 +260,14 @@ void CyclicExecutive::runCycle() noexcept {
   std::int64_t next_ns = deadline_ns + options_.period_ns;
   const std::int64_t done_ns = real_time ? monotonicNs() : deadline_ns + compute_ns;
   pending_overrun_ = done_ns > next_ns;
+  pending_late_ns_ = 0;
   if (pending_overrun_) {
     const std::int64_t missed = (done_ns - next_ns) / options_.period_ns + 1;
     ++stats_.overruns;
     stats_.skipped_periods += static_cast<std::uint64_t>(missed);
     next_ns += missed * options_.period_ns;
+    // The next cycle starts `missed` periods after its slot on the grid.
+    pending_late_ns_ = missed * options_.period_ns;
   }
   next_deadline_ns_ = next_ns;
 }

@@ -107,8 +107,8 @@ void ReferenceSource::beforeCycleHook(void* context, std::uint64_t /*cycle*/,
 void ReferenceSource::pollFromLoop(std::int64_t now_ns) noexcept {
   // Enable once the supervisor has left INIT: an enable sent in INIT could be
   // refused, and the operator's procedure is the same (wait for DISABLED).
-  if (channels_.status.read(status_) && !enable_sent_.load(std::memory_order_relaxed) &&
-      status_.state == SafetyState::kDisabled) {
+  if (generator_.options().auto_enable && channels_.status.read(status_) &&
+      !enable_sent_.load(std::memory_order_relaxed) && status_.state == SafetyState::kDisabled) {
     if (channels_.commands.tryPush(Command{CommandKind::kEnable, 1})) {
       enable_sent_.store(true, std::memory_order_relaxed);
     }

@@ -3,6 +3,13 @@ skillsynth_add_gtest(rt_bench_test LABEL bench
   SOURCES step_response_test.cpp sine_tracking_test.cpp watchdog_test.cpp fault_test.cpp
   LIBS skillsynth_rt_loop skillsynth_hal_mock)
 
+# The fault matrix of docs/safety.md: every fault into a running loop, its
+# bound, the measured reaction, the outputs after (prints the table; ~20 s).
+skillsynth_add_gtest(rt_fault_matrix_test LABEL bench
+  SOURCES fault_matrix_test.cpp
+  LIBS skillsynth_rt_loop skillsynth_hal_mock
+  TIMEOUT 300)
+
 # skillsynth-rt as a process on the mock (report, histogram, exit codes).
 skillsynth_add_gtest(rt_cli_test LABEL bench
   SOURCES skillsynth_rt_cli_test.cpp

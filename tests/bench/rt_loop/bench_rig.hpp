@@ -71,6 +71,12 @@ class BenchRig {
     channels_->setpoints.write(setpoint_);
   }
 
+  /// Offers a setpoint as built by the caller (sequence and stamp included).
+  void offer(const Setpoint& setpoint) { channels_->setpoints.write(setpoint); }
+
+  /// Ends the loop as the RT thread does: the final safe cycle.
+  void finish() { executive_->finishOnCallingThread(); }
+
   void command(CommandKind kind) {
     ASSERT_TRUE(channels_->commands.tryPush(Command{kind, ++command_sequence_}));
   }

@@ -109,14 +109,15 @@ TEST_P(BenchFault, ReachesFaultWithZeroOutputInTheSameCycle) {
 }
 
 // Stuck and dead: the stuck timer (0.2 s = 100 cycles) runs from the first
-// cycle the command exceeds the threshold, a few cycles after the step.
+// cycle the command exceeds the threshold, after the rate-limited reference
+// has moved far enough from the frozen measurement (up to 60 cycles).
 INSTANTIATE_TEST_SUITE_P(
     Faults, BenchFault,
     ::testing::Values(
-        FaultCase{Injected::kStuckEncoder, FaultCode::kEncoderStuck, "stuck_encoder", true, 120},
+        FaultCase{Injected::kStuckEncoder, FaultCode::kEncoderStuck, "stuck_encoder", true, 160},
         FaultCase{Injected::kEncoderJump, FaultCode::kEncoderJump, "encoder_jump", false, 1},
         FaultCase{Injected::kAdcSaturation, FaultCode::kAdcSaturation, "adc_saturation", false, 1},
-        FaultCase{Injected::kDeadActuator, FaultCode::kEncoderStuck, "dead_actuator", true, 120},
+        FaultCase{Injected::kDeadActuator, FaultCode::kEncoderStuck, "dead_actuator", true, 160},
         FaultCase{Injected::kLateCycles, FaultCode::kOverruns, "late_cycles", false, -1}),
     [](const ::testing::TestParamInfo<FaultCase>& param_info) {
       return std::string(param_info.param.name);

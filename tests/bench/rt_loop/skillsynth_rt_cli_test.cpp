@@ -2,6 +2,7 @@
 // report and a histogram, and bad input exits 2 with a message.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -107,3 +108,61 @@ TEST(SkillsynthRtCli, HelpExitsZero) {
 }
 
 }  // namespace
+
+namespace {
+
+// Starts skillsynth-rt in the background, sends `sig` once its report says it
+// is ENABLED (polled from its stderr summary is not possible: wait a fixed
+// settle time bounded by the run's own duration), waits for it, returns the
+// exit status and the report.
+struct SignalledRun {
+  int status = -1;
+  nlohmann::json report;
+};
+
+SignalledRun runAndSignal(const std::string& args, int sig, double after_s) {
+  const std::filesystem::path report =
+      std::filesystem::temp_directory_path() /
+      ("skillsynth_rt_cli_signal." + std::to_string(::getpid()) + ".json");
+  std::filesystem::remove(report);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const std::string cmd = "exec " + binary() + " " + args + " --report " + report.string() +
+                            " >/dev/null 2>/dev/null";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  SignalledRun r;
+  if (child < 0) {
+    return r;
+  }
+  ::usleep(static_cast<useconds_t>(after_s * 1e6));
+  ::kill(child, sig);
+  int raw = 0;
+  ::waitpid(child, &raw, 0);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(report);
+  if (in) {
+    r.report = nlohmann::json::parse(in, nullptr, false);
+  }
+  return r;
+}
+
+}  // namespace
+
+// SIGTERM in the middle of a run that drives the plant: the signal is taken
+// in one place, the RT thread's last cycle writes the safe outputs, the HAL
+// is stopped, and the run reports it (the old code left the last output on
+// the actuators and had no such report).
+TEST(SkillsynthRtCli, SigtermEndsWithTheSafeOutputsOnTheActuators) {
+  const SignalledRun r = runAndSignal(
+      "--robot config/gifu_hand.yaml --hal mock --source reference --reference sine "
+      "--duration 60 --allow-non-rt",
+      SIGTERM, 1.5);
+  EXPECT_EQ(r.status, 0);
+  ASSERT_TRUE(r.report.is_object()) << "no report written";
+  EXPECT_EQ(r.report.value("stop_signal", 0), SIGTERM);
+  EXPECT_TRUE(r.report.value("final_safe_cycle", false));
+  EXPECT_TRUE(r.report.value("final_outputs_safe", false));
+  EXPECT_EQ(r.report.value("safety_state", ""), "ENABLED");  // it was driving when stopped
+}

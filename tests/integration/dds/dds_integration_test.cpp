@@ -66,10 +66,13 @@ TEST_F(DdsFixture, SetpointsArriveInOrderAndAreTracked) {
     applied.insert(s.setpoint_sequence);
     if (s.stamp_ns > track_from_ns && s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
       stats.add(s);
-      // Zero-order hold: after the ramp the reference is the setpoint sent.
+      // Zero-order hold, rate-limited: after the ramp the reference is the
+      // setpoint sent, or on its way there at the joint's velocity limit
+      // within the 10 ms the sample is in force.
       const auto& q = sent.at(s.setpoint_sequence);
       for (std::size_t j = 0; j < jointCount(); ++j) {
-        ASSERT_NEAR(s.reference_rad[j], q[j], 1e-12) << "joint " << j << " cycle " << s.cycle;
+        ASSERT_NEAR(s.reference_rad[j], q[j], config_.actuators[j].limits.velocity_max_rad_s * 0.01)
+            << "joint " << j << " cycle " << s.cycle;
       }
     }
   }

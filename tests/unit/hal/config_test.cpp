@@ -154,7 +154,7 @@ period_ns: 1000000
 rt_priority: 90
 actuators:
   - name: j
-    encoder: {counts_per_rev: 4096, gear_ratio: -50, sign: -1, counter_bits: 32}
+    encoder: {counts_per_rev: 4096, gear_ratio: 50, sign: -1, counter_bits: 32}
     adc: {bits: 12, volts_min: 0, volts_max: 5, amps_per_volt: 2, offset_a: -5}
     output: {units_per_amp: 400, min: -1000, max: 1000}
     limits: {position_min_rad: -6.28, position_max_rad: 6.28, velocity_max_rad_s: 3.14,
@@ -168,7 +168,7 @@ actuators:
   const RobotConfig c = loadRobotConfigFromString(text, "one.yaml");
   ASSERT_EQ(c.actuators.size(), 1U);
   EXPECT_EQ(c.actuators[0].encoder.sign, -1);
-  EXPECT_DOUBLE_EQ(c.actuators[0].encoder.gear_ratio, -50.0);
+  EXPECT_DOUBLE_EQ(c.actuators[0].encoder.gear_ratio, 50.0);
   EXPECT_EQ(c.actuators[0].encoder.counter_bits, 32U);
   EXPECT_DOUBLE_EQ(c.actuators[0].adc.offset_a, -5.0);
   EXPECT_DOUBLE_EQ(c.actuators[0].plant.adc_noise_a, 0.01);
@@ -226,11 +226,13 @@ const BadCase kBadCases[] = {
    "output, limits, gains, plant)"},
   {"UnknownKeyInActuatorSection", {{47, "    limits: {position_min_rad: -0.3, position_max: 0.3}"}},
    "test.yaml:47: actuators[1].limits.position_max: unknown key (expected one of: "
-   "position_min_rad, position_max_rad, velocity_max_rad_s, current_max_a)"},
+   "position_min_rad, position_max_rad, velocity_max_rad_s, current_max_a, "
+   "acceleration_max_rad_s2, current_fault_a, i2t_continuous_a, i2t_peak_time_s)"},
   {"UnknownKeyInSafety", {{9, "  overrun_limit: 5"}},
    "test.yaml:9: safety.overrun_limit: unknown key (expected one of: setpoint_timeout_s, "
    "overrun_fault_limit, encoder_jump_rad, stuck_encoder_time_s, stuck_encoder_current_a, "
-   "position_margin_rad, enable_ramp_s, hold_damping_a_s_per_rad)"},
+   "position_margin_rad, enable_ramp_s, hold_damping_a_s_per_rad, stall_fault_s, "
+   "lost_frame_tolerance, current_filter_s)"},
   {"UnknownKeyInCoupling", {{51, "  - {joint: a2_tip, actuator: a2, ratio: 1.0, inertia: 2.0e-6}"}},
    "test.yaml:51: couplings[0].inertia: unknown key (expected one of: joint, actuator, ratio, "
    "link_inertia_kg_m2)"},
@@ -279,7 +281,16 @@ const BadCase kBadCases[] = {
   {"CountsPerRevZero", {{12, "    counts_per_rev: 0"}},
    "test.yaml:12: actuator_defaults.encoder.counts_per_rev: must be > 0, got 0"},
   {"GearRatioZero", {{13, "    gear_ratio: 0"}},
-   "test.yaml:13: actuator_defaults.encoder.gear_ratio: must not be 0"},
+   "test.yaml:13: actuator_defaults.encoder.gear_ratio: must be > 0, got 0"},
+  // The direction is the encoder's sign; a negative ratio was accepted before.
+  {"GearRatioNegative", {{13, "    gear_ratio: -100"}},
+   "test.yaml:13: actuator_defaults.encoder.gear_ratio: must be > 0, got -100"},
+  // 0 switched the enable ramp off silently.
+  {"EnableRampZero", {{9, "  enable_ramp_s: 0"}},
+   "test.yaml:9: safety.enable_ramp_s: must be > 0, got 0"},
+  // llround(s * 1e9) overflowed for huge times.
+  {"TimeoutUnbounded", {{8, "  setpoint_timeout_s: 1e12"}},
+   "test.yaml:8: safety.setpoint_timeout_s: must be <= 3600, got 1e+12"},
   {"SignZero", {{14, "    sign: 0"}},
    "test.yaml:14: actuator_defaults.encoder.sign: must be -1 or +1, got 0"},
   {"SignTwo", {{14, "    sign: 2"}},

@@ -33,14 +33,22 @@ TEST(MockContract, LostFramesRepeatTheLastValuesForThatActuatorOnly) {
   mock.start();
   const SensorFrame before = runCycles(mock, 2.0, 20);
   mock.injectLostFrames(1, 3);
-  for (int k = 0; k < 3; ++k) {
-    const SensorFrame f = runCycles(mock, 2.0, 1);
+  OutputFrame out;
+  out.actuator_count = 2;
+  out.output[0] = 2.0;
+  out.output[1] = 2.0;
+  for (int k = 0; k < 3; ++k) {  // one write and one read per cycle, as the loop does
+    ASSERT_EQ(mock.writeFromRt(out), HalStatus::kOk);
+    SensorFrame f;
+    ASSERT_EQ(mock.readFromRt(f), HalStatus::kOk);
     EXPECT_EQ(f.status[0], ActuatorStatus::kOk);
     EXPECT_EQ(f.status[1], ActuatorStatus::kNoData);
     EXPECT_EQ(f.encoder_counts[1], before.encoder_counts[1]) << "stale value, cycle " << k;
     EXPECT_NE(f.encoder_counts[0], before.encoder_counts[0]);  // the other one lives
   }
-  const SensorFrame after = runCycles(mock, 2.0, 1);
+  ASSERT_EQ(mock.writeFromRt(out), HalStatus::kOk);
+  SensorFrame after;
+  ASSERT_EQ(mock.readFromRt(after), HalStatus::kOk);
   EXPECT_EQ(after.status[1], ActuatorStatus::kOk);
   EXPECT_EQ(after.encoder_counts[1],
             countsFromJointRad(config.actuators[1].encoder, mock.truePositionRad(1)));

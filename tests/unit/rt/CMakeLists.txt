@@ -23,3 +23,9 @@ skillsynth_add_gtest(rt_mailbox_stress_test LABEL unit
 skillsynth_add_gtest(rt_controller_alloc_test LABEL unit
   SOURCES controller_alloc_test.cpp
   LIBS skillsynth_rt_core)
+
+# The controller at its edges (issue 8): stalls, current and I2t, reference
+# limits, stamps, per-actuator HAL status, lost position, NaN checks.
+skillsynth_add_gtest(rt_safety_edges_test LABEL unit
+  SOURCES safety_edges_test.cpp
+  LIBS skillsynth_rt_core)

@@ -17,6 +17,16 @@
 namespace skillsynth::rt {
 namespace {
 
+// These tests look at the PD, the interpolation and the ramp on their own:
+// limits far above their steps, so the reference limiter passes them as they
+// are (its own tests are in safety_edges_test.cpp).
+void unboundReference(hal::RobotConfig& config) {
+  for (auto& a : config.actuators) {
+    a.limits.velocity_max_rad_s = 1000.0;
+    a.limits.acceleration_max_rad_s2 = 1e7;
+  }
+}
+
 using testing::benchRobot;
 using testing::ControllerBench;
 using testing::kMs;
@@ -284,6 +294,7 @@ TEST(ControllerTest, HoldSetpointFromTheStreamIsAnOperatorHold) {
 TEST(ControllerTest, PdAndSaturationThroughTheOutputStage) {
   hal::RobotConfig config = benchRobot();
   config.safety.enable_ramp_s = 0.0;
+  unboundReference(config);
   ControllerBench bench(config);
   start(bench);
   bench.offer(0.1, -0.05, kSource);
@@ -306,6 +317,7 @@ TEST(ControllerTest, PdAndSaturationThroughTheOutputStage) {
 TEST(ControllerTest, OutputUnitsSaturateToTheChannelRange) {
   hal::RobotConfig config = benchRobot();
   config.safety.enable_ramp_s = 0.0;
+  unboundReference(config);
   config.actuators[0].output.max = 1.5;  // tighter than 2 A x 2 units/A
   ControllerBench bench(config);
   start(bench);
@@ -316,9 +328,10 @@ TEST(ControllerTest, OutputUnitsSaturateToTheChannelRange) {
   EXPECT_EQ(bench.outputs().output[0], 1.5);
 }
 
-TEST(ControllerTest, HoldInterpolationKeepsAStepAStep) {
+TEST(ControllerTest, HoldInterpolationKeepsAStepWithinTheLimitsAStep) {
   hal::RobotConfig config = benchRobot();
   config.safety.enable_ramp_s = 0.0;
+  unboundReference(config);
   ControllerBench bench(config, InterpolationMode::kHold);
   start(bench);
   bench.offer(0.1, 0.0, kSource);
@@ -333,6 +346,7 @@ TEST(ControllerTest, HoldInterpolationKeepsAStepAStep) {
 TEST(ControllerTest, LinearInterpolationThroughTheController) {
   hal::RobotConfig config = benchRobot();
   config.safety.enable_ramp_s = 0.0;
+  unboundReference(config);
   ControllerBench bench(config, InterpolationMode::kLinear);
   start(bench);
   bench.offer(0.0, 0.0, kSource);
@@ -490,24 +504,26 @@ void noop(ControllerBench& /*bench*/) {}
 
 INSTANTIATE_TEST_SUITE_P(
     EachFault, ControllerFaultTest,
-    ::testing::Values(
-        FaultCase{"encoder_jump", FaultCode::kEncoderJump, 1,
-                  [](ControllerBench& b) { b.setPosition(1, 0.6); }, hal::HalStatus::kOk,
-                  [](ControllerBench& b) { b.cycles(3); }},
-        FaultCase{"adc_saturated_high", FaultCode::kAdcSaturation, 1,
-                  [](ControllerBench& b) { b.setAdcCode(1, 65535); }, hal::HalStatus::kOk,
-                  [](ControllerBench& b) { b.setAdcCode(1, 32768); }},
-        FaultCase{"adc_saturated_low", FaultCode::kAdcSaturation, 0,
-                  [](ControllerBench& b) { b.setAdcCode(0, 0); }, hal::HalStatus::kOk,
-                  [](ControllerBench& b) { b.setAdcCode(0, 32768); }},
-        FaultCase{"hal_timeout", FaultCode::kHalError, 0, noop, hal::HalStatus::kTimeout, noop},
-        FaultCase{"hal_device_error", FaultCode::kHalError, 0, noop, hal::HalStatus::kDeviceError,
-                  noop},
-        FaultCase{"hal_not_started", FaultCode::kHalError, 0, noop, hal::HalStatus::kNotStarted,
-                  noop},
-        FaultCase{"frame_of_wrong_size", FaultCode::kHalError, 0,
-                  [](ControllerBench& b) { b.frame().actuator_count = 3; }, hal::HalStatus::kOk,
-                  [](ControllerBench& b) { b.frame().actuator_count = 2; }}),
+    ::testing::Values(FaultCase{"encoder_jump", FaultCode::kEncoderJump, 1,
+                                [](ControllerBench& b) { b.setPosition(1, 0.6); },
+                                hal::HalStatus::kOk, [](ControllerBench& b) { b.cycles(3); }},
+                      FaultCase{"adc_saturated_high", FaultCode::kAdcSaturation, 1,
+                                [](ControllerBench& b) { b.setAdcCode(1, 65535); },
+                                hal::HalStatus::kOk,
+                                [](ControllerBench& b) { b.setAdcCode(1, 32768); }},
+                      FaultCase{"adc_saturated_low", FaultCode::kAdcSaturation, 0,
+                                [](ControllerBench& b) { b.setAdcCode(0, 0); }, hal::HalStatus::kOk,
+                                [](ControllerBench& b) { b.setAdcCode(0, 32768); }},
+                      // A timeout is a lost frame of every actuator, tolerated up to
+                      // safety.lost_frame_tolerance (safety_edges_test.cpp).
+                      FaultCase{"hal_device_error", FaultCode::kHalError, 0, noop,
+                                hal::HalStatus::kDeviceError, noop},
+                      FaultCase{"hal_not_started", FaultCode::kHalError, 0, noop,
+                                hal::HalStatus::kNotStarted, noop},
+                      FaultCase{"frame_of_wrong_size", FaultCode::kHalError, 0,
+                                [](ControllerBench& b) { b.frame().actuator_count = 3; },
+                                hal::HalStatus::kOk,
+                                [](ControllerBench& b) { b.frame().actuator_count = 2; }}),
     [](const ::testing::TestParamInfo<FaultCase>& param_info) { return param_info.param.name; });
 
 TEST(ControllerFaults, PositionBeyondTheMargin) {
@@ -703,14 +719,14 @@ TEST(ControllerTest, StateSampleAndStatusCarryTheSetpointInForce) {
   bench.cycles(4);
   EXPECT_EQ(bench.sample().setpoint_applied_ns, offered);  // first took effect then
   EXPECT_EQ(bench.status().setpoint_age_ns, 4 * kPeriodNs);
-  EXPECT_EQ(bench.status().setpoints_applied, 1U);
+  EXPECT_EQ(bench.status().setpoints_applied, 0U);  // in DISABLED: in force, not applied
   EXPECT_EQ(bench.status().cycles, 9U);
   bench.offer(0.1, 0.2, kSource + 200);
   bench.offer(0.1, 0.2, kSource + 300);  // two in one cycle: the newest is in force
   bench.cycle();
   EXPECT_EQ(bench.sample().setpoint_sequence, 3U);
   EXPECT_EQ(bench.sample().setpoint_stamp_ns, kSource + 300);
-  EXPECT_EQ(bench.status().setpoints_applied, 2U);
+  EXPECT_EQ(bench.status().setpoints_applied, 0U);
   // Measured current is decoded from the ADC (0.5 A/V, 20 V over 65535 codes).
   bench.setAdcCode(0, 32768 + 3277);
   bench.cycle();

@@ -6,7 +6,7 @@ skillsynth_add_gtest(rt_loop_test LABEL unit
   LIBS skillsynth_rt_loop)
 
 skillsynth_add_gtest(rt_executive_test LABEL unit
-  SOURCES cyclic_executive_test.cpp
+  SOURCES cyclic_executive_test.cpp executive_exit_test.cpp
   LIBS skillsynth_rt_loop skillsynth_hal_mock)
 
 # Fixed memory, proven (issue 2): interposed allocator + RUSAGE_THREAD faults

@@ -72,6 +72,7 @@ TEST(ReferenceGenerator, AnExcursionWiderThanTheLimitsIsRefusedNamingTheJoint) {
 TEST(ReferenceSource, PolledSourceSendsAt30HzEnablesOnDisabledAndDrainsStates) {
   auto channels = std::make_unique<ControllerChannels>();
   ReferenceOptions o;
+  o.auto_enable = true;
   ReferenceSource source(twoJointConfig(), o, *channels);
   StatusSnapshot status;
   status.state = SafetyState::kInit;
@@ -99,6 +100,21 @@ TEST(ReferenceSource, PolledSourceSendsAt30HzEnablesOnDisabledAndDrainsStates) {
   ASSERT_TRUE(channels->setpoints.read(latest));
   EXPECT_EQ(latest.sequence, 30U);
   EXPECT_EQ(latest.joint_count, 2U);
+}
+
+TEST(ReferenceSource, WithoutAutoEnableItNeverEnablesTheRobot) {
+  auto channels = std::make_unique<ControllerChannels>();
+  ReferenceSource source(twoJointConfig(), ReferenceOptions{}, *channels);
+  StatusSnapshot status;
+  status.state = SafetyState::kDisabled;
+  channels->status.write(status);
+  for (int k = 0; k < 100; ++k) {
+    source.pollFromLoop(5'000'000'000 + k * 2'000'000);
+  }
+  EXPECT_GT(source.setpointsSent(), 0U);
+  EXPECT_FALSE(source.enableSent());
+  Command c;
+  EXPECT_FALSE(channels->commands.tryPop(c)) << "the reference enabled the robot by itself";
 }
 
 TEST(ReferenceSource, ThreadedSourceStreamsUntilStopped) {

@@ -159,14 +159,31 @@ constexpr std::uint64_t kCycles = 100'000;
 
 struct Probe {
   ReferenceSource* reference = nullptr;
+  hal::mock::MockHardware* hardware = nullptr;
   std::uint64_t allocs_begin = 0;
   std::uint64_t frees_begin = 0;
   std::uint64_t allocs_end = 0;
   std::uint64_t frees_end = 0;
 };
 
-void beforeCycle(void* context, std::uint64_t /*cycle*/, std::int64_t now_ns) noexcept {
-  static_cast<Probe*>(context)->reference->pollFromLoop(now_ns);
+// The edge paths run inside the measured loop too: lost frames within the
+// tolerance, a whole-frame timeout, a current near the limit (filter, I2t),
+// and a reference step the rate limiter bounds (the sine itself).
+void beforeCycle(void* context, std::uint64_t cycle, std::int64_t now_ns) noexcept {
+  auto* p = static_cast<Probe*>(context);
+  p->reference->pollFromLoop(now_ns);
+  if (cycle % 10'000 == 5'000) {
+    p->hardware->injectLostFrames(cycle / 10'000 % 16, 2);
+  }
+  if (cycle % 10'000 == 7'000) {
+    p->hardware->injectReadError(hal::HalStatus::kTimeout, 1);
+  }
+  if (cycle == 20'000) {
+    p->hardware->injectCurrentOffset(3, 0.3);
+  }
+  if (cycle == 21'000) {
+    p->hardware->clearFaults();
+  }
 }
 void loopBegin(void* context) noexcept {
   auto* p = static_cast<Probe*>(context);
@@ -213,6 +230,7 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
   auto channels = std::make_unique<ControllerChannels>();
   ReferenceOptions ref_options;
   ref_options.kind = ReferenceKind::kSine;
+  ref_options.auto_enable = true;
   auto reference = std::make_unique<ReferenceSource>(config, ref_options, *channels);
 
   ExecutiveOptions options;
@@ -224,6 +242,7 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
   auto executive = std::make_unique<CyclicExecutive>(*controller, *hardware, *channels, options);
   Probe probe;
   probe.reference = reference.get();
+  probe.hardware = hardware.get();
   executive->setHooks(LoopHooks{&probe, &beforeCycle, &loopBegin, &loopEnd});
 
   hardware->start();
@@ -240,6 +259,8 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
   EXPECT_EQ(stats.commands_applied, 1U);
   EXPECT_EQ(controller->status().state, SafetyState::kEnabled)
       << "fault " << toString(controller->status().fault);
+  EXPECT_TRUE(stats.final_safe_cycle);   // inside the measured span (before loop_end)
+  EXPECT_GT(stats.hal_read_errors, 0U);  // the injected timeouts happened
 
   EXPECT_EQ(probe.allocs_end - probe.allocs_begin, 0U) << "heap allocations on the RT thread";
   EXPECT_EQ(probe.frees_end - probe.frees_begin, 0U) << "heap frees on the RT thread";

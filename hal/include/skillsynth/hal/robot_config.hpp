@@ -40,7 +40,32 @@ struct LimitsConfig {
   double position_max_rad = 3.14159;
   double velocity_max_rad_s = 3.0;
   double current_max_a = 1.0;  ///< PD output saturation and plausibility bound
+  /// Reference acceleration bound, rad/s^2: the enable ramp and the stream
+  /// are limited by it and by velocity_max_rad_s. 0 = 20 x velocity_max_rad_s
+  /// (full speed in 50 ms); see accelerationMaxRadS2().
+  double acceleration_max_rad_s2 = 0.0;
+  /// Filtered measured current above this => FAULT current_limit.
+  /// 0 = 1.5 x current_max_a; see currentFaultA().
+  double current_fault_a = 0.0;
+  /// I2t (thermal) limit: the current the motor carries for ever, A.
+  /// 0 = 0.5 x current_max_a; see i2tContinuousA().
+  double i2t_continuous_a = 0.0;
+  /// ... and how long it carries current_max_a from cold, s: the I2t budget is
+  /// (current_max_a^2 - i2t_continuous_a^2) * i2t_peak_time_s.
+  double i2t_peak_time_s = 2.0;
 };
+
+/// The limits with their derived defaults filled in (a 0 in the struct means
+/// "derive it"). Every user of these three limits calls these.
+[[nodiscard]] inline double accelerationMaxRadS2(const LimitsConfig& l) noexcept {
+  return l.acceleration_max_rad_s2 > 0.0 ? l.acceleration_max_rad_s2 : 20.0 * l.velocity_max_rad_s;
+}
+[[nodiscard]] inline double currentFaultA(const LimitsConfig& l) noexcept {
+  return l.current_fault_a > 0.0 ? l.current_fault_a : 1.5 * l.current_max_a;
+}
+[[nodiscard]] inline double i2tContinuousA(const LimitsConfig& l) noexcept {
+  return l.i2t_continuous_a > 0.0 ? l.i2t_continuous_a : 0.5 * l.current_max_a;
+}
 
 /// PD gains on the joint side: u[A] = kp (q_des - q) + kd (qd_des - qd_f) + u_ff.
 struct PdGainsConfig {
@@ -92,6 +117,14 @@ struct SafetyConfig {
   double position_margin_rad = 0.05;      ///< beyond the position limit by this => FAULT
   double enable_ramp_s = 0.5;             ///< after enable, blend from measured to stream
   double hold_damping_a_s_per_rad = 0.0;  ///< extra damping in HOLD (0 = use kd)
+  /// One stall (a cycle starting this much later than its deadline, skipped
+  /// periods included) => FAULT stall. Bounded by the loader to 1 ms .. 10 s.
+  double stall_fault_s = 0.05;
+  /// Consecutive cycles an actuator may deliver no data (lost frames) before
+  /// FAULT lost_frames naming it; 0 = none tolerated.
+  unsigned lost_frame_tolerance = 2;
+  /// Time constant of the measured-current filter of the current limit, s.
+  double current_filter_s = 0.01;
 };
 
 struct RobotConfig {

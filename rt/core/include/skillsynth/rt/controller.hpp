@@ -2,7 +2,7 @@
 // One robot's control law for one cycle: decode sensors -> supervisor ->
 // setpoint interpolation -> PD -> encode outputs. Pure computation: no clock,
 // no I/O, no allocation after construction, noexcept. The cyclic executive
-// (rt/cyclic_executive.hpp) calls it; tests and benchmarks call it directly.
+// (skillsynth/rt/cyclic_executive.hpp) calls it; tests and benchmarks call it directly.
 
 #include <cstdint>
 #include <memory>
@@ -22,6 +22,21 @@ struct ControllerOptions {
   InterpolationMode interpolation = InterpolationMode::kHold;
 };
 
+/// How the executive found this cycle's timing.
+struct CycleTiming {
+  bool overrun = false;      ///< the previous cycle ended past this cycle's deadline
+  std::int64_t late_ns = 0;  ///< start later than the period slot: skipped periods + wake-up
+  bool clock_error = false;  ///< the sleep to this deadline failed (not an interruption)
+};
+
+/// Per-actuator view the status does not carry (tests, reports).
+struct ActuatorHealth {
+  std::uint32_t lost_frames = 0;    ///< consecutive cycles without data now
+  bool position_known = true;       ///< false after an outage the unwrap cannot bridge
+  double filtered_current_a = 0.0;  ///< the current limit's filtered current
+  double i2t_fraction = 0.0;        ///< spent share of the I2t budget (1 = FAULT)
+};
+
 class Controller {
  public:
   /// Allocates everything the controller will ever use. Non-RT; throws
@@ -35,7 +50,15 @@ class Controller {
   void applyCommand(const Command& command) noexcept;
 
   /// RT thread. Offers the newest validated setpoint, received at `now_ns`.
-  void offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept;
+  /// Its stamp must be later than the previous setpoint's of the same stream
+  /// (the stream restarts at every enable) and not further than an hour
+  /// ahead; otherwise it is refused (counted in status().setpoints_refused)
+  /// and false is returned.
+  bool offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept;
+
+  /// Non-RT, before the loop runs. The backend's safe output per actuator
+  /// (device units), written in every state without active control.
+  void setSafeOutputs(const hal::CyclicIo& io) noexcept;
 
   /// RT thread. One cycle at time `now_ns` (CLOCK_MONOTONIC or simulated):
   /// reads `sensors`, writes `outputs` (zero in every state but ENABLED/HOLD)
@@ -43,6 +66,16 @@ class Controller {
   /// executive found this cycle late.
   void cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_status, bool overrun,
              std::int64_t now_ns, hal::OutputFrame& outputs, StateSample& state) noexcept;
+  /// RT thread. The same with the executive's full timing (stall, clock error).
+  void cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_status, const CycleTiming& timing,
+             std::int64_t now_ns, hal::OutputFrame& outputs, StateSample& state) noexcept;
+
+  /// RT thread. Writes the safe output of every actuator into `outputs` (the
+  /// executive's last cycle before the HAL is stopped).
+  void safeOutputs(hal::OutputFrame& outputs) const noexcept;
+
+  /// Any time between cycles. Health of actuator `i` (< actuatorCount()).
+  [[nodiscard]] ActuatorHealth health(std::size_t i) const noexcept;
 
   /// The supervisor's view after the last cycle (latency fields left to the executive).
   [[nodiscard]] const StatusSnapshot& status() const noexcept;

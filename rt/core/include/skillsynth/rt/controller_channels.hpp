@@ -48,7 +48,10 @@ struct Command {
 /// One cycle's state, RT -> comms (decimated by the comms thread).
 struct StateSample {
   std::uint64_t cycle = 0;
-  std::int64_t stamp_ns = 0;  ///< CLOCK_MONOTONIC at the cycle's read
+  /// The cycle's control time (Controller::cycle's now_ns): CLOCK_MONOTONIC
+  /// at wake-up, or the cycle's deadline with ControlTime::kDeadline (the
+  /// bench mock), or simulated time in free run. Not the sensors' own stamp.
+  std::int64_t stamp_ns = 0;
   std::uint32_t joint_count = 0;
   SafetyState state = SafetyState::kInit;
   hal::JointVector position_rad{};
@@ -75,10 +78,12 @@ struct StatusSnapshot {
   FaultCode fault = FaultCode::kNone;
   std::uint32_t fault_joint = 0;  ///< actuator index the fault concerns
   std::uint64_t overruns = 0;
-  std::uint64_t last_command_sequence = 0;  ///< acknowledgement of commands
-  std::int64_t setpoint_age_ns = -1;        ///< -1: no stream yet
-  std::uint64_t setpoints_applied = 0;
-  std::uint64_t state_samples_dropped = 0;  ///< the state ring was full
+  std::uint64_t last_command_sequence = 0;     ///< acknowledgement of commands
+  std::int64_t setpoint_age_ns = -1;           ///< -1: no stream yet
+  std::uint64_t setpoints_applied = 0;         ///< setpoints taken while ENABLED
+  std::uint64_t setpoints_refused = 0;         ///< refused by the RT side (stamp not plausible)
+  std::uint64_t reference_limited_cycles = 0;  ///< cycles the velocity/acceleration limits bound
+  std::uint64_t state_samples_dropped = 0;     ///< the state ring was full
   LatencySummary wakeup;
   LatencySummary compute;
 };

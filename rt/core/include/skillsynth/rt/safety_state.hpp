@@ -27,6 +27,11 @@ enum class FaultCode : std::uint8_t {
   kOverruns = 7,      ///< consecutive overruns past the configured limit
   kHalError = 8,      ///< the HAL reported an I/O error
   kEstopCommand = 9,  ///< estop from the operator
+  kStall = 10,        ///< one cycle started later than safety.stall_fault_s after its deadline
+  kLostFrames = 11,   ///< an actuator delivered no data for more than lost_frame_tolerance cycles
+  kI2t = 12,          ///< an actuator's I2t (thermal) budget is spent
+  kPositionUnknown = 13,  ///< an outage longer than the encoder unwrap can bridge
+  kClockError = 14,       ///< the sleep to a deadline failed (not an interruption)
 };
 
 [[nodiscard]] constexpr std::string_view toString(SafetyState s) noexcept {
@@ -69,6 +74,16 @@ enum class FaultCode : std::uint8_t {
       return "hal_error";
     case FaultCode::kEstopCommand:
       return "estop_command";
+    case FaultCode::kStall:
+      return "stall";
+    case FaultCode::kLostFrames:
+      return "lost_frames";
+    case FaultCode::kI2t:
+      return "i2t";
+    case FaultCode::kPositionUnknown:
+      return "position_unknown";
+    case FaultCode::kClockError:
+      return "clock_error";
   }
   return "unknown";
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The supervisor's state machine (DESIGN.md, Safety). It only decides the
+// The supervisor's state machine (docs/architecture.md, States). It only decides the
 // state; the controller feeds it events (sensors valid, a fault, a stale or
 // operator-held stream) and operator commands.
 //

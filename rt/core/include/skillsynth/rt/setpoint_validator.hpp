@@ -1,5 +1,5 @@
 #pragma once
-// Validation of one setpoint before it may reach the RT side (DESIGN.md,
+// Validation of one setpoint before it may reach the RT side (docs/architecture.md,
 // Safety: "every setpoint is validated (finite, joint count, limits) before it
 // can reach the PD; a rejected sample is counted, never applied"). The comms
 // thread calls validateSetpoint() on every received sample; only kOk samples
@@ -15,15 +15,18 @@
 namespace skillsynth::rt {
 
 /// Outcome of validateSetpoint(). The first failed check wins, in this order:
-/// joint count, mode, finiteness, stale sequence, position, velocity.
+/// joint count, mode, finiteness, stamp, stale sequence, position, velocity,
+/// feed-forward.
 enum class SetpointVerdict : std::uint8_t {
   kOk = 0,
-  kNotFinite = 1,      ///< a position, velocity or feed-forward is NaN or infinite
-  kJointCount = 2,     ///< joint_count differs from the robot's actuator count
-  kPositionLimit = 3,  ///< a position outside [position_min_rad, position_max_rad]
-  kVelocityLimit = 4,  ///< |velocity| above velocity_max_rad_s
-  kStaleSequence = 5,  ///< sequence not above the last accepted one
-  kUnknownMode = 6,    ///< mode is not a SetpointMode value (corrupt wire data)
+  kNotFinite = 1,         ///< a position, velocity or feed-forward is NaN or infinite
+  kJointCount = 2,        ///< joint_count differs from the robot's actuator count
+  kPositionLimit = 3,     ///< a position outside [position_min_rad, position_max_rad]
+  kVelocityLimit = 4,     ///< |velocity| above velocity_max_rad_s
+  kStaleSequence = 5,     ///< sequence not above the last accepted one
+  kUnknownMode = 6,       ///< mode is not a SetpointMode value (corrupt wire data)
+  kFeedforwardLimit = 7,  ///< |feed-forward| above the actuator's current_max_a
+  kBadStamp = 8,          ///< stamp_ns negative: not a CLOCK_MONOTONIC value
 };
 
 [[nodiscard]] constexpr std::string_view toString(SetpointVerdict v) noexcept {
@@ -42,6 +45,10 @@ enum class SetpointVerdict : std::uint8_t {
       return "stale_sequence";
     case SetpointVerdict::kUnknownMode:
       return "unknown_mode";
+    case SetpointVerdict::kFeedforwardLimit:
+      return "feedforward_limit";
+    case SetpointVerdict::kBadStamp:
+      return "bad_stamp";
   }
   return "unknown";
 }
@@ -53,6 +60,7 @@ struct SetpointLimits {
   hal::JointVector position_min_rad{};
   hal::JointVector position_max_rad{};
   hal::JointVector velocity_max_rad_s{};
+  hal::JointVector current_max_a{};  ///< bound of the feed-forward
 };
 
 /// Builds the limits of `config`'s actuators. Non-RT (set-up); throws

@@ -5,8 +5,9 @@
 // statistics), so nothing is allocated once it is constructed.
 //
 // Each cycle, on the RT thread:
-//   wait for the deadline (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME))
-//   pop commands -> Controller::applyCommand
+//   wait for the deadline (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME);
+//   a failure other than EINTR is counted and faults the controller)
+//   pop at most kMaxCommandsPerCycle commands -> Controller::applyCommand
 //   newest setpoint (triple buffer) -> Controller::offerSetpoint
 //   hal.readFromRt -> Controller::cycle -> hal.writeFromRt
 //   push the StateSample (a full ring drops it, counted)
@@ -14,7 +15,11 @@
 //   every N cycles: write the StatusSnapshot with the latency summary
 //   next deadline += period; if it has already passed, the cycle overran:
 //   counted, the missed periods skipped, and the next cycle tells the
-//   controller (consecutive overruns become a FAULT there).
+//   controller how late it is (consecutive overruns, or one stall longer than
+//   safety.stall_fault_s, become a FAULT there).
+// After the last cycle, still on the RT thread, one more write puts every
+// actuator at the backend's safe output (the final safe cycle), so whatever
+// ends the loop, the last thing the hardware received is safe.
 //
 // Free-running mode (tests, benchmarks, --free-run): no sleep; the control
 // time is simulated, now = t0 + k * period (k counts skipped periods too).
@@ -29,7 +34,7 @@
 #include <mutex>
 #include <thread>
 
-#include "skillsynth/hal/hardware_interface.hpp"
+#include "skillsynth/hal/cyclic_io.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/latency_histogram.hpp"
@@ -90,6 +95,9 @@ struct ExecutiveStats {
   std::uint64_t hal_read_errors = 0;
   std::uint64_t hal_write_errors = 0;
   std::uint64_t commands_applied = 0;
+  std::uint64_t sleep_errors = 0;  ///< clock_nanosleep failures other than EINTR
+  bool final_safe_cycle = false;   ///< the safe outputs were written after the last cycle
+  std::uint64_t max_stall_ns = 0;  ///< the latest start of any cycle after its slot
   std::uint64_t setpoints_offered = 0;
   /// Minor page faults of the RT thread between loop start and end
   /// (getrusage(RUSAGE_THREAD)); -1 when not measured (runOnCallingThread).
@@ -99,11 +107,21 @@ struct ExecutiveStats {
   std::int64_t last_cycle_ns = 0;   ///< control time of the last cycle
 };
 
+/// Commands applied per cycle at most; the rest wait in the ring for the
+/// next cycle, so a flood of commands cannot lengthen a cycle.
+inline constexpr std::uint32_t kMaxCommandsPerCycle = 4;
+
+/// Sleeps to the absolute CLOCK_MONOTONIC time `deadline_ns`, resuming after
+/// signals. Returns 0, or the error clock_nanosleep reported (EINVAL for a
+/// deadline it cannot represent). RT-safe.
+[[nodiscard]] int sleepUntilNs(std::int64_t deadline_ns) noexcept;
+
 class CyclicExecutive {
  public:
-  /// Non-RT. References must outlive the executive. Throws
-  /// std::invalid_argument on a non-positive period.
-  CyclicExecutive(Controller& controller, hal::HardwareInterface& hal, ControllerChannels& channels,
+  /// Non-RT. References must outlive the executive. Gives the controller the
+  /// backend's safe outputs. Throws std::invalid_argument on a non-positive
+  /// period.
+  CyclicExecutive(Controller& controller, hal::CyclicIo& hal, ControllerChannels& channels,
                   const ExecutiveOptions& options);
   ~CyclicExecutive();
   CyclicExecutive(const CyclicExecutive&) = delete;
@@ -136,6 +154,10 @@ class CyclicExecutive {
   /// earlier call. For tests and benchmarks that step the loop themselves.
   void runOnCallingThread(std::uint64_t cycles) noexcept;
 
+  /// Free-run, on the calling thread, after runOnCallingThread: the final
+  /// safe cycle the RT thread runs after its last cycle. Idempotent.
+  void finishOnCallingThread() noexcept;
+
   // Results: read after the loop has ended, or between runOnCallingThread calls.
   [[nodiscard]] const ExecutiveStats& stats() const noexcept { return stats_; }
   [[nodiscard]] const LatencyHistogram& wakeupLatency() const noexcept { return wakeup_; }
@@ -150,9 +172,10 @@ class CyclicExecutive {
   void threadMain() noexcept;
   void beginLoop() noexcept;
   void runCycle() noexcept;
+  void writeFinalSafeCycle() noexcept;
 
   Controller& controller_;
-  hal::HardwareInterface& hal_;
+  hal::CyclicIo& hal_;
   ControllerChannels& channels_;
   ExecutiveOptions options_;
   LoopHooks hooks_{};
@@ -171,6 +194,7 @@ class CyclicExecutive {
   std::int64_t next_deadline_ns_ = 0;  // CLOCK_MONOTONIC (real time) or simulated (free run)
   bool loop_begun_ = false;
   bool pending_overrun_ = false;
+  std::int64_t pending_late_ns_ = 0;  // skipped periods of the last overrun, ns
   bool pending_write_error_ = false;
 
   // Start-up handshake and end of loop (start-up / shutdown only, never per cycle).

@@ -2,7 +2,8 @@
 // The built-in test reference of skillsynth-rt (--reference step|sine): a
 // CommsEndpoint that plays a timestamped setpoint stream into
 // ControllerChannels::setpoints at 30 Hz (as the host's playback would over
-// DDS), sends `enable` once the supervisor reports DISABLED, and drains the
+// DDS), sends `enable` once the supervisor reports DISABLED when
+// ReferenceOptions::auto_enable says so, and drains the
 // state ring. It stands in for the DDS comms thread until that is used.
 //
 // Two ways to drive it, never both:
@@ -34,6 +35,9 @@ struct ReferenceOptions {
   double amplitude_rad = 0.2;      ///< sine amplitude
   double frequency_hz = 0.5;       ///< sine frequency
   double limit_margin_rad = 0.05;  ///< the reference keeps this far inside the position limits
+  /// Send `enable` by itself once the supervisor is DISABLED. Off by default:
+  /// fine on the bench mock, on real hardware only when the operator asks.
+  bool auto_enable = false;
 };
 
 /// The reference as a function of time: pure, noexcept, allocation-free.

@@ -1,5 +1,5 @@
 #pragma once
-// Real-time set-up of the process and of the RT thread (DESIGN.md, "Rules of
+// Real-time set-up of the process and of the RT thread (docs/architecture.md, "Rules of
 // the RT thread"). Each step returns a result instead of throwing, so the
 // program can say which step was refused and why, and decide (--allow-non-rt)
 // whether to run anyway. Everything here is start-up code: it may allocate.

@@ -45,6 +45,8 @@ struct RunReport {
   SafetyState state = SafetyState::kInit;
   FaultCode fault = FaultCode::kNone;
   std::uint32_t fault_joint = 0;
+  int stop_signal = 0;              ///< SIGINT/SIGTERM that ended the run, 0 = none
+  bool final_outputs_safe = false;  ///< the last outputs the HAL applied were its safe outputs
 
   // Reference stream (the built-in source).
   std::uint64_t setpoints_sent = 0;

@@ -33,7 +33,10 @@ TEST(CanFaults, DroppedTpdosReachFaultAfterTheFeedbackTimeout) {
   // previous cycle's SYNC; feedback_timeout_cycles = 3 reads without one
   // later the backend reports the fault and the supervisor takes it.
   const int cycles = b.cyclesToFault(20);
-  EXPECT_EQ(cycles, static_cast<int>(b.config.cia402.feedback_timeout_cycles) + 1);
+  // The backend's kTimeout is then a lost frame of every actuator to the
+  // controller, tolerated for safety.lost_frame_tolerance more cycles.
+  EXPECT_EQ(cycles, static_cast<int>(b.config.cia402.feedback_timeout_cycles) + 1 +
+                        static_cast<int>(b.robot.safety.lost_frame_tolerance));
   const std::string report = b.rig->backend().faultReport();
   EXPECT_NE(report.find("wrist_2 (node 5): feedback timeout"), std::string::npos) << report;
   EXPECT_EQ(b.rig->backend().cia402()->faultedActuator(), static_cast<int>(wrist_2));
@@ -103,7 +106,8 @@ TEST(CanFaults, PackedHandFeedbackFrameLostNamesItsJoints) {
   b.loop->enableAt(base, 1.0);
   b.rig->hand()->dropFeedback(2, true);  // joints 8..11
   // As with TPDOs: one read still finds the frame of the previous cycle.
-  EXPECT_EQ(b.cyclesToFault(20), static_cast<int>(b.config.packed.feedback_timeout_cycles) + 1);
+  EXPECT_EQ(b.cyclesToFault(20), static_cast<int>(b.config.packed.feedback_timeout_cycles) + 1 +
+                                     static_cast<int>(b.robot.safety.lost_frame_tolerance));
   const std::string report = b.rig->backend().faultReport();
   EXPECT_NE(report.find("feedback frame 0x312"), std::string::npos) << report;
   EXPECT_NE(report.find(b.robot.actuators[8].name), std::string::npos) << report;

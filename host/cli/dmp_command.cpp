@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/dmp.hpp"
@@ -87,7 +87,7 @@ int runFit(const DmpCliOptions& o) {
   const learn::Dmp dmp =
       learn::imitateDmp(t, csv.values.rightCols(csv.values.cols() - 1), p,
                         std::vector<std::string>(csv.columns.begin() + 1, csv.columns.end()));
-  host::writeFileAtomically(o.output, learn::dmpToJson(dmp));
+  base::writeFileAtomically(o.output, learn::dmpToJson(dmp));
   // How well the DMP reproduces its own demonstration (same start, goal, duration, dt).
   learn::DmpRolloutOptions ro;
   ro.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
@@ -144,7 +144,7 @@ int runRollout(const DmpCliOptions& o) {
     }
     out += "\n";
   }
-  host::writeFileAtomically(o.output, out);
+  base::writeFileAtomically(o.output, out);
   const Eigen::VectorXd last = r.y.row(r.y.rows() - 1).transpose();
   const Eigen::VectorXd goal = ro.goal.size() > 0 ? ro.goal : dmp.goal;
   if (o.json) {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"

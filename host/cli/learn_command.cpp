@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/dmp.hpp"
 #include "skillsynth/host/learn/dtw.hpp"
@@ -199,7 +199,7 @@ int run(const LearnCliOptions& o) {
           rec.t_s = res.mapped.t_s;
           rec.values = res.q_rad;
           host::writeRecording((fs::path(o.output) / (base + "_joints.csv")).string(), rec);
-          host::writeFileAtomically((fs::path(o.output) / (base + "_dmp.json")).string(),
+          base::writeFileAtomically((fs::path(o.output) / (base + "_dmp.json")).string(),
                                     learn::dmpToJson(dmp));
         } else {
           for (const auto& f : res.failures) {
@@ -229,7 +229,7 @@ int run(const LearnCliOptions& o) {
         {"mapping_s_total", st.seconds}};
   }
   report["per_segment"] = per_segment;
-  host::writeFileAtomically((fs::path(o.output) / "report.json").string(), report.dump(2) + "\n");
+  base::writeFileAtomically((fs::path(o.output) / "report.json").string(), report.dump(2) + "\n");
   if (o.json) {
     nlohmann::json brief = report;
     brief.erase("per_segment");

@@ -16,7 +16,7 @@
 
 #include "command_registry.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
-#include "skillsynth/host/atomic_file.hpp"
+#include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"
@@ -246,7 +246,7 @@ int run(const PrepareCliOptions& o) {
   }
   // Every output is complete before any appears: all are staged beside their
   // targets, then renamed together; an exception on the way removes them.
-  host::StagedFiles files;
+  base::StagedFiles files;
   files.stage(o.output, host::formatRecording(p.output));
   if (!o.kicks_out.empty()) {
     files.stage(o.kicks_out, host::traj::formatKicksCsv(p));

@@ -38,7 +38,7 @@ TEST(DaqCli, MissingBoardFailsTheStartNamingTheDevice) {
     GTEST_SKIP() << "/dev/comedi0 exists here";
   }
   const ProcessResult r = run(
-      "--robot config/gifu_hand.yaml --hal daq --source reference --duration 0.1 --allow-non-rt");
+      "--robot config/gifu_hand.yaml --hal daq --source reference --auto-enable --duration 0.1 --allow-non-rt");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("hal daq did not start: /dev/comedi0: comedi_open failed"),
             std::string::npos)
@@ -54,7 +54,7 @@ TEST(DaqCli, DescriptionWithoutLayoutIsBadInput) {
   text = std::regex_replace(text, std::regex("\ndaq: gifu_hand_daq.yaml\n"), "\n");
   std::ofstream((dir / "robot.yaml").string()) << text;
   const ProcessResult r = run("--robot " + (dir / "robot.yaml").string() +
-                              " --hal daq --source reference --duration 0.1 --allow-non-rt");
+                              " --hal daq --source reference --auto-enable --duration 0.1 --allow-non-rt");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("robot.yaml: daq: missing"), std::string::npos) << r.err;
   std::filesystem::remove_all(dir);

@@ -48,6 +48,9 @@ struct Probe {
 void beforeCycle(void* context, std::uint64_t cycle, std::int64_t now_ns) noexcept {
   auto* p = static_cast<Probe*>(context);
   p->reference->pollFromLoop(now_ns);
+  if (p->hardware == nullptr) {
+    return;  // the CAN loops inject nothing: their faults are the bench's
+  }
   if (cycle % 10'000 == 5'000) {
     p->hardware->injectLostFrames(cycle / 10'000 % 16, 2);
   }

@@ -31,7 +31,7 @@
 #include "rate_limiter.hpp"
 #include "skillsynth/proto/ControllerCommand.h"
 #include "skillsynth/proto/JointSetpoint.h"
-#include "skillsynth/rt/controller_io.hpp"
+#include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/setpoint_validator.hpp"
 #include "writer_table.hpp"
 

@@ -68,32 +68,5 @@ TEST(StagedFiles, NothingAppearsUnlessEveryFileIsComplete) {
   std::filesystem::remove_all(dir);
 }
 
-// A command's outputs appear all or none.
-TEST(StagedFiles, NothingAppearsUnlessEveryFileIsComplete) {
-  const auto dir = std::filesystem::temp_directory_path() / "skillsynth_staged_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  {
-    StagedFiles files;
-    files.stage((dir / "a.csv").string(), "a\n");
-    EXPECT_THROW(files.stage((dir / "missing" / "b.csv").string(), "b\n"), std::runtime_error);
-  }
-  EXPECT_TRUE(std::filesystem::is_empty(dir));  // no a.csv, no temporary
-  {
-    StagedFiles files;
-    files.stage((dir / "a.csv").string(), "a\n");
-    const std::string png = files.stagePath((dir / "c.png").string());
-    std::ofstream(png) << "png";
-    EXPECT_FALSE(std::filesystem::exists(dir / "a.csv"));
-    files.commit();
-  }
-  EXPECT_EQ(slurp(dir / "a.csv"), "a\n");
-  EXPECT_EQ(slurp(dir / "c.png"), "png");
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
-                          std::filesystem::directory_iterator{}),
-            2);
-  std::filesystem::remove_all(dir);
-}
-
 }  // namespace
 }  // namespace skillsynth::base

@@ -177,6 +177,7 @@ void runCanLoop(const char* robot_file, std::uint64_t cycles) {
   ReferenceOptions ref_options;
   ref_options.kind = ReferenceKind::kSine;
   ref_options.amplitude_rad = 0.1;
+  ref_options.auto_enable = true;  // the bench's own emulated drives: nothing real moves
   auto reference = std::make_unique<ReferenceSource>(config, ref_options, *channels);
   ExecutiveOptions options;
   options.mode = ClockMode::kFreeRun;

@@ -13,59 +13,17 @@
 #include <sstream>
 #include <string>
 
+#include "../../support/cli_fixture.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using skillsynth::test::CommandResult;
 
-class CliTest : public ::testing::Test {
+class CliTest : public skillsynth::test::CliFixture {
  protected:
-  void SetUp() override {
-    const char* bin = std::getenv("SKILLSYNTH_BINARY_DIR");
-    exe_ = bin != nullptr ? (fs::path(bin) / "host" / "cli" / "skillsynth").string()
-                          : std::string(SKILLSYNTH_CLI_PATH);
-    ASSERT_TRUE(fs::exists(exe_)) << exe_;
-    dir_ = fs::temp_directory_path() /
-           ("skillsynth_learn_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult run(const std::string& args) const {
-    const std::string err_file = (dir_ / "stderr.txt").string();
-    const std::string cmd = "'" + exe_ + "' " + args + " 2>'" + err_file + "'";
-    CommandResult r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    if (p == nullptr) {
-      return r;
-    }
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
-      r.out.append(buf, n);
-    }
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    std::ifstream e(err_file);
-    std::stringstream s;
-    s << e.rdbuf();
-    r.err = s.str();
-    return r;
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return path(name);
-  }
-
-  std::string exe_;
-  fs::path dir_;
+  CliTest() : CliFixture("skillsynth_learn_cli") {}
 };
 
 TEST_F(CliTest, DtwOfTheDtaidistanceExampleAndItsAverage) {

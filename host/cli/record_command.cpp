@@ -1,6 +1,8 @@
-// `skillsynth record FILE.csv --duration S`: the controller's reference (the
-// desired angles in force, what a motor tape is) or, with --measured, its
-// measured joint positions, as a recording CSV (DESIGN.md format, `_rad`
+// `skillsynth record FILE.csv --duration S`: the joint angles the setpoint
+// stream asked the controller for (the desired angles, what a motor tape is:
+// an operator's kick stays a kick even where the RT side's reference limiter
+// executed it as a bounded move), or with --signal the limited reference in
+// force or the measured positions, as a recording CSV (DESIGN.md format, `_rad`
 // columns named after the controller's actuators) that `prepare` and `play`
 // accept. Times are the controller's cycle times (cycle count x period), and
 // with --rate the samples lie on the exact grid k / rate (issue 9).
@@ -29,7 +31,7 @@ struct RecordOptions {
   double wait_s = 3.0;
   std::uint32_t domain = 0;
   std::string robot;
-  bool measured = false;
+  std::string signal = "setpoint";  // setpoint | reference | measured
   bool json = false;
 };
 
@@ -89,7 +91,9 @@ int runRecord(const RecordOptions& o) {
         break;
       }
       last_cycle = s.cycle;
-      const double* q = o.measured ? s.position_rad : s.reference_rad;
+      const double* q = o.signal == "measured"    ? s.position_rad
+                        : o.signal == "reference" ? s.reference_rad
+                                                  : s.setpoint_rad;
       row.assign(q, q + names.size());
       grid.add(t, row);
     }
@@ -103,7 +107,9 @@ int runRecord(const RecordOptions& o) {
   host::Recording rec;
   rec.comments.push_back(
       "recorded by skillsynth record from robot " + host::dds::robotIdOf(status->robot_id) +
-      (o.measured ? " (measured positions)" : " (reference: the desired angles in force)") +
+      (o.signal == "measured"    ? " (measured positions)"
+       : o.signal == "reference" ? " (reference in force, after the RT side's limiter)"
+                                 : " (setpoint: the desired angles the stream asked for)") +
       (o.rate_hz > 0.0 ? ", resampled onto t = k / " + std::to_string(o.rate_hz) + " s"
                        : std::string(", every state sample at its cycle time")));
   for (const std::string& n : names) {
@@ -124,7 +130,7 @@ int runRecord(const RecordOptions& o) {
     std::cout << nlohmann::json{{"file", o.file},
                                 {"samples", t_s.size()},
                                 {"duration_s", t_s.back()},
-                                {"signal", o.measured ? "measured" : "reference"},
+                                {"signal", o.signal},
                                 {"joints", names}}
                      .dump()
               << "\n";
@@ -134,8 +140,8 @@ int runRecord(const RecordOptions& o) {
 
 const CommandRegistration kRegistration{
     "record",
-    "record the controller's desired (reference) joint angles, or measured ones, as a recording "
-    "CSV",
+    "record the desired joint angles the controller was streamed (or its limited reference, or "
+    "the measured angles) as a recording CSV",
     [](CLI::App& sub) {
       auto o = std::make_shared<RecordOptions>();
       sub.add_option("file", o->file, "output recording CSV")->required();
@@ -146,9 +152,14 @@ const CommandRegistration kRegistration{
                      "samples on the exact grid k / rate, interpolated (default: every state "
                      "sample)")
           ->check(CLI::Range(0.1, 100000.0));
-      sub.add_flag("--measured", o->measured,
-                   "record the measured positions instead of the reference (PD lag flattens "
-                   "kicks: not a motor tape)");
+      sub.add_option("--signal", o->signal,
+                     "setpoint: the desired angles streamed (a motor tape); reference: after the "
+                     "RT side's velocity/acceleration limiter; measured: the encoders (PD lag "
+                     "flattens kicks: not a motor tape)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"setpoint", "reference", "measured"}));
+      sub.add_flag_callback(
+          "--measured", [o] { o->signal = "measured"; }, "same as --signal measured");
       sub.add_option("--wait", o->wait_s, "seconds to wait for the controller")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);

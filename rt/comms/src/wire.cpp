@@ -43,6 +43,7 @@ void toWire(const StateSample& in, std::string_view robot, std::int64_t received
   std::memcpy(out.current_a, in.current_a.data(), sizeof(out.current_a));
   std::memcpy(out.command_a, in.command_a.data(), sizeof(out.command_a));
   std::memcpy(out.reference_rad, in.reference_rad.data(), sizeof(out.reference_rad));
+  std::memcpy(out.setpoint_rad, in.setpoint_rad.data(), sizeof(out.setpoint_rad));
   out.setpoint_sequence = in.setpoint_sequence;
   out.setpoint_stamp_ns = in.setpoint_stamp_ns;
   out.setpoint_received_ns = received_ns;

@@ -157,6 +157,7 @@ struct Controller::Impl {
   // This cycle's result.
   hal::PerJoint<JointReference> stream_ref{};
   hal::PerJoint<JointReference> reference{};
+  hal::JointVector asked_rad{};  // reference before the limiter (the stream's ask)
   hal::JointVector command_a{};
 
   StatusSnapshot status{};
@@ -361,6 +362,7 @@ void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
         bool any_limited = false;
         for (std::uint32_t i = 0; i < joint_count; ++i) {
           bool limited = false;
+          asked_rad[i] = reference[i].position_rad;
           reference[i] = limiters[i].step(reference[i], limited);
           any_limited = any_limited || limited;
           reference[i].feedforward_a =
@@ -376,6 +378,7 @@ void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
     case SafetyState::kHold:
       for (std::uint32_t i = 0; i < joint_count; ++i) {
         reference[i] = {hold_rad[i], 0.0, 0.0};
+        asked_rad[i] = hold_rad[i];
         command_a[i] =
             holding[i].currentA(reference[i], measured[i].position_rad, measured[i].velocity_rad_s);
       }
@@ -386,6 +389,7 @@ void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
     case SafetyState::kEstop:
       for (std::uint32_t i = 0; i < joint_count; ++i) {
         reference[i] = {measured[i].position_rad, 0.0, 0.0};
+        asked_rad[i] = measured[i].position_rad;
         command_a[i] = 0.0;
       }
       break;
@@ -559,6 +563,7 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
     state.current_a[i] = d.current_a[i];
     state.command_a[i] = d.command_a[i];
     state.reference_rad[i] = d.reference[i].position_rad;
+    state.setpoint_rad[i] = d.asked_rad[i];
   }
   state.setpoint_sequence = d.in_force_sequence;
   state.setpoint_stamp_ns = d.in_force_stamp_ns;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -154,18 +155,31 @@ TEST(DaqClosedLoop, StepOnEveryJointSettlesThroughTheDriver) {
   for (std::size_t a = 0; a < n; ++a) {
     q[a] = kStepRad;
   }
+  // The RT side's reference limiter turns the step into a bounded move, so
+  // the D/A sees what the PD asks while tracking it: every cycle's voltage on
+  // the board must be the controller's current command through the output
+  // mapping (units_per_amp), to one D/A step, and the move must drive it hard.
+  const double units_per_amp = rig.robot().actuators[5].output.units_per_amp;
+  const double lsb_v = 20.0 / 65535.0;
   double peak_v = 0.0;
+  double worst_mismatch_v = 0.0;
   for (int k = 0; k < 500; ++k) {  // 1 s
     rig.cycles(1, q);
     const ChannelRef& d = rig.config().dac[5];
-    peak_v = std::max(peak_v, toPhysical(rig.hw().ranges().dac[5],
-                                         rig.board(d.device).output(d.subdevice, d.channel)));
+    const double v =
+        toPhysical(rig.hw().ranges().dac[5], rig.board(d.device).output(d.subdevice, d.channel));
+    const double want_v = std::clamp(rig.last().command_a[5] * units_per_amp, -10.0, 10.0);
+    worst_mismatch_v = std::max(worst_mismatch_v, std::abs(v - want_v));
+    peak_v = std::max(peak_v, v);
   }
   EXPECT_EQ(rig.last().state, rt::SafetyState::kEnabled)
       << rt::toString(rig.status().fault) << " joint " << rig.status().fault_joint << " daq "
       << int{rig.hw().actuatorFaults(rig.status().fault_joint)};
-  // kp * step = 0.32 A, 6.4 V at 20 V/A: the step went out through the D/A.
-  EXPECT_GT(peak_v, 5.0);
+  EXPECT_LE(worst_mismatch_v, 1.5 * lsb_v);
+  // Accelerating the link at the limiter's a_max = 600 rad/s^2 takes
+  // J a / K_t = 5.2e-4 * 600 / 0.8 = 0.39 A, 7.8 V before friction: well
+  // above what holding still needs (~0 V).
+  EXPECT_GT(peak_v, 3.0);
   for (std::size_t a = 0; a < n; ++a) {
     EXPECT_NEAR(rig.plant().truePositionRad(a), kStepRad, 0.005) << rig.robot().actuators[a].name;
     EXPECT_EQ(rig.hw().actuatorFaults(a), kDaqFaultNone) << a;

@@ -252,11 +252,14 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
     }
   }
   std::map<std::uint64_t, std::vector<double>> ref_by_sample;
+  std::map<std::uint64_t, std::vector<double>> asked_by_sample;
   for (std::size_t k = before; k < st.size(); ++k) {
     if (st[k].setpoint_sequence >= first_seq &&
         st[k].safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
       ref_by_sample[st[k].setpoint_sequence - first_seq].assign(
           st[k].reference_rad, st[k].reference_rad + st[k].joint_count);
+      asked_by_sample[st[k].setpoint_sequence - first_seq].assign(
+          st[k].setpoint_rad, st[k].setpoint_rad + st[k].joint_count);
     }
   }
   const host::Recording out = host::readRecording(fast);
@@ -269,23 +272,48 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
     }
     ASSERT_LT(a, jointCount()) << joint;
     const auto m = k["output_sample"].get<std::uint64_t>();
-    ASSERT_TRUE(ref_by_sample.count(m) && ref_by_sample.count(m - 1))
-        << "kick sample " << m << " of " << joint << " never applied";
-    const double arrived = ref_by_sample[m][a] - ref_by_sample[m - 1][a];
     Eigen::Index c = 0;
     while (c < static_cast<Eigen::Index>(out.columns.size()) &&
            host::jointName(out.columns[static_cast<std::size_t>(c)]) != joint) {
       ++c;
     }
     ASSERT_LT(c, static_cast<Eigen::Index>(out.columns.size()));
-    const double written =
-        out_rad(static_cast<Eigen::Index>(m), c) - out_rad(static_cast<Eigen::Index>(m - 1), c);
-    EXPECT_NEAR(arrived, written, 1e-9) << joint;
-    EXPECT_NEAR(std::abs(k["amplitude_rad"].get<double>()), 8.0 * M_PI / 180.0, 1.5 * M_PI / 180.0)
-        << joint;
+    const auto row = [](std::uint64_t i) { return static_cast<Eigen::Index>(i); };
+    // Nothing between the file and the RT side smooths a kick: the setpoint
+    // the controller was asked for steps by exactly the written amount.
+    ASSERT_TRUE(asked_by_sample.count(m) && asked_by_sample.count(m - 1))
+        << "kick sample " << m << " of " << joint << " never applied";
+    const double written = out_rad(row(m), c) - out_rad(row(m - 1), c);
+    const double asked = asked_by_sample[m][a] - asked_by_sample[m - 1][a];
+    EXPECT_NEAR(asked, written, 1e-9) << joint;
+    // A kick is a step of several degrees in one sample: faster than the
+    // joint's velocity limit, so the RT side's reference limiter (issue 8)
+    // executes it as the fastest move the limits allow (what the saturated
+    // PD would make of the raw step anyway). It starts on the kick's own
+    // sample and has covered the written displacement once a trapezoid at
+    // (v_max, a_max) has had the time it needs, plus two samples.
+    const auto& lim = config_.actuators[a].limits;
+    const double amp = std::abs(k["amplitude_rad"].get<double>());
+    const double sample_s = out.t_s[1] - out.t_s[0];
+    const auto settle =
+        static_cast<std::uint64_t>(std::ceil(
+            (amp / lim.velocity_max_rad_s + lim.velocity_max_rad_s / lim.acceleration_max_rad_s2) /
+            sample_s)) +
+        2U;
+    ASSERT_TRUE(ref_by_sample.count(m) && ref_by_sample.count(m - 1) &&
+                ref_by_sample.count(m + settle))
+        << "kick sample " << m << " of " << joint << " not followed for " << settle << " samples";
+    const double first_step = ref_by_sample[m][a] - ref_by_sample[m - 1][a];
+    EXPECT_GT(first_step * written, 0.0) << joint << ": the kick's first sample did not move";
+    const double written_total = out_rad(row(m + settle), c) - out_rad(row(m - 1), c);
+    const double arrived = ref_by_sample[m + settle][a] - ref_by_sample[m - 1][a];
+    EXPECT_NEAR(arrived, written_total, 0.25 * M_PI / 180.0)
+        << joint << ": kick not executed within " << settle << " samples";
+    EXPECT_NEAR(amp, 8.0 * M_PI / 180.0, 1.5 * M_PI / 180.0) << joint;
     std::cerr << "bench chain: kick " << joint << " amplitude "
-              << k["amplitude_rad"].get<double>() * 180 / M_PI << " deg, arrived step "
-              << arrived * 180 / M_PI << " deg\n";
+              << k["amplitude_rad"].get<double>() * 180 / M_PI << " deg, written "
+              << written_total * 180 / M_PI << " deg, reference moved " << arrived * 180 / M_PI
+              << " deg in " << settle << " samples (first " << first_step * 180 / M_PI << " deg)\n";
   }
 }
 

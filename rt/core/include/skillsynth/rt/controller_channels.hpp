@@ -60,6 +60,7 @@ struct StateSample {
   hal::JointVector current_a{};          ///< measured motor current
   hal::JointVector command_a{};          ///< commanded current (after saturation)
   hal::JointVector reference_rad{};      ///< interpolated reference in force
+  hal::JointVector setpoint_rad{};       ///< what the stream asked, before the reference limiter
   std::uint64_t setpoint_sequence = 0;   ///< sequence of the setpoint in force
   std::int64_t setpoint_stamp_ns = 0;    ///< its source stamp
   std::int64_t setpoint_applied_ns = 0;  ///< CLOCK_MONOTONIC when the RT side first applied it

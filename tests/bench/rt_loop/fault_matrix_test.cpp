@@ -269,17 +269,10 @@ std::vector<Row> matrix() {
                   "limited in the cycle the sample applies (it arrives within one 30 Hz "
                   "interval: 1/30 s / T + 1)",
                   ""});
-  rows.push_back({"second publisher",
-                  {},
-                  {},
-                  Stream::kLive,
-                  0.1,
-                  SafetyState::kEnabled,
-                  FaultCode::kNone,
-                  After::kTracking,
-                  one,
-                  "-",
-                  "pending: stream ownership (issue 8 gap 4, rt/comms) is not on main yet"});
+  // A second publisher never reaches the loop: the comms thread's ingress
+  // gate drops its samples (a DDS property, tested between real processes by
+  // StreamOwnerTest.SecondPublisherIsRejectedAndCountedPerWriter; its row in
+  // docs/safety.md is written by hand, like SIGTERM's).
   rows.push_back({"encoder jump",
                   [](BenchRig& rig) {
                     const hal::EncoderConfig& enc = rig.config().actuators[kJoint].encoder;

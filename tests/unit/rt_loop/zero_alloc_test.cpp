@@ -167,7 +167,12 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
 // burst per cycle over the virtual bus, the emulated drives (or hand)
 // answering inside the sends on the same thread, so their work is counted too.
 void runCanLoop(const char* robot_file, std::uint64_t cycles) {
-  const hal::RobotConfig config = hal::loadRobotConfig(configFile(robot_file));
+  hal::RobotConfig config = hal::loadRobotConfig(configFile(robot_file));
+  // Timing faults are not this test's subject (they are the fault matrix's):
+  // free run charges a cycle's real compute time, and in the RT VM's software
+  // emulation one cycle now and then takes longer than stall_fault_s.
+  config.safety.stall_fault_s = 10.0;
+  config.safety.overrun_fault_limit = 1'000'000;
   const can::CanConfig can_config = can::loadCanConfig(configFile(robot_file), config);
   (void)lockMemory();
   ASSERT_TRUE(tuneMalloc().ok);

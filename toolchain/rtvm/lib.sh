@@ -61,11 +61,16 @@ finish() {
 
 # emulation_config ROBOT.yaml OUT.yaml: the robot description for runs under
 # emulation. A TCG virtual CPU on a loaded host stalls for up to hundreds of
-# milliseconds; the consecutive-overrun fault and the setpoint watchdog would
-# trip on the host's load, not on the code. The copy raises those two limits
-# only; overruns are still counted and reported.
+# milliseconds; the consecutive-overrun fault, the stall fault and the
+# setpoint watchdog would trip on the host's load, not on the code. The copy
+# raises those three limits only (stall_fault_s is added when the description
+# leaves it at its default); overruns and stalls are still counted and reported.
 emulation_config() {
   sed -e 's/^\( *overrun_fault_limit:\) *[0-9]*/\1 1000000/' \
-    -e 's/^\( *setpoint_timeout_s:\) *[0-9.]*/\1 5.0/' "$1" >"$2"
-  grep -q 'overrun_fault_limit: 1000000' "$2" && grep -q 'setpoint_timeout_s: 5.0' "$2"
+    -e 's/^\( *setpoint_timeout_s:\) *[0-9.]*/\1 5.0/' \
+    -e '/^ *stall_fault_s:/d' "$1" >"$2.tmp" &&
+    sed -e 's/^\( *\)overrun_fault_limit: 1000000.*/&\
+\1stall_fault_s: 5.0/' "$2.tmp" >"$2" && rm -f "$2.tmp"
+  grep -q 'overrun_fault_limit: 1000000' "$2" && grep -q 'setpoint_timeout_s: 5.0' "$2" &&
+    grep -q 'stall_fault_s: 5.0' "$2"
 }

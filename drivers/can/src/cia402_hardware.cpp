@@ -148,11 +148,13 @@ hal::HalStatus Cia402Hardware::readFromRt(hal::SensorFrame& frame) noexcept {
   if (!started_) {
     return hal::HalStatus::kNotStarted;
   }
-  for (std::size_t i = 0; i < count_; ++i) {
-    drives_[i].fresh = false;
-  }
   drainAll();
-  bool timeout = false;
+  // Per actuator (the HAL contract, hal/cyclic_io.hpp): a drive whose TPDO1
+  // did not come this cycle is a lost frame of that actuator only, which the
+  // controller tolerates for lost_frame_tolerance cycles and then faults
+  // naming it; a drive the backend gave up on (feedback timeout, EMCY or
+  // FAULT state, its bus off) is a device error of that actuator. The whole
+  // read fails only when the backend could not send.
   for (std::size_t i = 0; i < count_; ++i) {
     Drive& d = drives_[i];
     if (bus_off_[d.bus]) {
@@ -162,7 +164,6 @@ hal::HalStatus Cia402Hardware::readFromRt(hal::SensorFrame& frame) noexcept {
       d.status.missing_cycles = 0;
     } else if (++d.status.missing_cycles >= config_.cia402.feedback_timeout_cycles) {
       trip(i, DriveFault::kFeedbackTimeout);
-      timeout = true;
     }
     if (d.status.state == DriveState::kFault ||
         d.status.state == DriveState::kFaultReactionActive) {
@@ -170,22 +171,21 @@ hal::HalStatus Cia402Hardware::readFromRt(hal::SensorFrame& frame) noexcept {
     }
     frame.encoder_counts[i] = static_cast<std::uint32_t>(d.position_counts);
     frame.adc_codes[i] = static_cast<std::int32_t>(d.current_per_mille) + 32768;
+    frame.status[i] = d.status.fault != DriveFault::kNone ? hal::ActuatorStatus::kDeviceError
+                      : d.fresh                           ? hal::ActuatorStatus::kOk
+                                                          : hal::ActuatorStatus::kNoData;
   }
-  if (send_failed_) {
-    trip(0, DriveFault::kSendFailed);
+  for (std::size_t i = 0; i < count_; ++i) {
+    drives_[i].fresh = false;  // the next read wants the next SYNC's TPDO1
   }
   frame.actuator_count = count_;
   frame.stamp_ns = static_cast<std::uint64_t>(stamp_origin_ns_ +
                                               static_cast<std::int64_t>(syncs_sent_) * period_ns_);
-  if (!tripped_) {
-    return hal::HalStatus::kOk;
+  if (send_failed_) {
+    trip(0, DriveFault::kSendFailed);
+    return hal::HalStatus::kDeviceError;
   }
-  // The first fault decides: a missing frame is a timeout, the rest device errors.
-  return timeout && faulted_ >= 0 &&
-                 drives_[static_cast<std::size_t>(faulted_)].status.fault ==
-                     DriveFault::kFeedbackTimeout
-             ? hal::HalStatus::kTimeout
-             : hal::HalStatus::kDeviceError;
+  return hal::HalStatus::kOk;
 }
 
 hal::HalStatus Cia402Hardware::sendCycle(const hal::OutputFrame* outputs, bool enable) noexcept {
@@ -427,6 +427,7 @@ void Cia402Hardware::start() {
   // Feedback of the last SYNC is what the first RT read sees.
   for (std::size_t i = 0; i < count_; ++i) {
     drives_[i].status.missing_cycles = 0;
+    drives_[i].fresh = true;
   }
   stamp_origin_ns_ = monotonicNs() - static_cast<std::int64_t>(syncs_sent_) * period_ns_;
   started_ = true;

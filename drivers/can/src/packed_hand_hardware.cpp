@@ -87,18 +87,18 @@ hal::HalStatus PackedHandHardware::readFromRt(hal::SensorFrame& frame) noexcept 
   if (!started_) {
     return hal::HalStatus::kNotStarted;
   }
-  fresh_.fill(false);
   drain();
-  bool timeout = false;
+  // Per actuator (hal/cyclic_io.hpp): a feedback frame that did not come
+  // is a lost frame of its four joints; a frame missing for
+  // feedback_timeout_cycles is a device error of its joints (the backend
+  // then sends zero to the whole hand). Bus-off or a failed send fail the
+  // whole read: every joint shares the one bus.
   for (std::size_t k = 0; k < frames_; ++k) {
     if (fresh_[k]) {
       missing_[k] = 0;
-    } else if (++missing_[k] >= layout_.feedback_timeout_cycles) {
-      timeout = true;
-      if (fault_ == DriveFault::kNone) {
-        fault_ = DriveFault::kFeedbackTimeout;
-        faulted_frame_ = static_cast<int>(k);
-      }
+    } else if (++missing_[k] >= layout_.feedback_timeout_cycles && fault_ == DriveFault::kNone) {
+      fault_ = DriveFault::kFeedbackTimeout;
+      faulted_frame_ = static_cast<int>(k);
     }
   }
   if (bus_off_ && fault_ == DriveFault::kNone) {
@@ -109,16 +109,21 @@ hal::HalStatus PackedHandHardware::readFromRt(hal::SensorFrame& frame) noexcept 
   }
   frame.actuator_count = count_;
   for (std::size_t i = 0; i < count_; ++i) {
+    const std::size_t k = i / kJointsPerPackedFrame;
     frame.encoder_counts[i] = counts_[i];
     frame.adc_codes[i] = codes_[i];
+    frame.status[i] = missing_[k] >= layout_.feedback_timeout_cycles
+                          ? hal::ActuatorStatus::kDeviceError
+                      : fresh_[k] ? hal::ActuatorStatus::kOk
+                                  : hal::ActuatorStatus::kNoData;
   }
+  fresh_.fill(false);  // the next read wants the next cycle's frames
   frame.stamp_ns = static_cast<std::uint64_t>(stamp_origin_ns_ +
                                               static_cast<std::int64_t>(cycles_) * period_ns_);
-  if (fault_ == DriveFault::kNone) {
-    return hal::HalStatus::kOk;
+  if (fault_ == DriveFault::kBusOff || fault_ == DriveFault::kSendFailed) {
+    return hal::HalStatus::kDeviceError;
   }
-  return fault_ == DriveFault::kFeedbackTimeout && timeout ? hal::HalStatus::kTimeout
-                                                           : hal::HalStatus::kDeviceError;
+  return hal::HalStatus::kOk;
 }
 
 hal::HalStatus PackedHandHardware::sendCommands(const hal::OutputFrame* outputs) noexcept {
@@ -191,6 +196,7 @@ void PackedHandHardware::start() {
   if (bus_off_) {
     throw std::runtime_error("CAN bus " + bus_->name() + ": bus-off at start-up");
   }
+  fresh_.fill(true);  // the feedback the start-up waited for is the first read's
   stamp_origin_ns_ = monotonicNs() - static_cast<std::int64_t>(cycles_) * period_ns_;
   started_ = true;
 }

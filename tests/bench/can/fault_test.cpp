@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "can_bench.hpp"
@@ -32,11 +33,15 @@ TEST(CanFaults, DroppedTpdosReachFaultAfterTheFeedbackTimeout) {
   // The first read after the injection still finds the TPDO1 answered to the
   // previous cycle's SYNC; feedback_timeout_cycles = 3 reads without one
   // later the backend reports the fault and the supervisor takes it.
+  // Each read without it is a lost frame of wrist_2 alone (its status
+  // no_data): the controller faults after lost_frame_tolerance of them, or
+  // the backend gives the drive up after feedback_timeout_cycles (its status
+  // device_error), whichever comes first; either way wrist_2 is named.
   const int cycles = b.cyclesToFault(20);
-  // The backend's kTimeout is then a lost frame of every actuator to the
-  // controller, tolerated for safety.lost_frame_tolerance more cycles.
-  EXPECT_EQ(cycles, static_cast<int>(b.config.cia402.feedback_timeout_cycles) + 1 +
-                        static_cast<int>(b.robot.safety.lost_frame_tolerance));
+  EXPECT_EQ(cycles, 1 + std::min(static_cast<int>(b.config.cia402.feedback_timeout_cycles),
+                                 static_cast<int>(b.robot.safety.lost_frame_tolerance) + 1));
+  EXPECT_EQ(b.loop->status().fault_joint, wrist_2);
+  b.loop->cycle();  // the backend's own timeout, if the controller was first
   const std::string report = b.rig->backend().faultReport();
   EXPECT_NE(report.find("wrist_2 (node 5): feedback timeout"), std::string::npos) << report;
   EXPECT_EQ(b.rig->backend().cia402()->faultedActuator(), static_cast<int>(wrist_2));
@@ -106,8 +111,13 @@ TEST(CanFaults, PackedHandFeedbackFrameLostNamesItsJoints) {
   b.loop->enableAt(base, 1.0);
   b.rig->hand()->dropFeedback(2, true);  // joints 8..11
   // As with TPDOs: one read still finds the frame of the previous cycle.
-  EXPECT_EQ(b.cyclesToFault(20), static_cast<int>(b.config.packed.feedback_timeout_cycles) + 1 +
-                                     static_cast<int>(b.robot.safety.lost_frame_tolerance));
+  EXPECT_EQ(b.cyclesToFault(20),
+            1 + std::min(static_cast<int>(b.config.packed.feedback_timeout_cycles),
+                         static_cast<int>(b.robot.safety.lost_frame_tolerance) + 1));
+  // The controller names a joint of that frame, not joint 0.
+  EXPECT_GE(b.loop->status().fault_joint, 8U);
+  EXPECT_LE(b.loop->status().fault_joint, 11U);
+  b.loop->cycle();
   const std::string report = b.rig->backend().faultReport();
   EXPECT_NE(report.find("feedback frame 0x312"), std::string::npos) << report;
   EXPECT_NE(report.find(b.robot.actuators[8].name), std::string::npos) << report;

@@ -81,20 +81,23 @@ TEST(CyclicExecutive, FreeRunTimeAdvancesOnePeriodPerCycle) {
 }
 
 TEST(CyclicExecutive, ALateCycleIsAnOverrunAndItsMissedPeriodsAreSkipped) {
+  // Free run charges each cycle its real compute time, so on a loaded machine
+  // any cycle may overrun too: the checks are on the late cycle's own share.
   Loop loop(Loop::freeRun());
   loop.executive->runOnCallingThread(3);
   const std::int64_t period = loop.config.period_ns;
-  const std::int64_t before_ns = loop.executive->stats().last_cycle_ns;
+  const ExecutiveStats before = loop.executive->stats();
   loop.hardware->injectLateCycle(2 * period + period / 2);  // the next read takes 2.5 periods
   loop.executive->runOnCallingThread(1);
-  const ExecutiveStats& late = loop.executive->stats();
-  EXPECT_EQ(late.overruns, 1U);
-  EXPECT_GE(late.skipped_periods, 2U);  // at least 2.5 periods of work: 2 deadlines missed
+  const ExecutiveStats late = loop.executive->stats();
+  EXPECT_EQ(late.overruns, before.overruns + 1);
+  const std::uint64_t skipped = late.skipped_periods - before.skipped_periods;
+  EXPECT_GE(skipped, 2U);  // at least 2.5 periods of work: 2 deadlines missed
   loop.executive->runOnCallingThread(1);
   const ExecutiveStats& after = loop.executive->stats();
   // The cycle after the late one starts at the first deadline not yet passed.
   EXPECT_EQ(after.last_cycle_ns,
-            before_ns + period + static_cast<std::int64_t>(1 + after.skipped_periods) * period);
+            before.last_cycle_ns + period + static_cast<std::int64_t>(1 + skipped) * period);
   EXPECT_EQ(loop.controller->status().overruns, after.overruns)
       << "the controller was told about the overrun";
 }

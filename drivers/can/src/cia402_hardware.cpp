@@ -1,9 +1,9 @@
 #include "skillsynth/can/cia402_hardware.hpp"
 
 #include <cmath>
-#include <ctime>
 #include <stdexcept>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/can/bus_error.hpp"
 #include "skillsynth/can/cia301.hpp"
 #include "skillsynth/can/pdo_codec.hpp"
@@ -13,11 +13,7 @@ namespace {
 
 using cia402::DriveState;
 
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using base::monotonicNs;
 
 std::string hex(std::uint32_t v, int digits) {
   char buf[16];

@@ -1,9 +1,9 @@
 #include "skillsynth/can/packed_hand_hardware.hpp"
 
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/can/bus_error.hpp"
 #include "skillsynth/can/packed_frames.hpp"
 #include "skillsynth/hal/conversions.hpp"
@@ -11,11 +11,7 @@
 namespace skillsynth::can {
 namespace {
 
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using base::monotonicNs;
 
 std::string hexId(std::uint32_t id) {
   char buf[16];

@@ -1,21 +1,17 @@
 #include "skillsynth/drivers/daq/daq_hardware.hpp"
 
-#include <time.h>
-
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
+#include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/drivers/daq/fatal_signal_guard.hpp"
 
 namespace skillsynth::drivers::daq {
 namespace {
 
 std::uint64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL +
-         static_cast<std::uint64_t>(ts.tv_nsec);
+  return static_cast<std::uint64_t>(base::monotonicNs());
 }
 
 }  // namespace

@@ -52,14 +52,19 @@ inline std::string binaryDir() {
 class DdsFixture : public ::testing::Test {
  protected:
   /// Each test passes its own domain id, so parallel ctest runs never meet.
-  void startController(std::uint32_t domain, const std::vector<std::string>& extra = {}) {
+  /// `robot_file`: another robot description (default config/gifu_hand.yaml).
+  void startController(std::uint32_t domain, const std::vector<std::string>& extra = {},
+                       std::string robot_file = {}) {
     domain_id_ = domain;
     source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
     binary_dir_ = binaryDir();
     const std::string uri =
         "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
     ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-    config_ = hal::loadRobotConfig(source_dir_ + "/config/gifu_hand.yaml");
+    if (robot_file.empty()) {
+      robot_file = source_dir_ + "/config/gifu_hand.yaml";
+    }
+    config_ = hal::loadRobotConfig(robot_file);
     rt_binary_ = binary_dir_ + "/rt/app/skillsynth-rt";
     cli_binary_ = binary_dir_ + "/host/cli/skillsynth";
     ASSERT_TRUE(std::filesystem::exists(rt_binary_)) << rt_binary_ << " not built";
@@ -75,7 +80,7 @@ class DdsFixture : public ::testing::Test {
                                      "--hal",
                                      "mock",
                                      "--robot",
-                                     source_dir_ + "/config/gifu_hand.yaml",
+                                     robot_file,
                                      "--source",
                                      "dds",
                                      "--domain",

@@ -171,6 +171,40 @@ TEST_F(PlayFixture, EstopWhileStreamingEndsPlayWithExitOne) {
   EXPECT_EQ(j["failure"], "estop");
 }
 
+TEST_F(PlayFixture, AFaultWhileStreamingEndsPlayWithExitOneAndTheFault) {
+  // A copy of the Gifu description whose current fault limit (0.05 A) the
+  // tape's motion exceeds: the controller faults on its own (current_limit),
+  // as a real overload would, while play is streaming.
+  const std::string robot =
+      binaryDir() + "/tests/integration/dds/play_fault_low_current_limit.yaml";
+  {
+    std::string yaml = slurp(envOr("SKILLSYNTH_SOURCE_DIR", ".") + "/config/gifu_hand.yaml");
+    const std::size_t at = yaml.find("\n  limits:\n");
+    ASSERT_NE(at, std::string::npos);
+    yaml.insert(at + std::string("\n  limits:\n").size(), "    current_fault_a: 0.05\n");
+    std::ofstream(robot) << yaml;
+  }
+  ASSERT_NO_FATAL_FAILURE(startController(149, {}, robot));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  const std::string tape = writeTape(
+      "fast_sine", allJoints(), 4.0,
+      [this](std::size_t j, double t) { return midRad(j) + 0.1 * std::sin(2.0 * M_PI * 2.0 * t); });
+  ChildProcess p({cli_binary_, "play", tape, "--json", "--domain", std::to_string(domain_id_)},
+                 logPath("play"));
+  const auto rc = p.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value()) << "play did not stop on FAULT";
+  EXPECT_EQ(*rc, 1);
+  const std::string log = slurp(logPath("play"));
+  EXPECT_NE(log.find("skillsynth play: controller FAULT: current_limit"), std::string::npos) << log;
+  const auto j = nlohmann::json::parse(log.substr(log.rfind("\n{") + 1));
+  EXPECT_EQ(j["failure"], "fault");
+  const auto status = waitStatus(
+      [](const dds::Status& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_FAULT; },
+      std::chrono::seconds(5));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(std::string(status->fault_text), "current_limit");
+}
+
 TEST_F(PlayFixture, RejectedSamplesEndPlayWithExitOne) {
   ASSERT_NO_FATAL_FAILURE(startController(144));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);

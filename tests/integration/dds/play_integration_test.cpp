@@ -186,9 +186,11 @@ TEST_F(PlayFixture, AFaultWhileStreamingEndsPlayWithExitOneAndTheFault) {
   }
   ASSERT_NO_FATAL_FAILURE(startController(149, {}, robot));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
-  const std::string tape = writeTape(
-      "fast_sine", allJoints(), 4.0,
-      [this](std::size_t j, double t) { return midRad(j) + 0.1 * std::sin(2.0 * M_PI * 2.0 * t); });
+  // A 0.15 rad step at 1 s: the reference limiter makes it a move at
+  // acceleration_max (600 rad/s^2), which needs J a / K_t = 0.39 A.
+  const std::string tape = writeTape("step", allJoints(), 4.0, [this](std::size_t j, double t) {
+    return midRad(j) + (t >= 1.0 ? 0.15 : 0.0);
+  });
   ChildProcess p({cli_binary_, "play", tape, "--json", "--domain", std::to_string(domain_id_)},
                  logPath("play"));
   const auto rc = p.wait(std::chrono::seconds(20));

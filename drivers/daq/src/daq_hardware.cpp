@@ -198,10 +198,17 @@ hal::HalStatus DaqHardware::readFromRt(hal::SensorFrame& frame) noexcept {
     last_counts_[a] = counts;
   }
   have_last_counts_ = true;
-  if (failed || latched_.load(std::memory_order_relaxed)) {
-    return hal::HalStatus::kDeviceError;
+  // Per actuator (hal/cyclic_io.hpp), so the controller's fault names the
+  // joint: a latched fault of this actuator's channels is its device error;
+  // a saturated current reading alone is kSaturated (the controller's
+  // adc_saturation). The whole read fails when a board's list failed.
+  for (std::size_t a = 0; a < count_; ++a) {
+    const std::uint8_t f = faults_[a].load(std::memory_order_relaxed);
+    frame.status[a] = f == 0                       ? hal::ActuatorStatus::kOk
+                      : f == kDaqFaultAdcSaturated ? hal::ActuatorStatus::kSaturated
+                                                   : hal::ActuatorStatus::kDeviceError;
   }
-  return hal::HalStatus::kOk;
+  return failed ? hal::HalStatus::kDeviceError : hal::HalStatus::kOk;
 }
 
 hal::HalStatus DaqHardware::writeFromRt(const hal::OutputFrame& frame) noexcept {

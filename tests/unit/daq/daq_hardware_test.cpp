@@ -173,9 +173,12 @@ TEST_F(DaqHardwareTest, SaturatedAdcFaultsOnlyItsActuator) {
   hw_->start();
   cycle(1.0);
   adc_.setInput(kAdcSub, 9, 0xFFFF);
-  EXPECT_EQ(hw_->readFromRt(in_), hal::HalStatus::kDeviceError);
+  // The read itself worked: the saturation is actuator 9's status alone.
+  EXPECT_EQ(hw_->readFromRt(in_), hal::HalStatus::kOk);
   for (std::size_t a = 0; a < 16; ++a) {
     EXPECT_EQ(hw_->actuatorFaults(a), a == 9 ? kDaqFaultAdcSaturated : kDaqFaultNone) << a;
+    EXPECT_EQ(in_.status[a], a == 9 ? hal::ActuatorStatus::kSaturated : hal::ActuatorStatus::kOk)
+        << a;
   }
   (void)hw_->writeFromRt(out_);
   expectAllSafe();
@@ -193,12 +196,12 @@ TEST_F(DaqHardwareTest, CounterStuckWhileDrivenFaultsAfterTheStuckTime) {
     for (std::size_t a = 0; a < 16; ++a) {
       out_.output[a] = (a == 2 || a == 3) ? 8.0 : 0.0;
     }
-    const hal::HalStatus s = hw_->readFromRt(in_);
-    if (i < limit) {
-      ASSERT_EQ(s, hal::HalStatus::kOk) << "cycle " << i;
-    } else {
-      EXPECT_EQ(s, hal::HalStatus::kDeviceError);
-    }
+    ASSERT_EQ(hw_->readFromRt(in_), hal::HalStatus::kOk) << "cycle " << i;
+    // Stuck is actuator 2's device error, from the stuck time on.
+    ASSERT_EQ(in_.status[2],
+              i < limit ? hal::ActuatorStatus::kOk : hal::ActuatorStatus::kDeviceError)
+        << "cycle " << i;
+    ASSERT_EQ(in_.status[3], hal::ActuatorStatus::kOk) << "cycle " << i;
     (void)hw_->writeFromRt(out_);
   }
   for (std::size_t a = 0; a < 16; ++a) {

@@ -20,9 +20,8 @@ sed -i -e 's/^\( *consumer_heartbeat_s:\) *[0-9.]*/\1 2.0/' \
 # stalls), so a TPDO1's position can be several SYNCs newer than the stamp the
 # backend gives it (the last SYNC: on a real bus a drive answers within the
 # cycle); the velocity estimate and the step per cycle then spike. The copy
-# raises the velocity
-# and encoder-jump limits (the sine below moves at 0.31 rad/s); the fault
-# matrix tests the limits.
+# raises the velocity and encoder-jump limits (the sine below moves at
+# 0.31 rad/s); the fault matrix tests the limits.
 sed -i -e 's/^\( *velocity_max_rad_s:\) *[0-9.]*/\1 30.0/' \
   -e 's/^\( *encoder_jump_rad:\) *[0-9.]*/\1 1.0/' "$robot"
 check "emulation timeouts in the copy" sh -c "grep -q 'feedback_timeout_cycles: 50' $robot && \

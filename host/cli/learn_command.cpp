@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "progress_bar.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/dmp.hpp"
@@ -60,17 +61,6 @@ std::vector<std::string> splitCommas(const std::string& text) {
     }
   }
   return out;
-}
-
-void progressBar(std::size_t done, std::size_t total) {
-  const int width = 40;
-  const auto filled = static_cast<int>(total > 0 ? width * done / total : width);
-  std::fprintf(stderr, "\r  [%s%s] %zu/%zu",
-               std::string(static_cast<std::size_t>(filled), '#').c_str(),
-               std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total);
-  if (done == total) {
-    std::fprintf(stderr, "\n");
-  }
 }
 
 int run(const LearnCliOptions& o) {

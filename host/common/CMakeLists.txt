@@ -1,5 +1,6 @@
 # skillsynth_host_common: input errors, the recording CSV format (atomic output files: skillsynth_base).
 add_library(skillsynth_host_common STATIC
+  src/gnuplot_png.cpp
   src/grid_resampler.cpp
   src/recording.cpp
   src/streaming_file.cpp

@@ -1,9 +1,12 @@
 #include "skillsynth/host/learn/mocap_tsv.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/learn/marker_frame.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
@@ -31,6 +34,13 @@ double parseNumber(const std::string& text, const std::string& file, std::size_t
   } catch (const std::exception&) {
   }
   throw InputError(locate(file, line, "'" + text + "' is not a number"));
+}
+
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
+
+// QTM writes `null` (or leaves the field empty) for a marker it lost.
+bool isMissingField(const std::string& text) {
+  return text.empty() || text == "null";
 }
 
 }  // namespace
@@ -97,8 +107,30 @@ MocapRecording readMocapTsv(const std::string& path) {
                                   " fields, got " + std::to_string(fields.size())));
     }
     std::vector<double> row(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
+    for (std::size_t i = 0; i < 2; ++i) {
       row[i] = parseNumber(fields[i], path, number);
+    }
+    for (std::size_t m = 0; m < rec.markers.size(); ++m) {
+      const std::size_t c = 2 + 3 * m;
+      const int absent = static_cast<int>(isMissingField(fields[c])) +
+                         static_cast<int>(isMissingField(fields[c + 1])) +
+                         static_cast<int>(isMissingField(fields[c + 2]));
+      if (absent != 0 && absent != 3) {
+        throw InputError(
+            locate(path, number, "marker '" + rec.markers[m] + "' has only some of X, Y, Z"));
+      }
+      for (std::size_t k = c; k < c + 3; ++k) {
+        row[k] = absent == 3 ? kMissing : parseNumber(fields[k], path, number);
+      }
+      // Older QTM exports write an unseen marker as exactly 0, 0, 0.
+      if (row[c] == 0.0 && row[c + 1] == 0.0 && row[c + 2] == 0.0) {
+        row[c] = row[c + 1] = row[c + 2] = kMissing;
+      }
+    }
+    if (!rows.empty() && row[0] <= rows.back()[0]) {
+      throw InputError(locate(path, number,
+                              "Frame " + fields[0] + " does not follow frame " +
+                                  std::to_string(static_cast<long>(rows.back()[0]))));
     }
     rows.push_back(std::move(row));
     rec.lines.push_back(number);
@@ -111,6 +143,7 @@ MocapRecording readMocapTsv(const std::string& path) {
   }
   const auto n = static_cast<Eigen::Index>(rows.size());
   rec.xyz_m.resize(n, static_cast<Eigen::Index>(3 * rec.markers.size()));
+  rec.missing.resize(n, static_cast<Eigen::Index>(rec.markers.size()));
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& row = rows[static_cast<std::size_t>(i)];
     rec.frames.push_back(static_cast<int>(row[0]));
@@ -118,8 +151,50 @@ MocapRecording readMocapTsv(const std::string& path) {
     for (Eigen::Index c = 0; c < rec.xyz_m.cols(); ++c) {
       rec.xyz_m(i, c) = row[static_cast<std::size_t>(c) + 2] / 1000.0;  // mm -> m
     }
+    for (Eigen::Index m = 0; m < rec.missing.cols(); ++m) {
+      rec.missing(i, m) = std::isnan(rec.xyz_m(i, 3 * m));
+    }
   }
   return rec;
+}
+
+Eigen::MatrixXd markerTrack(const MocapRecording& rec, const std::string& name,
+                            int max_gap_samples) {
+  const int m = rec.marker(name);
+  const Eigen::Index n = rec.xyz_m.rows();
+  Eigen::MatrixXd out = rec.xyz_m.middleCols<3>(3 * static_cast<Eigen::Index>(m));
+  for (Eigen::Index i = 0; i < n;) {
+    if (!rec.missing(i, m)) {
+      ++i;
+      continue;
+    }
+    Eigen::Index end = i;
+    while (end < n && rec.missing(end, m)) {
+      ++end;
+    }
+    const Eigen::Index gap = end - i;
+    const std::string where = "marker '" + name + "' missing for " + std::to_string(gap) +
+                              " frame" + (gap == 1 ? "" : "s") + " from frame " +
+                              std::to_string(rec.frames[static_cast<std::size_t>(i)]);
+    if (i == 0 || end == n) {
+      throw InputError(locate(
+          rec.source, rec.lines[static_cast<std::size_t>(i)],
+          where + (i == 0 ? " (at the start" : " (at the end") + ", nothing to interpolate from)"));
+    }
+    if (gap > max_gap_samples) {
+      throw InputError(locate(rec.source, rec.lines[static_cast<std::size_t>(i)],
+                              where + " (longer than the " + std::to_string(max_gap_samples) +
+                                  " frames allowed to interpolate)"));
+    }
+    const Eigen::RowVector3d before = out.row(i - 1);
+    const Eigen::RowVector3d after = out.row(end);
+    for (Eigen::Index k = i; k < end; ++k) {
+      const double f = static_cast<double>(k - i + 1) / static_cast<double>(gap + 1);
+      out.row(k) = (1.0 - f) * before + f * after;
+    }
+    i = end;
+  }
+  return out;
 }
 
 PoseTrajectory handPoseTrajectory(const MocapRecording& rec, int first_frame, int last_frame) {
@@ -132,23 +207,18 @@ PoseTrajectory handPoseTrajectory(const MocapRecording& rec, int first_frame, in
   const int left = rec.marker("Hand left");
   const int right = rec.marker("Hand right");
   const auto at = [&](int sample, int m) -> Eigen::Vector3d {
-    return rec.xyz_m.row(sample).segment<3>(3 * m).transpose();
+    if (rec.missing(sample, m)) {
+      throw InputError(locate(rec.source, rec.lines[static_cast<std::size_t>(sample)],
+                              "marker '" + rec.markers[static_cast<std::size_t>(m)] +
+                                  "' missing in frame " +
+                                  std::to_string(rec.frames[static_cast<std::size_t>(sample)])));
+    }
+    return rec.xyz_m.row(sample).segment<3>(3 * static_cast<Eigen::Index>(m)).transpose();
   };
   PoseTrajectory out;
   for (int i = a; i <= b; ++i) {
-    const Eigen::Vector3d pt = at(i, top);
-    const Eigen::Vector3d pl = at(i, left);
-    const Eigen::Vector3d pr = at(i, right);
-    const Eigen::Vector3d x = (pr - pl).normalized();
-    const Eigen::Vector3d z = x.cross(pt - 0.5 * (pl + pr)).normalized();
-    const Eigen::Vector3d y = z.cross(x);
-    kinematics::Pose pose = kinematics::Pose::Identity();
-    pose.linear().col(0) = x;
-    pose.linear().col(1) = y;
-    pose.linear().col(2) = z;
-    pose.translation() = (pt + pl + pr) / 3.0;
     out.t_s.push_back(rec.t_s[static_cast<std::size_t>(i)] - rec.t_s[static_cast<std::size_t>(a)]);
-    out.poses.push_back(pose);
+    out.poses.push_back(markerFrame(at(i, top), at(i, left), at(i, right)));
   }
   return out;
 }

@@ -1,20 +1,13 @@
 #include "skillsynth/host/traj/trajectory_plot.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <array>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
-extern char** environ;
+#include "skillsynth/host/gnuplot_png.hpp"
 
 namespace skillsynth::host::traj {
 
@@ -46,22 +39,10 @@ bool contains(const std::string& s, const char* part) {
   return s.find(part) != std::string::npos;
 }
 
-// gnuplot single-quoted string: a quote is written twice.
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) {
-    out += c;
-    if (c == '\'') {
-      out += '\'';
-    }
-  }
-  return out + "'";
-}
-
 // Titles go in single quotes with enhanced text off, so joint names keep
 // their underscores; only the quote needs escaping.
 std::string escapeTitle(const std::string& s) {
-  return quoted(s);
+  return gnuplotQuoted(s);
 }
 
 double deg(double rad) {
@@ -148,13 +129,13 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
   const double crop_s = in.t_s[static_cast<std::size_t>(tr.first_sample)] - t0 + tr.duration_s;
   std::ostringstream s;
   s << "set terminal pngcairo size 1400," << 70 + 330 * used << " noenhanced font 'sans,10'\n"
-    << "set output " << quoted(png_path) << "\n"
+    << "set output " << gnuplotQuoted(png_path) << "\n"
     << "set multiplot layout " << used << ",1 title " << escapeTitle(title) << "\n"
     << "set grid\nset key outside right top\nset xlabel 'time [s]'\nset ylabel 'angle [deg]'\n"
     << "set arrow 1 from " << crop_s << ", graph 0 to " << crop_s
     << ", graph 1 nohead dt 3 lc rgb 'gray40'\n"
     << "set label 1 'crop' at " << crop_s << ", graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
-    << "cd " << quoted(dir.string()) << "\n";
+    << "cd " << gnuplotQuoted(dir.string()) << "\n";
   static constexpr std::array<const char*, 6> kColors = {"#1f77b4", "#d62728", "#2ca02c",
                                                          "#9467bd", "#ff7f0e", "#8c564b"};
   const bool have_kicks = !tr.kicks.empty();
@@ -197,50 +178,12 @@ std::string writePlotFiles(const PreparedRecording& prepared, const std::string&
 
 void plotPreparedRecording(const PreparedRecording& prepared, const std::string& title,
                            const std::string& png_path) {
-  std::string dir_template = (fs::temp_directory_path() / "skillsynth-plot-XXXXXX").string();
-  if (::mkdtemp(dir_template.data()) == nullptr) {
-    throw std::runtime_error(std::string("cannot create a temporary directory: ") +
-                             std::strerror(errno));
-  }
-  const fs::path data_dir{dir_template};
-  const fs::path target = fs::absolute(png_path);
-  const fs::path tmp_png = target.parent_path() / ("." + target.filename().string() + ".tmp." +
-                                                   std::to_string(::getpid()));
-  const auto cleanup = [&] {
-    std::error_code ec;
-    fs::remove_all(data_dir, ec);
-    fs::remove(tmp_png, ec);
-  };
-  try {
-    (void)writePlotFiles(prepared, title, data_dir.string(), tmp_png.string());
-    const std::string script = (data_dir / "plot.gp").string();
-    std::array<char*, 3> argv = {const_cast<char*>("gnuplot"), const_cast<char*>(script.c_str()),
-                                 nullptr};
-    pid_t pid = 0;
-    const int rc = ::posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv.data(), environ);
-    if (rc != 0) {
-      throw std::runtime_error(std::string("cannot run gnuplot (install gnuplot-nox): ") +
-                               std::strerror(rc));
-    }
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0) {
-      if (errno != EINTR) {
-        throw std::runtime_error(std::string("waiting for gnuplot: ") + std::strerror(errno));
-      }
-    }
-    // posix_spawnp reports a missing program as exit status 127 of the child.
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(tmp_png)) {
-      throw std::runtime_error(WIFEXITED(status) && WEXITSTATUS(status) == 127
-                                   ? std::string("cannot run gnuplot (install gnuplot-nox)")
-                                   : "gnuplot failed drawing " + png_path + " (status " +
-                                         std::to_string(status) + ")");
-    }
-    fs::rename(tmp_png, target);
-  } catch (...) {
-    cleanup();
-    throw;
-  }
-  cleanup();
+  drawGnuplotPng(
+      [&](const std::string& data_dir, const std::string& png_output) {
+        (void)writePlotFiles(prepared, title, data_dir, png_output);
+        return (fs::path(data_dir) / "plot.gp").string();
+      },
+      png_path);
 }
 
 }  // namespace skillsynth::host::traj

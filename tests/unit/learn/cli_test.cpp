@@ -1,5 +1,5 @@
 // End to end through the built `skillsynth` binary: dtw, dmp fit | rollout,
-// embody, learn.
+// embody, learn, segment.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -178,6 +178,80 @@ TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
   EXPECT_TRUE(fs::exists(path("out/report.json")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_joints.csv")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_dmp.json")));
+}
+
+TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const fs::path data = dir_ / "demos";
+  fs::create_directories(data);
+  for (const std::string f : {"subject1_run1.tsv", "subject1_run1_manually_segmented.json"}) {
+    fs::copy_file(root + "/tests/data/pick_and_place_mocap/" + f, data / f);
+  }
+  const std::string tsv = (data / "subject1_run1.tsv").string();
+  const auto r = run("segment " + tsv + " -o " + path("seg.json") + " --score --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The Python reference (seed 0) on this run: samples 0 13 48 79 137 164 204
+  // 245 at 20 Hz, i.e. frames 690 + 3 i.
+  EXPECT_EQ(j["change_point_frames"],
+            nlohmann::json::parse("[690, 729, 834, 927, 1101, 1182, 1302, 1425]"));
+  EXPECT_EQ(j["segments"].size(), 7U);
+  EXPECT_EQ(j["segments"][1]["start index"], 729);
+  EXPECT_EQ(j["segments"][1]["end index"], 834);
+  // Manual borders 690 734 797 ... 1427 as samples: 0 15 36 ... 246 -> 245.
+  EXPECT_EQ(j["manual_change_point_samples"][1], 15);
+  EXPECT_EQ(j["manual_change_point_samples"].back(), 245);
+  EXPECT_EQ(j["score"]["all"]["manual"], 13);
+  EXPECT_EQ(j["score"]["all"]["detected"], 8);
+  std::ifstream in(path("seg.json"));
+  EXPECT_EQ(nlohmann::json::parse(in)["change_point_frames"], j["change_point_frames"]);
+  EXPECT_NE(r.err.find("246/246"), std::string::npos);  // progress on standard error
+
+  const auto m = run("segment " + tsv + " --method minima --json");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto jm = nlohmann::json::parse(m.out);
+  EXPECT_EQ(jm["method"], "minima");
+  EXPECT_EQ(jm["change_point_frames"][0], 690);
+  EXPECT_EQ(jm["change_point_frames"].back(), 1425);
+}
+
+TEST_F(CliTest, SegmentRefusesBadInputWithExit2) {
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string tsv = root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv";
+  EXPECT_EQ(run("segment --help").status, 0);
+  const auto method = run("segment " + tsv + " --method kmeans");
+  EXPECT_EQ(method.status, 2);
+  EXPECT_NE(method.err.find("vmci or minima"), std::string::npos) << method.err;
+  const auto marker = run("segment " + tsv + " --marker Nose --json");
+  EXPECT_EQ(marker.status, 2);
+  EXPECT_TRUE(marker.out.empty());
+  EXPECT_NE(marker.err.find("no marker 'Nose'"), std::string::npos) << marker.err;
+  const std::string bad = write("bad.tsv",
+                                "FREQUENCY\t60\nMARKER_NAMES\tHand top\n"
+                                "Frame\tTime\tHand top X\tHand top Y\tHand top Z\n"
+                                "1\t0\t1\t2\t3\n2\t0.1\t1\t2\n");
+  const auto rows = run("segment " + bad + " -o " + path("out.json"));
+  EXPECT_EQ(rows.status, 2);
+  EXPECT_NE(rows.err.find("bad.tsv:5:"), std::string::npos) << rows.err;
+  EXPECT_FALSE(fs::exists(path("out.json")));
+  const auto score = run("segment " + bad + " --score");  // no manual file beside it
+  EXPECT_EQ(score.status, 2);
+  EXPECT_EQ(run("segment " + tsv + " " + tsv + " -o " + path("two.json")).status, 2);
+}
+
+TEST_F(CliTest, SegmentPlotWritesAPng) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const auto r = run("segment " + root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv" +
+                     " -q --plot " + path("seg.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream png(path("seg.png"), std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_GT(fs::file_size(path("seg.png")), 20000U);
 }
 
 }  // namespace

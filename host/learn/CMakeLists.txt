@@ -15,7 +15,9 @@ add_library(skillsynth_host_learn STATIC
   src/manual_segmentation.cpp
   src/marker_frame.cpp
   src/mocap_tsv.cpp
+  src/nearest_neighbour.cpp
   src/segment_evidence.cpp
+  src/segment_features.cpp
   src/segmentation_plot.cpp
   src/speed_minima.cpp
   src/test_functions.cpp

@@ -1,6 +1,6 @@
 skillsynth_add_gtest(test_host_learn LABEL unit
   SOURCES cma_es_test.cpp dmp_test.cpp dtw_test.cpp embodiment_test.cpp mocap_reader_test.cpp
-          segmentation_test.cpp
+          segmentation_test.cpp classification_test.cpp
   LIBS skillsynth_host_learn)
 
 # End to end through the built program: dtw, dmp fit | rollout.

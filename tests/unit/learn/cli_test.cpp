@@ -1,5 +1,5 @@
 // End to end through the built `skillsynth` binary: dtw, dmp fit | rollout,
-// embody, learn, segment.
+// embody, learn, segment, classify.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -252,6 +252,74 @@ TEST_F(CliTest, SegmentPlotWritesAPng) {
   png.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
   EXPECT_GT(fs::file_size(path("seg.png")), 20000U);
+}
+
+TEST_F(CliTest, ClassifyLabelsSegmentsByTheNearestManualOne) {
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const fs::path data = dir_ / "demos";
+  fs::create_directories(data);
+  for (const std::string f : {"subject1_run1.tsv", "subject1_run1_manually_segmented.json"}) {
+    fs::copy_file(root + "/tests/data/pick_and_place_mocap/" + f, data / f);
+  }
+  const std::string tsv = (data / "subject1_run1.tsv").string();
+  // A manual segment labels itself at distance 0; another is labelled too.
+  write("segs.json", R"({"source": ")" + tsv +
+                         R"(", "segments": [{"start index": 820, "end index": 912},
+                                            {"start index": 700, "end index": 790}]})");
+  const auto r = run("classify --train " + data.string() + " --segments " + path("segs.json") +
+                     " -o " + path("labels.json") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["training_examples"], 6);
+  ASSERT_EQ(j["segments"].size(), 2U);
+  EXPECT_EQ(j["segments"][0]["label"], "move_obj_table");
+  EXPECT_DOUBLE_EQ(j["segments"][0]["distance_m"].get<double>(), 0.0);
+  EXPECT_EQ(j["segments"][1]["label"], "approach_forward");  // 690..797 is nearest
+  EXPECT_EQ(j["segments"][1]["nearest"]["start index"], 690);
+  std::ifstream in(path("labels.json"));
+  EXPECT_EQ(nlohmann::json::parse(in)["segments"].size(), 2U);
+
+  // What `segment -o` writes is what classify reads.
+  ASSERT_EQ(run("segment " + tsv + " -q -o " + path("auto.json")).status, 0);
+  const auto a = run("classify --train " + tsv + " --segments " + path("auto.json") + " --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["segments"].size(), 7U);
+
+  // A segment outside the recording's frames, and bad usage.
+  write("outside.json",
+        R"({"source": ")" + tsv + R"(", "segments": [{"start index": 5, "end index": 90}]})");
+  const auto o = run("classify --train " + tsv + " --segments " + path("outside.json"));
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("no frame 5"), std::string::npos) << o.err;
+  EXPECT_EQ(run("classify --train " + tsv).status, 2);
+  EXPECT_EQ(run("classify --cv " + data.string() + " --segments " + path("segs.json")).status, 2);
+  EXPECT_EQ(run("classify --help").status, 0);
+}
+
+TEST_F(CliTest, ClassifyCrossValidationTable) {
+  // The shipped run twice (two "subjects" doing the same): with one example
+  // per class to train on, the other copy is always its nearest neighbour.
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const fs::path data = dir_ / "demos";
+  fs::create_directories(data);
+  for (const std::string run : {"a", "b"}) {
+    fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv",
+                  data / (run + ".tsv"));
+    fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1_manually_segmented.json",
+                  data / (run + "_manually_segmented.json"));
+  }
+  const auto r = run("classify --cv " + data.string() + " --repetitions 10 --max-k 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["examples"], 12);
+  ASSERT_EQ(j["table"].size(), 3U);
+  EXPECT_EQ(j["table"][0]["k"], 1);
+  EXPECT_EQ(j["table"][0]["classes"], 6);  // the six whole movements of the run
+  EXPECT_EQ(j["table"][0]["tested_per_repetition"], 6);
+  EXPECT_DOUBLE_EQ(j["table"][0]["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(j["table"][1]["classes"], 0);  // two examples per class: none left at k = 2
+  EXPECT_TRUE(j["table"][1]["accuracy"].is_null());
+  EXPECT_NE(r.err.find("3/3"), std::string::npos);  // progress
 }
 
 }  // namespace

@@ -2,13 +2,12 @@
 // segment of every demonstration in DIR mapped onto each robot (embodiment
 // mapping), imitated by a DMP, and compared with the demonstration by the
 // average DTW distance (issue 15). The segments come from the manual
-// segmentation beside each recording (`<run>_manually_segmented.json`):
-// automatic segmentation (vMCI) and 1-NN labelling are not implemented yet.
+// segmentation beside each recording (`<run>_manually_segmented.json`);
+// `skillsynth segment` (vMCI) and `classify` (1-NN) give automatic ones.
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -24,6 +23,7 @@
 #include "skillsynth/host/learn/dmp.hpp"
 #include "skillsynth/host/learn/dtw.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"
+#include "skillsynth/host/learn/manual_segmentation.hpp"
 #include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -91,28 +91,22 @@ int run(const LearnCliOptions& o) {
   std::vector<Segment> segments;
   for (const auto& path : runs) {
     const std::string stem = path.stem().string();
-    const fs::path seg_path = path.parent_path() / (stem + "_manually_segmented.json");
+    const fs::path seg_path = learn::manualSegmentationPathFor(path.string());
     if (!fs::exists(seg_path)) {
       std::cerr << "skillsynth learn: " << path.string() << ": no " << seg_path.filename().string()
-                << ", skipped (automatic segmentation is not implemented)\n";
+                << ", skipped (learn takes the manual segmentation; `skillsynth segment` and "
+                   "`classify` cut and label a recording automatically)\n";
       continue;
     }
     recordings.emplace(stem, learn::readMocapTsv(path.string()));
-    std::ifstream in(seg_path);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(seg_path.string() + ": " + e.what());
-    }
     int index = 0;
-    for (const auto& s : j) {
+    for (const auto& s : learn::readManualSegmentation(seg_path.string())) {
       Segment seg;
       seg.run = stem;
       seg.index = index++;
-      seg.first_frame = s.at("start index").get<int>();
-      seg.last_frame = s.at("end index").get<int>();
-      seg.label = s.value("label", "");
+      seg.first_frame = s.first_frame;
+      seg.last_frame = s.last_frame;
+      seg.label = s.label;
       segments.push_back(seg);
     }
   }
@@ -203,7 +197,7 @@ int run(const LearnCliOptions& o) {
   }
   nlohmann::json report;
   report["directory"] = o.dir;
-  report["segmentation"] = "manual (vMCI not implemented)";
+  report["segmentation"] = "manual";
   report["segments"] = segments.size();
   report["robots"] = nlohmann::json::object();
   bool all = true;

@@ -24,6 +24,18 @@ using skillsynth::test::CommandResult;
 class CliTest : public skillsynth::test::CliFixture {
  protected:
   CliTest() : CliFixture("skillsynth_learn_cli") {}
+
+  /// The shipped run and its manual segmentation copied into demos/ as
+  /// <name>.tsv and <name>_manually_segmented.json; returns the folder.
+  fs::path copyShippedRun(const std::string& name = "subject1_run1") const {
+    const std::string shipped =
+        std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/tests/data/pick_and_place_mocap/subject1_run1";
+    const fs::path data = dir_ / "demos";
+    fs::create_directories(data);
+    fs::copy_file(shipped + ".tsv", data / (name + ".tsv"));
+    fs::copy_file(shipped + "_manually_segmented.json", data / (name + "_manually_segmented.json"));
+    return data;
+  }
 };
 
 TEST_F(CliTest, DtwOfTheDtaidistanceExampleAndItsAverage) {
@@ -181,12 +193,7 @@ TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
 }
 
 TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
-  const fs::path data = dir_ / "demos";
-  fs::create_directories(data);
-  for (const std::string f : {"subject1_run1.tsv", "subject1_run1_manually_segmented.json"}) {
-    fs::copy_file(root + "/tests/data/pick_and_place_mocap/" + f, data / f);
-  }
+  const fs::path data = copyShippedRun();
   const std::string tsv = (data / "subject1_run1.tsv").string();
   const auto r = run("segment " + tsv + " -o " + path("seg.json") + " --score --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -255,12 +262,7 @@ TEST_F(CliTest, SegmentPlotWritesAPng) {
 }
 
 TEST_F(CliTest, ClassifyLabelsSegmentsByTheNearestManualOne) {
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
-  const fs::path data = dir_ / "demos";
-  fs::create_directories(data);
-  for (const std::string f : {"subject1_run1.tsv", "subject1_run1_manually_segmented.json"}) {
-    fs::copy_file(root + "/tests/data/pick_and_place_mocap/" + f, data / f);
-  }
+  const fs::path data = copyShippedRun();
   const std::string tsv = (data / "subject1_run1.tsv").string();
   // A manual segment labels itself at distance 0; another is labelled too.
   write("segs.json", R"({"source": ")" + tsv +
@@ -299,15 +301,8 @@ TEST_F(CliTest, ClassifyLabelsSegmentsByTheNearestManualOne) {
 TEST_F(CliTest, ClassifyCrossValidationTable) {
   // The shipped run twice (two "subjects" doing the same): with one example
   // per class to train on, the other copy is always its nearest neighbour.
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
-  const fs::path data = dir_ / "demos";
-  fs::create_directories(data);
-  for (const std::string run : {"a", "b"}) {
-    fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv",
-                  data / (run + ".tsv"));
-    fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1_manually_segmented.json",
-                  data / (run + "_manually_segmented.json"));
-  }
+  const fs::path data = copyShippedRun("a");
+  (void)copyShippedRun("b");
   const auto r = run("classify --cv " + data.string() + " --repetitions 10 --max-k 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

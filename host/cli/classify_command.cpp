@@ -38,6 +38,7 @@ struct ClassifyCliOptions {
   std::string plot;
   std::string marker = "Hand top";
   int samples = learn::kDefaultFeatureSamples;
+  int max_gap = 0;
   int repetitions = learn::kDefaultCvRepetitions;
   int max_k = learn::kDefaultCvMaxExamplesPerClass;
   unsigned seed = 0;
@@ -90,6 +91,7 @@ int runCrossValidation(const ClassifyCliOptions& o) {
   learn::SegmentFeatureOptions fo;
   fo.marker = o.marker;
   fo.samples = o.samples;
+  fo.max_gap_samples = o.max_gap;
   const auto examples = learn::loadLabelledExamples({o.cv}, fo, o.parts);
   std::map<std::string, int> counts;
   for (const auto& e : examples) {
@@ -160,6 +162,7 @@ int runLabelling(const ClassifyCliOptions& o) {
   learn::SegmentFeatureOptions fo;
   fo.marker = o.marker;
   fo.samples = o.samples;
+  fo.max_gap_samples = o.max_gap;
   const auto training = learn::loadLabelledExamples(o.train, fo, o.parts);
   if (training.empty()) {
     throw InputError("--train: no labelled movement found");
@@ -252,6 +255,10 @@ const CommandRegistration kRegistration{
       sub.add_option("--samples", o->samples,
                      "samples per segment after interpolation (default 20)")
           ->check(CLI::Range(2, 1000));
+      sub.add_option("--max-gap", o->max_gap,
+                     "interpolate gaps of missing samples up to this many frames (default 0: "
+                     "refuse any)")
+          ->check(CLI::NonNegativeNumber);
       sub.add_option("--repetitions", o->repetitions, "--cv: splits per k (default 100)")
           ->check(CLI::Range(1, 100000));
       sub.add_option("--max-k", o->max_k, "--cv: largest k (default 20)")

@@ -55,12 +55,37 @@ Eigen::MatrixXd bellDesign(const std::vector<double>& t_s, int first, int last, 
 
 double bellLogEvidence(const RegressionPrior& prior, const std::vector<double>& t_s,
                        const Eigen::VectorXd& speed, int first, int last, int centre) {
-  const Eigen::MatrixXd h = bellDesign(t_s, first, last, centre);
-  const Eigen::VectorXd y = speed.segment(first, last - first + 1);
+  // The sums of bellDesign's rows without forming H (this runs for every
+  // particle at every sample).
+  const double start = t_s[static_cast<std::size_t>(first)];
+  const double end = t_s[static_cast<std::size_t>(last)];
+  const double c = start + centre * ((end - start) / (1.0 * kVmciBellCentres + 1));
+  const double middle = start + (end - start) / 2.0;
+  double r = (end - middle) / 2.0;
+  if (r == 0.0) {
+    r = 1.0;
+  }
+  double hh = 0.0;
+  double h1 = 0.0;
+  double hy = 0.0;
+  double y1 = 0.0;
+  double yy = 0.0;
+  for (int i = first; i <= last; ++i) {
+    const double dx = c - t_s[static_cast<std::size_t>(i)];
+    const double h = std::exp(-(dx * dx) / (r * r));
+    const double y = speed(i);
+    hh += h * h;
+    h1 += h;
+    hy += h * y;
+    y1 += y;
+    yy += y * y;
+  }
   SegmentStatistics s;
-  s.hh = h.transpose() * h;
-  s.hy = h.transpose() * y;
-  s.yy = Eigen::MatrixXd::Constant(1, 1, y.squaredNorm());
+  s.hh.resize(2, 2);
+  s.hh << hh, h1, h1, static_cast<double>(last - first + 1);
+  s.hy.resize(2, 1);
+  s.hy << hy, y1;
+  s.yy = Eigen::MatrixXd::Constant(1, 1, yy);
   s.samples = last - first + 1;
   const SegmentFit fit = fitSegment(prior, s);
   return fit.weights(0, 0) < 0.0 ? kMinusInf : fit.log_evidence;

@@ -15,3 +15,12 @@ skillsynth_target(embodiment_timing)
 add_test(NAME embodiment_timing.smoke COMMAND embodiment_timing --segments 1
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(embodiment_timing.smoke PROPERTIES LABELS perf TIMEOUT 300)
+
+# Time of one vMCI segmentation per recording (CPU and wall; figures in
+# docs/learning.md come from the segment command, this is the in-process view).
+add_executable(vmci_timing vmci_timing.cpp)
+target_link_libraries(vmci_timing PRIVATE skillsynth_host_learn)
+skillsynth_target(vmci_timing)
+add_test(NAME vmci_timing.smoke COMMAND vmci_timing --repetitions 1
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(vmci_timing.smoke PROPERTIES LABELS perf TIMEOUT 120)

@@ -12,6 +12,7 @@
 #   actuators:          the PD-controlled actuators, in the order of the hardware channels.
 #   joints:             kinematic joint names: every actuator plus the coupled joints.
 #   couplings:          a kinematic joint that follows an actuator, q_joint = ratio * q_actuator.
+#   homing_sequence:    groups of actuators homed together, one group after the other.
 #   kinematics:         owned by the host kinematics code; the HAL loader skips it.
 #   daq:                the DAQ board layout for `skillsynth-rt --hal daq` (drivers/daq);
 #                       here a file name, relative to this file. The HAL loader skips it.
@@ -112,6 +113,27 @@ actuator_defaults:
     coulomb_nm: 0.001
     amplifier_gain_v_per_v: 1.0
     adc_noise_a: 0.0005
+  # Homing (docs/safety.md, Homing): the counters are incremental, so at power-up
+  # the controller does not know the angles and refuses to enable until every
+  # joint is homed (`skillsynth home`). Hard-stop method: at 0.5 rad/s with the
+  # PD clamped to 0.15 A (below the stuck-encoder current, 0.25 A), towards the
+  # lower (extension) stop; the stop is a measured current of at least 0.1 A
+  # while the joint moves slower than 0.05 rad/s for 40 ms. NOMINAL: the
+  # mechanical stops 0.1 rad beyond the position limits (where the bench plant
+  # puts them too); replace stop_angle_rad from the hand's drawings.
+  homing:
+    method: hard_stop
+    direction: -1
+    speed_rad_s: 0.5
+    current_limit_a: 0.15
+    stop_current_a: 0.1
+    stop_velocity_rad_s: 0.05
+    stop_time_s: 0.04
+    stop_angle_rad: -0.27     # position_min_rad - 0.1
+    backoff_rad: 0.15         # home position -0.12 rad, inside the limits
+    clearance_rad: 0.2        # first move this far off the stop side
+    max_travel_rad: 2.3       # the whole range (1.74) + both stop margins + clearance
+    min_travel_rad: 0.1       # a stop closer than this after the clearance move is a jam
 
 # Hardware channel order. NOMINAL link inertias: the joint-side inertia of the
 # links distal to each joint (without the coupled distal link, see couplings).
@@ -127,6 +149,7 @@ actuators:
     plant: {link_inertia_kg_m2: 5.0e-6}
   - name: index_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: index_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -134,6 +157,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: middle_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: middle_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -141,6 +165,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: ring_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: ring_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -148,6 +173,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: little_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: little_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -184,6 +210,18 @@ couplings:
   - {joint: middle_dist, actuator: middle_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: ring_dist, actuator: ring_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: little_dist, actuator: little_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
+
+# One finger at a time (the thumb first), so no two fingers move at once. The
+# abduction joints home towards +0.45 rad (NOMINAL: towards the thumb), index
+# first: each finger then moves towards a neighbour that has already moved
+# away to its own home position (+0.30 rad). A distal joint follows its middle
+# joint through the linkage, so the middle joint's stop references the pair.
+homing_sequence:
+  - [thumb_j1, thumb_j2, thumb_j3, thumb_j4]
+  - [index_abd, index_prox, index_mid]
+  - [middle_abd, middle_prox, middle_mid]
+  - [ring_abd, ring_prox, ring_mid]
+  - [little_abd, little_prox, little_mid]
 
 # Counter, A/D and D/A channels of every actuator on the PC's comedi boards.
 daq: gifu_hand_daq.yaml

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -163,10 +164,58 @@ void checkActuator(const YamlContext& ctx, const ActuatorConfig& a, const Layere
   }
 }
 
+// Homing rules that single fields cannot express. The stuck-encoder check
+// stays armed while homing (a pressed stop must not look like a stuck
+// encoder), so the push must stay below its current; the back-off must land
+// inside the limits, where the position check applies again.
+void checkHoming(const YamlContext& ctx, const ActuatorConfig& a, const Layered& homing,
+                 const SafetyConfig& safety) {
+  const HomingConfig& h = a.homing;
+  if (h.method != HomingMethod::kHardStop) {
+    return;
+  }
+  const double stuck_a = safety.stuck_encoder_current_a > 0.0 ? safety.stuck_encoder_current_a
+                                                              : 0.5 * a.limits.current_max_a;
+  if (!(h.current_limit_a < stuck_a)) {
+    ctx.fail(homing.at("current_limit_a"),
+             "must be below the stuck-encoder current (" + formatValue(stuck_a) +
+                 " A, safety.stuck_encoder_current_a): a joint pressed on its stop does not move");
+  }
+  if (!(h.current_limit_a <= a.limits.current_max_a)) {
+    ctx.fail(homing.at("current_limit_a"),
+             "must be at most limits.current_max_a (" + formatValue(a.limits.current_max_a) + ")");
+  }
+  if (!(h.stop_current_a < h.current_limit_a)) {
+    ctx.fail(homing.at("stop_current_a"), "must be below current_limit_a (" +
+                                              formatValue(h.current_limit_a) +
+                                              "): the push on the stop must reach it");
+  }
+  if (!(h.speed_rad_s <= a.limits.velocity_max_rad_s)) {
+    ctx.fail(homing.at("speed_rad_s"), "must be at most limits.velocity_max_rad_s (" +
+                                           formatValue(a.limits.velocity_max_rad_s) + ")");
+  }
+  if (!(h.stop_velocity_rad_s < h.speed_rad_s)) {
+    ctx.fail(homing.at("stop_velocity_rad_s"),
+             "must be below speed_rad_s (" + formatValue(h.speed_rad_s) + ")");
+  }
+  if (!(h.min_travel_rad < h.max_travel_rad)) {
+    ctx.fail(homing.at("min_travel_rad"),
+             "must be below max_travel_rad (" + formatValue(h.max_travel_rad) + ")");
+  }
+  const double home_rad = h.stop_angle_rad - h.direction * h.backoff_rad;
+  if (!(home_rad >= a.limits.position_min_rad && home_rad <= a.limits.position_max_rad)) {
+    ctx.fail(homing.at("backoff_rad"), "leaves the joint at " + formatValue(home_rad) +
+                                           " rad (stop_angle_rad - direction x " +
+                                           "backoff_rad), outside the position limits " +
+                                           formatValue(a.limits.position_min_rad) + " .. " +
+                                           formatValue(a.limits.position_max_rad));
+  }
+}
+
 struct DefaultsMaps {
   bool present = false;
   YAML::Node node;
-  std::optional<MapView> maps[6];  // in kActuatorSections order
+  std::optional<MapView> maps[7];  // in kActuatorSections order
 };
 
 template <typename S, std::size_t N>
@@ -198,6 +247,7 @@ DefaultsMaps readDefaults(const YamlContext& ctx, const MapView& root) {
   d.maps[3] = subMap(ctx, view, "limits", kLimitsFields);
   d.maps[4] = subMap(ctx, view, "gains", kGainsFields);
   d.maps[5] = subMap(ctx, view, "plant", kPlantFields);
+  d.maps[6] = subMap(ctx, view, "homing", kHomingFields);
   // Each default value is checked on its own even if every actuator overrides it.
   validateDefaultValues(ctx, d.maps[0], kEncoderFields);
   validateDefaultValues(ctx, d.maps[1], kAdcFields);
@@ -205,6 +255,7 @@ DefaultsMaps readDefaults(const YamlContext& ctx, const MapView& root) {
   validateDefaultValues(ctx, d.maps[3], kLimitsFields);
   validateDefaultValues(ctx, d.maps[4], kGainsFields);
   validateDefaultValues(ctx, d.maps[5], kPlantFields);
+  validateDefaultValues(ctx, d.maps[6], kHomingFields);
   return d;
 }
 
@@ -214,7 +265,7 @@ struct ReadActuator {
 };
 
 ReadActuator readActuator(const YamlContext& ctx, const Field& entry, const DefaultsMaps& defaults,
-                          double period_s) {
+                          double period_s, const SafetyConfig& safety) {
   const std::optional<MapView> view = MapView(ctx, entry, actuatorKeys());
   const Field name = view->require("name");
   ActuatorConfig a;
@@ -231,6 +282,9 @@ ReadActuator readActuator(const YamlContext& ctx, const Field& entry, const Defa
   const Layered limits = layered(3, "limits", subMap(ctx, view, "limits", kLimitsFields));
   const Layered gains = layered(4, "gains", subMap(ctx, view, "gains", kGainsFields));
   const Layered plant = layered(5, "plant", subMap(ctx, view, "plant", kPlantFields));
+  const std::optional<MapView> own_homing = subMap(ctx, view, "homing", kHomingFields);
+  const bool has_homing = own_homing.has_value() || defaults.maps[6].has_value();
+  const Layered homing = layered(6, "homing", own_homing);
 
   a.encoder = readSection(ctx, kEncoderFields, encoder);
   a.adc = readSection(ctx, kAdcFields, adc);
@@ -239,6 +293,10 @@ ReadActuator readActuator(const YamlContext& ctx, const Field& entry, const Defa
   a.gains = readSection(ctx, kGainsFields, gains);
   a.plant = readSection(ctx, kPlantFields, plant);
   checkActuator(ctx, a, adc, output, limits, period_s);
+  if (has_homing) {  // no section at all: method none
+    a.homing = readSection(ctx, kHomingFields, homing);
+    checkHoming(ctx, a, homing, safety);
+  }
   return {std::move(a), name};
 }
 
@@ -247,7 +305,8 @@ std::string indexPath(const std::string& list, std::size_t i) {
 }
 
 std::vector<ActuatorConfig> readActuators(const YamlContext& ctx, const MapView& root,
-                                          const DefaultsMaps& defaults, double period_s) {
+                                          const DefaultsMaps& defaults, double period_s,
+                                          const SafetyConfig& safety) {
   const Field list = root.require("actuators");
   ctx.requireSequence(list);
   if (list.node.size() < 1 || list.node.size() > kMaxJoints) {
@@ -258,7 +317,7 @@ std::vector<ActuatorConfig> readActuators(const YamlContext& ctx, const MapView&
   std::vector<int> name_lines;
   for (std::size_t i = 0; i < list.node.size(); ++i) {
     const Field entry{list.node[i], indexPath(list.path, i)};
-    ReadActuator a = readActuator(ctx, entry, defaults, period_s);
+    ReadActuator a = readActuator(ctx, entry, defaults, period_s, safety);
     for (std::size_t j = 0; j < actuators.size(); ++j) {
       if (actuators[j].name == a.config.name) {
         ctx.fail(a.name, "duplicate actuator name '" + a.config.name + "' (first at line " +
@@ -377,10 +436,51 @@ void checkEveryJointIsDriven(const YamlContext& ctx, const MapView& root,
   }
 }
 
+// `homing_sequence: [[thumb_j1, thumb_j2], [index_abd, ...], ...]`: each
+// group is homed together, the groups one after the other. Every name is an
+// actuator that needs homing, listed once.
+std::vector<std::vector<std::size_t>> readHomingSequence(
+    const YamlContext& ctx, const MapView& root, const std::vector<ActuatorConfig>& actuators) {
+  std::vector<std::vector<std::size_t>> groups;
+  const std::optional<Field> list = root.find("homing_sequence");
+  if (!list) {
+    return groups;
+  }
+  ctx.requireSequence(*list);
+  std::vector<std::string> seen;
+  for (std::size_t g = 0; g < list->node.size(); ++g) {
+    const Field group{list->node[g], indexPath(list->path, g)};
+    ctx.requireSequence(group);
+    if (group.node.size() == 0) {
+      ctx.fail(group, "an empty group");
+    }
+    std::vector<std::size_t> members;
+    for (std::size_t k = 0; k < group.node.size(); ++k) {
+      const Field entry{group.node[k], indexPath(group.path, k)};
+      const std::string name = ctx.identifier(entry);
+      const auto it = std::find_if(actuators.begin(), actuators.end(),
+                                   [&](const ActuatorConfig& a) { return a.name == name; });
+      if (it == actuators.end()) {
+        ctx.fail(entry, "no actuator named '" + name + "'");
+      }
+      if (it->homing.method == HomingMethod::kNone) {
+        ctx.fail(entry, "'" + name + "' has no homing method (homing.method: none)");
+      }
+      if (contains(seen, name)) {
+        ctx.fail(entry, "'" + name + "' is listed twice");
+      }
+      seen.push_back(name);
+      members.push_back(static_cast<std::size_t>(it - actuators.begin()));
+    }
+    groups.push_back(std::move(members));
+  }
+  return groups;
+}
+
 std::vector<std::string_view> rootKeys() {
   std::vector<std::string_view> keys = keysOf(kRobotScalarFields);
   keys.insert(keys.end(), {"safety", "actuator_defaults", "actuators", "joints", "couplings",
-                           "kinematics", "can", "daq"});
+                           "homing_sequence", "kinematics", "can", "daq"});
   return keys;
 }
 
@@ -410,10 +510,11 @@ RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
   }
 
   const DefaultsMaps defaults = readDefaults(ctx, root);
-  robot.actuators = readActuators(ctx, root, defaults, period_s);
+  robot.actuators = readActuators(ctx, root, defaults, period_s, robot.safety);
   robot.joints = readJoints(ctx, root, robot.actuators);
   robot.couplings = readCouplings(ctx, root, robot.actuators, robot.joints);
   checkEveryJointIsDriven(ctx, root, robot);
+  robot.homing_sequence = readHomingSequence(ctx, root, robot.actuators);
   // `kinematics:` is accepted as a key and left to the host kinematics code,
   // `can:` to drivers/can (can_config_loader.hpp), `daq:` (the Comedi board
   // layout) to drivers/daq (daq_config_loader.hpp).

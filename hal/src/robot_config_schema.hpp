@@ -184,6 +184,82 @@ inline const std::array<FieldSpec<PlantConfig>, 9> kPlantFields{{
      }},
 }};
 
+// Homing (docs/safety.md, Homing). Speeds and travels are joint side; the
+// cross-field rules (back-off lands inside the limits, the push stays below
+// the stuck-encoder current) are in robot_config_loader.cpp.
+inline const std::array<FieldSpec<HomingConfig>, 15> kHomingFields{{
+    {"method", true,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       const std::string m = c.identifier(f);
+       if (m == "none") {
+         s.method = HomingMethod::kNone;
+       } else if (m == "hard_stop") {
+         s.method = HomingMethod::kHardStop;
+       } else if (m == "absolute") {
+         s.method = HomingMethod::kAbsolute;
+       } else if (m == "drive") {
+         s.method = HomingMethod::kDrive;
+       } else {
+         c.fail(f, "must be none, hard_stop, absolute or drive, got '" + m + "'");
+       }
+     }},
+    {"direction", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       const std::int64_t v = c.integer(f, -kAnyInt, kAnyInt);
+       if (v != 1 && v != -1) {
+         c.fail(f, "must be -1 (lower stop) or +1 (upper stop), got " + std::to_string(v));
+       }
+       s.direction = static_cast<int>(v);
+     }},
+    {"speed_rad_s", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) { s.speed_rad_s = c.positive(f); }},
+    {"current_limit_a", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.current_limit_a = c.positive(f);
+     }},
+    {"stop_current_a", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.stop_current_a = c.positive(f);
+     }},
+    {"stop_velocity_rad_s", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.stop_velocity_rad_s = c.positive(f);
+     }},
+    {"stop_time_s", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.stop_time_s = c.positiveAtMost(f, 10.0);
+     }},
+    {"stop_angle_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) { s.stop_angle_rad = c.number(f); }},
+    {"backoff_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) { s.backoff_rad = c.positive(f); }},
+    {"clearance_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.clearance_rad = c.nonNegative(f);
+     }},
+    {"max_travel_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.max_travel_rad = c.positive(f);
+     }},
+    {"min_travel_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.min_travel_rad = c.nonNegative(f);
+     }},
+    {"plausibility_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.plausibility_rad = c.nonNegative(f);
+     }},
+    // CiA 402 object 0x6098: -128..127 (35/37: current position, 1..34: switches and index).
+    {"drive_method", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.drive_method = static_cast<int>(c.integer(f, -128, 127));
+     }},
+    {"drive_offset_rad", false,
+     [](const YamlContext& c, const Field& f, HomingConfig& s) {
+       s.drive_offset_rad = c.number(f);
+     }},
+}};
+
 // --- robot-wide sections ---------------------------------------------------------
 
 inline const std::array<FieldSpec<SafetyConfig>, 11> kSafetyFields{{
@@ -264,8 +340,8 @@ inline const std::array<FieldSpec<RobotConfig>, 6> kRobotScalarFields{{
      }},
 }};
 
-inline const std::vector<std::string_view> kActuatorSections{"encoder", "adc",   "output",
-                                                             "limits",  "gains", "plant"};
+inline const std::vector<std::string_view> kActuatorSections{"encoder", "adc",   "output", "limits",
+                                                             "gains",   "plant", "homing"};
 
 inline std::vector<std::string_view> actuatorKeys() {
   std::vector<std::string_view> keys{"name"};

@@ -68,6 +68,26 @@ void FaultInjector::injectCurrentOffset(std::size_t actuator, double current_a) 
   }
 }
 
+void FaultInjector::injectJam(std::size_t actuator) noexcept {
+  if (actuator < kMaxJoints) {
+    jammed_[actuator].store(true, kOrder);
+  }
+}
+
+void FaultInjector::injectMissingStops(std::size_t actuator) noexcept {
+  if (actuator < kMaxJoints) {
+    stops_missing_[actuator].store(true, kOrder);
+  }
+}
+
+bool FaultInjector::jammedFromRt(std::size_t actuator) const noexcept {
+  return actuator < kMaxJoints && jammed_[actuator].load(kOrder);
+}
+
+bool FaultInjector::stopsMissingFromRt(std::size_t actuator) const noexcept {
+  return actuator < kMaxJoints && stops_missing_[actuator].load(kOrder);
+}
+
 void FaultInjector::clearFaults() noexcept {
   for (std::size_t i = 0; i < kMaxJoints; ++i) {
     stuck_encoder_[i].store(false, kOrder);
@@ -77,6 +97,8 @@ void FaultInjector::clearFaults() noexcept {
     lost_frames_[i].store(0, kOrder);
     device_error_[i].store(false, kOrder);
     current_offset_a_[i].store(0.0, kOrder);
+    jammed_[i].store(false, kOrder);
+    stops_missing_[i].store(false, kOrder);
   }
   late_cycle_ns_.store(0, kOrder);
   read_errors_.store(0, kOrder);

@@ -56,8 +56,15 @@ MockHardware::MockHardware(const RobotConfig& config, const MockOptions& options
     plants_[i].configure(plantParamsFromConfig(config, i, options.hard_stops),
                          static_cast<double>(period_ns_) * 1e-9, substeps_,
                          options.initial_position_rad[i], options.initial_velocity_rad_s[i]);
-    last_counts_[i] = countsFromJointRad(encoders_[i], plants_[i].positionRad());
+    power_up_counts_[i] =
+        static_cast<std::uint32_t>(static_cast<std::uint64_t>(options.encoder_offset_counts[i]));
+    stop_min_rad_[i] = plants_[i].params().stop_min_rad;
+    stop_max_rad_[i] = plants_[i].params().stop_max_rad;
+    last_counts_[i] =
+        (countsFromJointRad(encoders_[i], plants_[i].positionRad()) + power_up_counts_[i]) &
+        counter_masks_[i];
   }
+  referenced_at_start_ = options.referenced_at_start;
 
   // Kinematic joints: config.joints when given, else the actuators followed by
   // the coupled joints.
@@ -116,6 +123,31 @@ double MockHardware::safeOutput(std::size_t actuator) const noexcept {
   return actuator < count_ ? safe_output_[actuator] : 0.0;
 }
 
+bool MockHardware::referencedAtStart(std::size_t actuator) const noexcept {
+  return actuator < count_ && referenced_at_start_;
+}
+
+void MockHardware::applyStopFaults() noexcept {
+  // Jam: stops 0.1 mrad either side of where the joint is when it seizes.
+  constexpr double kJamGapRad = 1e-4;
+  constexpr double kNoStopRad = 1e9;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const std::uint8_t want = faults_.jammedFromRt(i) ? 1 : (faults_.stopsMissingFromRt(i) ? 2 : 0);
+    if (want == stop_fault_[i]) {
+      continue;
+    }
+    stop_fault_[i] = want;
+    const double q = plants_[i].positionRad();
+    if (want == 1) {
+      plants_[i].setStops(q - kJamGapRad, q + kJamGapRad);
+    } else if (want == 2) {
+      plants_[i].setStops(-kNoStopRad, kNoStopRad);
+    } else {
+      plants_[i].setStops(stop_min_rad_[i], stop_max_rad_[i]);
+    }
+  }
+}
+
 void MockHardware::applyOutputs(const OutputFrame* frame) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
     const double out =
@@ -143,7 +175,8 @@ std::uint32_t MockHardware::encoderCounts(std::size_t i) noexcept {
   if (faults_.encoderStuckFromRt(i)) {
     return last_counts_[i];
   }
-  const std::uint32_t counts = countsFromJointRad(encoders_[i], plants_[i].positionRad());
+  const std::uint32_t counts =
+      countsFromJointRad(encoders_[i], plants_[i].positionRad()) + power_up_counts_[i];
   // The jump offset wraps with the counter, as a real counter's would.
   const auto offset =
       static_cast<std::uint32_t>(static_cast<std::uint64_t>(faults_.encoderOffsetCountsFromRt(i)));
@@ -204,6 +237,7 @@ HalStatus MockHardware::writeFromRt(const OutputFrame& frame) noexcept {
     return HalStatus::kNotStarted;
   }
   const bool valid = frame.actuator_count == count_;
+  applyStopFaults();
   applyOutputs(valid ? &frame : nullptr);
   for (std::size_t i = 0; i < count_; ++i) {
     plants_[i].advancePeriod();

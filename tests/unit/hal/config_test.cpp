@@ -214,16 +214,53 @@ const BadCase kBadCases[] = {
   {"UnknownTopLevelKey", {{3, "rt_prority: 80"}},
    "test.yaml:3: rt_prority: unknown key (expected one of: name, period_ns, rt_priority, cpu, "
    "velocity_filter_hz, max_overshoot_rad, safety, actuator_defaults, actuators, joints, "
-   "couplings, kinematics, can, daq)"},
+   "couplings, homing_sequence, kinematics, can, daq)"},
   {"UnknownKeyInDefaults", {{12, "    count_per_rev: 512"}},
    "test.yaml:12: actuator_defaults.encoder.count_per_rev: unknown key (expected one of: "
    "counts_per_rev, gear_ratio, sign, offset_rad, counter_bits)"},
   {"UnknownSectionInDefaults", {{30, "  gain:"}},
    "test.yaml:30: actuator_defaults.gain: unknown key (expected one of: encoder, adc, output, "
-   "limits, gains, plant)"},
+   "limits, gains, plant, homing)"},
   {"UnknownKeyInActuator", {{44, "    encodr:"}},
    "test.yaml:44: actuators[0].encodr: unknown key (expected one of: name, encoder, adc, "
-   "output, limits, gains, plant)"},
+   "output, limits, gains, plant, homing)"},
+  // --- homing (line 48 is `  - name: a2`; its homing section lands on line 49)
+  {"HomingUnknownKey", {{48, "  - name: a2\n    homing: {method: hard_stop, speed: 1}"}},
+   "test.yaml:49: actuators[2].homing.speed: unknown key (expected one of: method, direction, "
+   "speed_rad_s, current_limit_a, stop_current_a, stop_velocity_rad_s, stop_time_s, "
+   "stop_angle_rad, backoff_rad, clearance_rad, max_travel_rad, min_travel_rad, "
+   "plausibility_rad, drive_method, drive_offset_rad)"},
+  {"HomingUnknownMethod", {{48, "  - name: a2\n    homing: {method: magnet}"}},
+   "test.yaml:49: actuators[2].homing.method: must be none, hard_stop, absolute or drive, got "
+   "'magnet'"},
+  {"HomingMethodMissing", {{48, "  - name: a2\n    homing: {direction: 1}"}},
+   "test.yaml:49: actuators[2].homing.method: missing (give it here or in actuator_defaults)"},
+  {"HomingDirectionZero", {{48, "  - name: a2\n    homing: {method: hard_stop, direction: 0}"}},
+   "test.yaml:49: actuators[2].homing.direction: must be -1 (lower stop) or +1 (upper stop), "
+   "got 0"},
+  {"HomingBackoffOutsideLimits",
+   {{48, "  - name: a2\n    homing: {method: hard_stop, stop_angle_rad: -0.6, backoff_rad: 0.05}"}},
+   "test.yaml:49: actuators[2].homing.backoff_rad: leaves the joint at -0.55 rad (stop_angle_rad "
+   "- direction x backoff_rad), outside the position limits -0.5 .. 1.5"},
+  {"HomingPushAboveStuckCurrent",
+   {{48, "  - name: a2\n    homing: {method: hard_stop, current_limit_a: 0.3}"}},
+   "test.yaml:49: actuators[2].homing.current_limit_a: must be below the stuck-encoder current "
+   "(0.25 A, safety.stuck_encoder_current_a): a joint pressed on its stop does not move"},
+  {"HomingStopCurrentUnreachable",
+   {{48, "  - name: a2\n    homing: {method: hard_stop, stop_current_a: 0.2}"}},
+   "test.yaml:49: actuators[2].homing.stop_current_a: must be below current_limit_a (0.15): the "
+   "push on the stop must reach it"},
+  {"HomingSpeedAboveLimit", {{48, "  - name: a2\n    homing: {method: hard_stop, speed_rad_s: 7}"}},
+   "test.yaml:49: actuators[2].homing.speed_rad_s: must be at most limits.velocity_max_rad_s (6)"},
+  {"HomingSequenceUnknownActuator",
+   {{48, "  - name: a2\n    homing: {method: hard_stop}\nhoming_sequence: [[a2, a9]]"}},
+   "test.yaml:50: homing_sequence[0][1]: no actuator named 'a9'"},
+  {"HomingSequenceJointWithoutMethod",
+   {{48, "  - name: a2\n    homing: {method: hard_stop}\nhoming_sequence: [[a2], [a0]]"}},
+   "test.yaml:50: homing_sequence[1][0]: 'a0' has no homing method (homing.method: none)"},
+  {"HomingSequenceTwice",
+   {{48, "  - name: a2\n    homing: {method: hard_stop}\nhoming_sequence: [[a2], [a2]]"}},
+   "test.yaml:50: homing_sequence[1][0]: 'a2' is listed twice"},
   {"UnknownKeyInActuatorSection", {{47, "    limits: {position_min_rad: -0.3, position_max: 0.3}"}},
    "test.yaml:47: actuators[1].limits.position_max: unknown key (expected one of: "
    "position_min_rad, position_max_rad, velocity_max_rad_s, current_max_a, "
@@ -553,6 +590,37 @@ TEST(ShippedConfig, GifuHandLoads) {
     EXPECT_GT(c.couplings[f].link_inertia_kg_m2, 0.0);
   }
   EXPECT_GT(c.max_overshoot_rad, 0.0);
+  // Homing: every actuator on a hard stop, flexion towards the lower stop
+  // 0.1 rad beyond the limit, abduction towards +0.45; one finger at a time.
+  for (const ActuatorConfig& a : c.actuators) {
+    EXPECT_EQ(a.homing.method, HomingMethod::kHardStop) << a.name;
+    const bool abduction = a.name.find("_abd") != std::string::npos;
+    EXPECT_EQ(a.homing.direction, abduction ? 1 : -1) << a.name;
+    EXPECT_DOUBLE_EQ(a.homing.stop_angle_rad,
+                     abduction ? a.limits.position_max_rad + 0.1 : a.limits.position_min_rad - 0.1)
+        << a.name;
+    EXPECT_DOUBLE_EQ(a.homing.current_limit_a, 0.15) << a.name;
+  }
+  ASSERT_EQ(c.homing_sequence.size(), 5U);
+  EXPECT_EQ(c.homing_sequence[0], (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(c.homing_sequence[4], (std::vector<std::size_t>{13, 14, 15}));
+}
+
+TEST(RobotConfigHoming, AHomingSectionIsReadAndMergedOverTheDefaults) {
+  const RobotConfig c = loadRobotConfigFromString(
+      edit({{48,
+             "  - name: a2\n    homing: {method: hard_stop, direction: 1, stop_angle_rad: 1.6, "
+             "backoff_rad: 0.2, speed_rad_s: 0.3}"}}),
+      "test.yaml");
+  EXPECT_EQ(c.actuators[0].homing.method, HomingMethod::kNone);  // no section: trusts its counter
+  const HomingConfig& h = c.actuators[2].homing;
+  EXPECT_EQ(h.method, HomingMethod::kHardStop);
+  EXPECT_EQ(h.direction, 1);
+  EXPECT_DOUBLE_EQ(h.stop_angle_rad, 1.6);
+  EXPECT_DOUBLE_EQ(h.backoff_rad, 0.2);
+  EXPECT_DOUBLE_EQ(h.speed_rad_s, 0.3);
+  EXPECT_DOUBLE_EQ(h.current_limit_a, HomingConfig{}.current_limit_a);  // default kept
+  EXPECT_TRUE(c.homing_sequence.empty());
 }
 
 TEST(ShippedConfig, Ur5Loads) {

@@ -87,6 +87,15 @@ class CyclicIo {
     return 0.0;
   }
 
+  /// True when actuator `actuator`'s counter reads the joint angle from the
+  /// first read on (an absolute encoder, a drive homed before, a bench plant
+  /// told so), so the loop need not home it. Constant after construction;
+  /// any thread. Default: false (an incremental counter).
+  [[nodiscard]] virtual bool referencedAtStart(std::size_t actuator) const noexcept {
+    (void)actuator;
+    return false;
+  }
+
   /// RT. Samples every input of this cycle into `frame`, including
   /// frame.status for every actuator.
   [[nodiscard]] virtual HalStatus readFromRt(SensorFrame& frame) noexcept = 0;

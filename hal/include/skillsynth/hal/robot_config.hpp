@@ -3,6 +3,7 @@
 // Plain structs with defaults; loaded once at start-up (non-RT), then copied
 // into fixed-size arrays by whoever runs on the RT thread.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -87,6 +88,56 @@ struct PlantConfig {
   double adc_noise_a = 0.0;             ///< standard deviation of current noise
 };
 
+/// How an actuator's counter is referenced to the joint angle before it may
+/// be enabled (docs/safety.md, Homing).
+enum class HomingMethod : std::uint8_t {
+  kNone = 0,      ///< the counter reads the angle at start (today's assumption): referenced at once
+  kHardStop = 1,  ///< move slowly onto a mechanical stop, which then reads stop_angle_rad
+  kAbsolute = 2,  ///< an absolute encoder: an offset stored per robot, checked at start
+  kDrive = 3,     ///< the CiA 402 drive homes itself (homing mode 6)
+};
+
+/// Per-actuator homing parameters (robot description `homing:`).
+struct HomingConfig {
+  HomingMethod method = HomingMethod::kNone;
+  int direction = -1;                 ///< -1: towards the lower stop, +1: the upper
+  double speed_rad_s = 0.5;           ///< search and back-off speed
+  double current_limit_a = 0.15;      ///< PD output bound while homing (the push on the stop)
+  double stop_current_a = 0.1;        ///< the stop: |measured current| at least this ...
+  double stop_velocity_rad_s = 0.05;  ///< ... and |velocity| at most this ...
+  double stop_time_s = 0.04;          ///< ... for this long
+  double stop_angle_rad = 0.0;        ///< what the joint reads when pressed on the stop
+  double backoff_rad = 0.15;          ///< then it moves this far away from the stop
+  /// Before the search the joint moves this far away from the stop (a joint
+  /// that rests on its stop starts the search from here, not from on it).
+  double clearance_rad = 0.2;
+  /// No stop within this search travel => FAULT homing_no_stop.
+  double max_travel_rad = 2.5;
+  /// A stop found within this search travel (the clearance move was free, so
+  /// the stop cannot be that close) => FAULT homing_jammed.
+  double min_travel_rad = 0.1;
+  /// Absolute method: the stored offset must put the joint within its
+  /// position limits widened by this, else it stays unreferenced.
+  double plausibility_rad = 0.05;
+  /// Drive method (CiA 402 object 0x6098 homing method, 0x607C home offset).
+  int drive_method = 0;
+  double drive_offset_rad = 0.0;
+};
+
+[[nodiscard]] constexpr const char* toString(HomingMethod m) noexcept {
+  switch (m) {
+    case HomingMethod::kNone:
+      return "none";
+    case HomingMethod::kHardStop:
+      return "hard_stop";
+    case HomingMethod::kAbsolute:
+      return "absolute";
+    case HomingMethod::kDrive:
+      return "drive";
+  }
+  return "unknown";
+}
+
 /// One actuated joint: the unit the PD loop controls.
 struct ActuatorConfig {
   std::string name;
@@ -96,6 +147,7 @@ struct ActuatorConfig {
   LimitsConfig limits;
   PdGainsConfig gains;
   PlantConfig plant;
+  HomingConfig homing;
 };
 
 /// A kinematic joint driven by an actuator through a fixed ratio (Gifu distal
@@ -139,6 +191,10 @@ struct RobotConfig {
   std::vector<ActuatorConfig> actuators;
   std::vector<std::string> joints;  ///< kinematic joint names (actuators + coupled)
   std::vector<CouplingConfig> couplings;
+  /// Homing order: groups of actuator indices homed together, one group after
+  /// the other (`homing_sequence:`, names in the YAML). Actuators that need
+  /// homing and are in no group form one last group. Empty: all at once.
+  std::vector<std::vector<std::size_t>> homing_sequence;
 };
 
 }  // namespace skillsynth::hal

@@ -94,6 +94,12 @@ class ActuatorPlant {
   /// Coulomb event or stop contact can happen inside it, else in sub-steps.
   void advancePeriod() noexcept;
 
+  /// Moves the hard stops (a jam: both beside the joint; gone: +-1e9). RT.
+  void setStops(double stop_min_rad, double stop_max_rad) noexcept {
+    params_.stop_min_rad = stop_min_rad;
+    params_.stop_max_rad = stop_max_rad;
+  }
+
   /// Winding current now, A (0 when unpowered).
   [[nodiscard]] double currentA() const noexcept;
   [[nodiscard]] double positionRad() const noexcept { return position_rad_; }

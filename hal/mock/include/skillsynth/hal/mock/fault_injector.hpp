@@ -42,6 +42,12 @@ class FaultInjector {
   /// The measured current reads `current_a` more than the winding carries
   /// (a shorted winding or a failing sensor path), until clearFaults().
   void injectCurrentOffset(std::size_t actuator, double current_a) noexcept;
+  /// The joint seizes where it is (a jammed gear, a finger caught): it
+  /// meets a stop right beside it either way, until clearFaults().
+  void injectJam(std::size_t actuator) noexcept;
+  /// The joint's hard stops are gone (a broken stop, a slipped tendon):
+  /// nothing stops it, until clearFaults().
+  void injectMissingStops(std::size_t actuator) noexcept;
   /// Back to a healthy plant. The encoder offset goes too, so a jumped counter
   /// reads the true angle again (the decoder sees a jump back).
   void clearFaults() noexcept;
@@ -62,6 +68,8 @@ class FaultInjector {
   /// True when this write fails (counts one down).
   [[nodiscard]] bool takeWriteErrorFromRt() noexcept;
   [[nodiscard]] double currentOffsetAFromRt(std::size_t actuator) const noexcept;
+  [[nodiscard]] bool jammedFromRt(std::size_t actuator) const noexcept;
+  [[nodiscard]] bool stopsMissingFromRt(std::size_t actuator) const noexcept;
 
  private:
   PerJoint<std::atomic<bool>> stuck_encoder_;
@@ -72,6 +80,8 @@ class FaultInjector {
   PerJoint<std::atomic<std::uint32_t>> lost_frames_;
   PerJoint<std::atomic<bool>> device_error_;
   PerJoint<std::atomic<double>> current_offset_a_;
+  PerJoint<std::atomic<bool>> jammed_;
+  PerJoint<std::atomic<bool>> stops_missing_;
   std::atomic<std::uint32_t> read_errors_{0};
   std::atomic<HalStatus> read_error_status_{HalStatus::kOk};
   std::atomic<std::uint32_t> write_errors_{0};

@@ -37,6 +37,8 @@ class MockHardware final : public HardwareInterface {
   [[nodiscard]] std::size_t actuatorCount() const noexcept override;
   /// MockOptions::safe_output (zero by default).
   [[nodiscard]] double safeOutput(std::size_t actuator) const noexcept override;
+  /// MockOptions::referenced_at_start, for every actuator.
+  [[nodiscard]] bool referencedAtStart(std::size_t actuator) const noexcept override;
   /// Arms the plant at the safe outputs. Non-RT.
   void start() override;
   /// Applies the safe outputs; later reads/writes return kNotStarted. Non-RT,
@@ -72,6 +74,8 @@ class MockHardware final : public HardwareInterface {
   void injectCurrentOffset(std::size_t actuator, double current_a) noexcept {
     faults_.injectCurrentOffset(actuator, current_a);
   }
+  void injectJam(std::size_t actuator) noexcept { faults_.injectJam(actuator); }
+  void injectMissingStops(std::size_t actuator) noexcept { faults_.injectMissingStops(actuator); }
   void clearFaults() noexcept { faults_.clearFaults(); }
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
 
@@ -102,6 +106,7 @@ class MockHardware final : public HardwareInterface {
   static constexpr auto kTruthOrder = std::memory_order_relaxed;
 
   void publishTruth() noexcept;
+  void applyStopFaults() noexcept;
   void applyOutputs(const OutputFrame* frame) noexcept;
   [[nodiscard]] std::uint32_t encoderCounts(std::size_t i) noexcept;
   [[nodiscard]] std::int32_t adcCode(std::size_t i) noexcept;
@@ -122,6 +127,11 @@ class MockHardware final : public HardwareInterface {
   PerJoint<std::int32_t> last_adc_codes_{};  // repeated in a lost frame
   PerJoint<OutputConfig> outputs_config_{};
   JointVector safe_output_{};
+  bool referenced_at_start_ = false;
+  PerJoint<std::uint32_t> power_up_counts_{};  // MockOptions::encoder_offset_counts, wrapped
+  PerJoint<double> stop_min_rad_{};            // the plant's stops as configured
+  PerJoint<double> stop_max_rad_{};
+  PerJoint<std::uint8_t> stop_fault_{};  // 0 none, 1 jammed, 2 missing: applied to the plant
 
   std::size_t kinematic_count_ = 0;
   PerJoint<std::size_t> kinematic_actuator_{};  // actuator a kinematic joint follows

@@ -25,6 +25,15 @@ struct MockOptions {
   /// The backend's declared safe output per actuator (output units; zero by
   /// default), as a drive whose zero is not its safe value would declare.
   JointVector safe_output{};
+  /// The counters read the true angle from the first read and the backend
+  /// says so (CyclicIo::referencedAtStart): the loop need not home. Off by
+  /// default: like the real hand's incremental counters, the bench plant
+  /// must be homed before it may be enabled. For tests that are not about
+  /// homing.
+  bool referenced_at_start = false;
+  /// What each counter reads beyond the true angle, counts: an incremental
+  /// counter powers up anywhere (homing tests use random values).
+  PerJoint<std::int64_t> encoder_offset_counts{};
 };
 
 }  // namespace skillsynth::hal::mock

@@ -155,6 +155,7 @@ struct Arguments {
   bool check_config = false;
   bool can_sim = false;
   std::vector<std::string> can_interfaces;
+  bool mock_referenced = false;  // --mock-referenced: the bench plant needs no homing
 };
 
 // --check-config: the description and, when it has one, its CAN set-up with
@@ -300,7 +301,9 @@ int run(const Arguments& args) {
   }
   try {
     if (args.hal == "mock") {
-      mock = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+      hal::mock::MockOptions mock_options;
+      mock_options.referenced_at_start = args.mock_referenced;
+      mock = std::make_unique<hal::mock::MockHardware>(config, mock_options);
       hardware = mock.get();
     } else if (args.hal == "daq") {
       // The Gifu Hand's comedi boards; opened and checked in start().
@@ -552,6 +555,10 @@ int main(int argc, char** argv) {
   app.add_flag("--check-config", args.check_config,
                "validate the robot description and its CAN set-up, print each bus's worst-case "
                "load (--json: as one object), touch no hardware");
+  app.add_flag("--mock-referenced", args.mock_referenced,
+               "--hal mock: the bench plant's counters read the true angles from the start, so "
+               "no joint needs homing (tests and benchmarks that are not about homing; without "
+               "it the mock starts unreferenced, like the hand)");
   app.add_flag("--can-sim", args.can_sim,
                "--hal can: in-process virtual buses with the drives emulated on the bench plant");
   app.add_option("--can-iface", args.can_interfaces,
@@ -580,6 +587,10 @@ int main(int argc, char** argv) {
   }
   if (args.hal != "can" && (args.can_sim || !args.can_interfaces.empty())) {
     std::fprintf(stderr, "skillsynth-rt: --can-sim and --can-iface need --hal can\n");
+    return kExitBadInput;
+  }
+  if (args.hal != "mock" && args.mock_referenced) {
+    std::fprintf(stderr, "skillsynth-rt: --mock-referenced needs --hal mock\n");
     return kExitBadInput;
   }
   try {

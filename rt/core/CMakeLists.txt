@@ -2,6 +2,7 @@
 add_library(skillsynth_rt_core STATIC
   src/controller.cpp
   src/fault_monitor.cpp
+  src/homing_sequencer.cpp
   src/safety_supervisor.cpp
   src/setpoint_interpolator.cpp
   src/setpoint_validator.cpp

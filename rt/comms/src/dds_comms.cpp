@@ -47,6 +47,7 @@ struct Significant {
   std::uint64_t last_command_sequence = 0;
   std::uint64_t command_results = 0;
   std::uint64_t owner = 0;
+  std::uint32_t referenced_mask = 0;
   bool operator==(const Significant&) const = default;
 };
 
@@ -355,7 +356,7 @@ void DdsComms::Impl::takeSetpoints() noexcept {
 
 CommandRefusal DdsComms::Impl::judgeCommand(const skillsynth_proto_ControllerCommand& msg,
                                             std::int64_t now_ns) const noexcept {
-  if (msg.kind > skillsynth_proto_COMMAND_RESET) {
+  if (msg.kind > skillsynth_proto_COMMAND_HOME) {
     return CommandRefusal::kUnknownKind;
   }
   if (msg.sequence_number == 0) {
@@ -363,8 +364,9 @@ CommandRefusal DdsComms::Impl::judgeCommand(const skillsynth_proto_ControllerCom
   }
   const bool names_robot = msg.robot_id[0] != '\0';
   if (!names_robot &&
-      (msg.kind == skillsynth_proto_COMMAND_ENABLE || msg.kind == skillsynth_proto_COMMAND_RESET)) {
-    return CommandRefusal::kRobotIdRequired;  // never a broadcast enable or reset
+      (msg.kind == skillsynth_proto_COMMAND_ENABLE || msg.kind == skillsynth_proto_COMMAND_RESET ||
+       msg.kind == skillsynth_proto_COMMAND_HOME)) {
+    return CommandRefusal::kRobotIdRequired;  // never a broadcast enable, reset or home
   }
   if (msg.kind == skillsynth_proto_COMMAND_ESTOP) {
     return CommandRefusal::kNone;  // a late estop still only stops
@@ -535,8 +537,8 @@ void DdsComms::Impl::fillWriters(skillsynth_proto_ControllerStatus& m) noexcept 
 void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
   const comms::SetpointCounters& sp = gate.setpoints();
   const Significant significant{
-      snapshot.state, snapshot.fault, snapshot.fault_joint, snapshot.last_command_sequence,
-      results.total,  gate.owner(),
+      snapshot.state, snapshot.fault, snapshot.fault_joint,     snapshot.last_command_sequence,
+      results.total,  gate.owner(),   snapshot.referenced_mask,
   };
   const CounterChange counters{
       sp.received.load(std::memory_order_relaxed),
@@ -599,6 +601,12 @@ void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
   m.state_samples_dropped = snapshot.state_samples_dropped;
   copyLatency(snapshot.wakeup, m.wakeup);
   copyLatency(snapshot.compute, m.compute);
+  m.referenced_mask = snapshot.referenced_mask;
+  m.homing_mask = snapshot.homing_mask;
+  for (std::size_t i = 0; i < hal::kMaxJoints; ++i) {
+    m.homing_phase[i] = snapshot.homing_phase[i];
+    m.reference_offset_rad[i] = snapshot.reference_offset_rad[i];
+  }
   if (dds_write(status_writer.get(), &m) >= 0) {
     statuses_published.fetch_add(1, std::memory_order_relaxed);
   }

@@ -23,11 +23,12 @@ void fromWire(const skillsynth_proto_JointSetpoint& in, Setpoint& out) noexcept 
 }
 
 bool fromWire(const skillsynth_proto_ControllerCommand& in, Command& out) noexcept {
-  if (in.kind > skillsynth_proto_COMMAND_RESET) {
+  if (in.kind > skillsynth_proto_COMMAND_HOME) {
     return false;
   }
   out.kind = static_cast<CommandKind>(in.kind);
   out.sequence = in.sequence_number;
+  out.joint_mask = in.kind == skillsynth_proto_COMMAND_HOME ? in.joint_mask : 0;
   return true;
 }
 

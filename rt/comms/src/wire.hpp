@@ -24,10 +24,12 @@ static_assert(skillsynth_proto_SAFETY_STATE_ENABLED == static_cast<int>(SafetySt
                   skillsynth_proto_SAFETY_STATE_ESTOP == static_cast<int>(SafetyState::kEstop) &&
                   skillsynth_proto_SAFETY_STATE_FAULT == static_cast<int>(SafetyState::kFault) &&
                   skillsynth_proto_SAFETY_STATE_DISABLED ==
-                      static_cast<int>(SafetyState::kDisabled),
+                      static_cast<int>(SafetyState::kDisabled) &&
+                  skillsynth_proto_SAFETY_STATE_HOMING == static_cast<int>(SafetyState::kHoming),
               "proto safety-state numbering must follow rt::SafetyState");
 static_assert(skillsynth_proto_COMMAND_ESTOP == static_cast<int>(CommandKind::kEstop) &&
                   skillsynth_proto_COMMAND_RESET == static_cast<int>(CommandKind::kReset) &&
+                  skillsynth_proto_COMMAND_HOME == static_cast<int>(CommandKind::kHome) &&
                   skillsynth_proto_COMMAND_ENABLE == static_cast<int>(CommandKind::kEnable),
               "proto command numbering must follow rt::CommandKind");
 static_assert(skillsynth_proto_SETPOINT_MODE_HOLD == static_cast<int>(SetpointMode::kHold),

@@ -14,6 +14,7 @@
 #include "skillsynth/hal/conversions.hpp"
 #include "skillsynth/rt/enable_ramp.hpp"
 #include "skillsynth/rt/fault_monitor.hpp"
+#include "skillsynth/rt/homing_sequencer.hpp"
 #include "skillsynth/rt/joint_reference.hpp"
 #include "skillsynth/rt/pd_controller.hpp"
 #include "skillsynth/rt/reference_limiter.hpp"
@@ -67,7 +68,8 @@ struct Controller::Impl {
         period_s(static_cast<double>(config.period_ns) * 1e-9),
         interpolator(options.interpolation, joint_count, setpoint_timeout_ns),
         ramp(config.safety.enable_ramp_s),
-        monitor(config) {
+        monitor(config),
+        homing(config, period_s) {
     decoders.reserve(joint_count);
     for (std::uint32_t i = 0; i < joint_count; ++i) {
       const hal::ActuatorConfig& a = config.actuators[i];
@@ -80,18 +82,29 @@ struct Controller::Impl {
                                  ? config.safety.hold_damping_a_s_per_rad
                                  : a.gains.kd_a_s_per_rad;
       tracking[i] = PdController(gains, a.limits.current_max_a);
+      // Homing moves: the same PD law and gains, pushing no harder than the
+      // homing current (the push on the stop).
+      homing_pd[i] = PdController(
+          gains, homing.homeable(i) ? a.homing.current_limit_a : a.limits.current_max_a);
       holding[i] = PdController(PdGains{a.gains.kp_a_per_rad, hold_kd}, a.limits.current_max_a);
       limiters[i] = ReferenceLimiter(a.limits.velocity_max_rad_s,
                                      hal::accelerationMaxRadS2(a.limits), period_s);
       feedforward_max_a[i] = a.limits.current_max_a;
       bridge_cycles[i] = bridgeableCycles(a, period_s);
-      position_known[i] = true;
+      // Only a joint without a homing method trusts its counter at start;
+      // the backend may vouch for the others (setReferencedAtStart).
+      trusts_counter[i] = a.homing.method == hal::HomingMethod::kNone;
+      position_known[i] = trusts_counter[i];
     }
   }
 
   void decode(const hal::SensorFrame& sensors, hal::HalStatus hal_status,
               std::int64_t now_ns) noexcept;
   [[nodiscard]] bool allPositionsKnown() const noexcept;
+  [[nodiscard]] bool anyReferenceLost() const noexcept;
+  void superviseHoming() noexcept;
+  void shiftReference(std::uint32_t i, double shift_rad) noexcept;
+  void publishReferencing() noexcept;
   void checkFaults(hal::HalStatus hal_status, const CycleTiming& timing,
                    std::int64_t now_ns) noexcept;
   void takeSetpoint(std::int64_t now_ns) noexcept;
@@ -113,12 +126,15 @@ struct Controller::Impl {
   hal::JointVector feedforward_max_a{};
   hal::JointVector safe_output{};
   hal::PerJoint<std::uint32_t> bridge_cycles{};
+  hal::PerJoint<bool> trusts_counter{};  // homing method none: the counter reads the angle
+  hal::PerJoint<PdController> homing_pd{};
 
   // The pieces with state.
   SetpointInterpolator interpolator;
   EnableRamp ramp;
   FaultMonitor monitor;
   SafetySupervisor supervisor;
+  HomingSequencer homing;
 
   // Measurements of the last cycle.
   bool sensors_valid = false;                            // every actuator has delivered once
@@ -126,7 +142,13 @@ struct Controller::Impl {
   hal::PerJoint<std::int64_t> last_read_ns{};            // its sampling time of the last fresh read
   hal::PerJoint<hal::ActuatorStatus> actuator_status{};  // this cycle's, as the checks see it
   hal::PerJoint<std::uint32_t> lost_frames{};            // consecutive cycles without data
-  hal::PerJoint<bool> position_known{};  // false: an outage the unwrap cannot bridge
+  // Referenced: the decoded angle plus offset_rad is the joint angle (homed,
+  // or trusted at start). False until homed, and after an outage the unwrap
+  // cannot bridge (reference_lost, reported as position_unknown).
+  hal::PerJoint<bool> position_known{};
+  hal::PerJoint<bool> reference_lost{};
+  hal::PerJoint<bool> lost_this_cycle{};
+  hal::JointVector offset_rad{};  // set by homing: added to the decoded angle
   hal::PerJoint<std::uint32_t> last_counts{};
   hal::PerJoint<JointMeasurement> measured{};
   hal::JointVector current_a{};
@@ -153,6 +175,9 @@ struct Controller::Impl {
   bool stream_active = false;  // since the last enable, a fresh stream is running
   hal::JointVector enable_start_rad{};
   hal::JointVector hold_rad{};
+  std::uint64_t seen_homing_epoch = 0;
+  std::uint32_t pending_home_mask = 0;  // the accepted home command's set
+  bool homing_running = false;
 
   // This cycle's result.
   hal::PerJoint<JointReference> stream_ref{};
@@ -209,15 +234,17 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, hal::HalStatus ha
       // trusted until an operator re-references it (reset in DISABLED).
       if (have_data[i]) {
         position_known[i] = false;
+        reference_lost[i] = true;
+        lost_this_cycle[i] = true;
       }
       decoders[i].reset(counts);
-      m.position_rad = decoders[i].positionRad();
+      m.position_rad = decoders[i].positionRad() + offset_rad[i];
       filters[i].reset(m.position_rad);
       m.velocity_rad_s = 0.0;
       m.step_rad = 0.0;
       m.counts_changed = true;
     } else {
-      const double q_rad = decoders[i].update(counts);
+      const double q_rad = decoders[i].update(counts) + offset_rad[i];
       m.step_rad = q_rad - m.position_rad;
       m.position_rad = q_rad;
       m.velocity_rad_s = filters[i].update(q_rad, elapsed_s);
@@ -230,6 +257,15 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, hal::HalStatus ha
   if (all_have_data) {
     sensors_valid = true;
   }
+}
+
+bool Controller::Impl::anyReferenceLost() const noexcept {
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    if (reference_lost[i]) {
+      return true;
+    }
+  }
+  return false;
 }
 
 bool Controller::Impl::allPositionsKnown() const noexcept {
@@ -266,6 +302,7 @@ void Controller::Impl::checkFaults(hal::HalStatus hal_status, const CycleTiming&
     return;
   }
   const bool armed = supervisor.outputsActive();
+  const bool tracking_state = s == SafetyState::kEnabled || s == SafetyState::kHold;
   for (std::uint32_t i = 0; i < joint_count; ++i) {
     const hal::ActuatorStatus st = actuator_status[i];
     if (st == hal::ActuatorStatus::kDeviceError && hal_status == hal::HalStatus::kOk) {
@@ -276,14 +313,24 @@ void Controller::Impl::checkFaults(hal::HalStatus hal_status, const CycleTiming&
       supervisor.raiseFault(FaultCode::kLostFrames, i);
       return;
     }
-    if (armed && !position_known[i]) {
+    // Driving a joint whose angle is not known: only homing may, and an
+    // outage in the middle of it loses what it has found.
+    if ((tracking_state && !position_known[i]) || (armed && lost_this_cycle[i])) {
       supervisor.raiseFault(FaultCode::kPositionUnknown, i);
       return;
     }
     if (lost_frames[i] > 0) {
       continue;  // stale values: nothing new to judge
     }
-    const FaultCode code = monitor.checkJoint(i, measured[i], armed, now_ns);
+    // The limits are in the joint's referenced frame: an unreferenced joint
+    // (homing's search) and one pressed on its stop beyond them (homing's
+    // back-off) are bounded by the homing travel instead.
+    const HomingPhase phase = homing.phase(i);
+    const bool homing_move = s == SafetyState::kHoming &&
+                             (phase == HomingPhase::kClearance || phase == HomingPhase::kSearch ||
+                              phase == HomingPhase::kBackoff);
+    const bool check_position = position_known[i] && !homing_move;
+    const FaultCode code = monitor.checkJoint(i, measured[i], armed, now_ns, check_position);
     if (code != FaultCode::kNone) {
       supervisor.raiseFault(code, i);
       return;
@@ -340,6 +387,71 @@ void Controller::Impl::superviseStream(std::int64_t now_ns) noexcept {
   status.setpoint_age_ns = age_ns;
 }
 
+void Controller::Impl::shiftReference(std::uint32_t i, double shift_rad) noexcept {
+  offset_rad[i] += shift_rad;
+  measured[i].position_rad += shift_rad;
+  filters[i].reset(measured[i].position_rad);
+  limiters[i].reset(measured[i].position_rad);
+  hold_rad[i] += shift_rad;
+  enable_start_rad[i] += shift_rad;
+}
+
+void Controller::Impl::publishReferencing() noexcept {
+  std::uint32_t referenced = 0;
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    referenced |= position_known[i] ? std::uint32_t{1} << i : 0U;
+    status.homing_phase[i] = static_cast<std::uint8_t>(homing.phase(i));
+    status.reference_offset_rad[i] = offset_rad[i];
+  }
+  status.referenced_mask = referenced;
+  status.homing_mask = homing.activeMask();
+}
+
+void Controller::Impl::superviseHoming() noexcept {
+  const bool homing_state = supervisor.state() == SafetyState::kHoming;
+  if (homing_running && !homing_state) {
+    // Left by disable, estop or a fault: the joints in progress stay unreferenced.
+    homing.abort(supervisor.fault(), supervisor.faultJoint());
+    homing_running = false;
+  }
+  if (!homing_state) {
+    return;
+  }
+  hal::PerJoint<HomingInput> inputs{};
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    inputs[i] = {measured[i].position_rad, measured[i].velocity_rad_s, current_a[i]};
+  }
+  if (supervisor.homingEpoch() != seen_homing_epoch) {
+    seen_homing_epoch = supervisor.homingEpoch();
+    homing.start(pending_home_mask, inputs);
+    homing_running = true;
+    for (std::uint32_t i = 0; i < joint_count; ++i) {
+      limiters[i].reset(measured[i].position_rad);
+      if ((homing.activeMask() >> i & 1U) != 0) {
+        position_known[i] = false;  // re-homed: unreferenced until it is done
+      }
+    }
+  }
+  const HomingSequencer::Step step = homing.step(inputs, reference);
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    if ((step.shifted_mask >> i & 1U) != 0) {
+      shiftReference(i, step.shift_rad[i]);
+    }
+    if (homing.phase(i) == HomingPhase::kDone && !position_known[i]) {
+      position_known[i] = true;
+      reference_lost[i] = false;
+    }
+  }
+  if (step.fault != FaultCode::kNone) {
+    supervisor.raiseFault(step.fault, step.fault_joint);
+    homing.abort(step.fault, step.fault_joint);
+    homing_running = false;
+  } else if (step.finished) {
+    supervisor.homingFinished();
+    homing_running = false;
+  }
+}
+
 void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
   const bool have_stream =
       interpolator.sample(now_ns, std::span<JointReference>(stream_ref.data(), joint_count));
@@ -383,6 +495,16 @@ void Controller::Impl::computeCommand(std::int64_t now_ns) noexcept {
             holding[i].currentA(reference[i], measured[i].position_rad, measured[i].velocity_rad_s);
       }
       break;
+    case SafetyState::kHoming:
+      // superviseHoming() filled the references; the same limiter and PD law
+      // as in ENABLED, clamped to each joint's homing current.
+      for (std::uint32_t i = 0; i < joint_count; ++i) {
+        bool limited = false;
+        reference[i] = limiters[i].step(reference[i], limited);
+        command_a[i] = homing_pd[i].currentA(reference[i], measured[i].position_rad,
+                                             measured[i].velocity_rad_s);
+      }
+      break;
     case SafetyState::kInit:
     case SafetyState::kDisabled:
     case SafetyState::kFault:
@@ -417,6 +539,8 @@ bool alreadyThere(CommandKind kind, SafetyState state) noexcept {
       return state == SafetyState::kEstop;
     case CommandKind::kReset:
       return state != SafetyState::kFault && state != SafetyState::kEstop;
+    case CommandKind::kHome:
+      return false;
     case CommandKind::kEnable:
       // An enable while ENABLED is refused: it would not hand the stream to
       // a new owner, and the sender must learn that (disable first).
@@ -432,18 +556,29 @@ void Controller::applyCommand(const Command& command) noexcept {
   const SafetyState before = d.supervisor.state();
   const bool known = d.allPositionsKnown();
   bool changed = false;
-  bool position_unknown = false;
+  CommandRefusal refusal = CommandRefusal::kNone;
+  bool rereferenced = false;
   if (command.kind == CommandKind::kEnable && !known) {
-    // Refused: a joint's angle is not trusted after an outage (see decode).
-    position_unknown = true;
+    // Refused: a joint is not homed yet, or its angle was lost in an outage (see decode).
+    refusal =
+        d.anyReferenceLost() ? CommandRefusal::kPositionUnknown : CommandRefusal::kNotReferenced;
   } else if (command.kind == CommandKind::kReset && !known && before == SafetyState::kDisabled) {
-    // The operator's re-reference: the counters as they read now are the angles.
+    // The operator's re-reference of the joints that trust their counter
+    // (no homing method): the counters as they read now are the angles. A
+    // joint with a homing method needs `home`.
     for (std::uint32_t i = 0; i < d.joint_count; ++i) {
-      d.position_known[i] = true;
+      if (d.trusts_counter[i] && !d.position_known[i]) {
+        d.position_known[i] = true;
+        d.reference_lost[i] = false;
+        rereferenced = true;
+      }
     }
-    changed = true;
+    changed = rereferenced;
   } else {
     changed = d.supervisor.applyCommand(command.kind);
+    if (changed && command.kind == CommandKind::kHome) {
+      d.pending_home_mask = command.joint_mask;
+    }
   }
   if (command.kind == CommandKind::kReset) {
     impl_->monitor.resetTimers();
@@ -452,8 +587,8 @@ void Controller::applyCommand(const Command& command) noexcept {
   outcome.sequence = command.sequence;
   outcome.kind = static_cast<std::uint8_t>(command.kind);
   outcome.state = before;
-  if (position_unknown) {
-    outcome.refusal = CommandRefusal::kPositionUnknown;
+  if (refusal != CommandRefusal::kNone) {
+    outcome.refusal = refusal;
   } else {
     outcome.refusal = changed || alreadyThere(command.kind, before)
                           ? CommandRefusal::kNone
@@ -465,12 +600,23 @@ void Controller::applyCommand(const Command& command) noexcept {
   impl_->status.state = impl_->supervisor.state();
   impl_->status.fault = impl_->supervisor.fault();
   impl_->status.fault_joint = impl_->supervisor.faultJoint();
+  impl_->publishReferencing();
 }
 
 void Controller::setSafeOutputs(const hal::CyclicIo& io) noexcept {
   for (std::uint32_t i = 0; i < impl_->joint_count; ++i) {
     impl_->safe_output[i] = io.safeOutput(i);
   }
+}
+
+void Controller::setReferencedAtStart(const hal::CyclicIo& io) noexcept {
+  Impl& d = *impl_;
+  for (std::uint32_t i = 0; i < d.joint_count; ++i) {
+    if (io.referencedAtStart(i)) {
+      d.position_known[i] = true;
+    }
+  }
+  d.publishReferencing();
 }
 
 void Controller::safeOutputs(hal::OutputFrame& outputs) const noexcept {
@@ -487,8 +633,13 @@ ActuatorHealth Controller::health(std::size_t i) const noexcept {
   }
   const auto j = static_cast<std::uint32_t>(i);
   const double budget = d.monitor.i2tBudgetA2s(j);
-  return ActuatorHealth{d.lost_frames[i], d.position_known[i], d.monitor.filteredCurrentA(j),
-                        budget > 0.0 ? d.monitor.i2tA2s(j) / budget : 0.0};
+  return ActuatorHealth{d.lost_frames[i],
+                        d.position_known[i],
+                        d.monitor.filteredCurrentA(j),
+                        budget > 0.0 ? d.monitor.i2tA2s(j) / budget : 0.0,
+                        d.offset_rad[i],
+                        d.homing.phase(j),
+                        d.homing.doneCycle(j)};
 }
 
 bool Controller::offerSetpoint(const Setpoint& setpoint, std::int64_t now_ns) noexcept {
@@ -544,7 +695,11 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
   d.checkFaults(hal_status, timing, now_ns);
   d.takeSetpoint(now_ns);
   d.superviseStream(now_ns);
+  d.superviseHoming();
   d.computeCommand(now_ns);
+  for (std::uint32_t i = 0; i < d.joint_count; ++i) {
+    d.lost_this_cycle[i] = false;
+  }
 
   const bool active = d.supervisor.outputsActive();
   outputs.actuator_count = d.joint_count;
@@ -575,6 +730,7 @@ void Controller::cycle(const hal::SensorFrame& sensors, hal::HalStatus hal_statu
   d.status.setpoints_applied = d.setpoints_applied;
   d.status.setpoints_refused = d.setpoints_refused;
   d.status.reference_limited_cycles = d.reference_limited_cycles;
+  d.publishReferencing();
 }
 
 const StatusSnapshot& Controller::status() const noexcept {

@@ -45,7 +45,7 @@ bool FaultMonitor::overrunFault(bool overrun) noexcept {
 }
 
 FaultCode FaultMonitor::checkJoint(std::uint32_t joint, const JointMeasurement& m, bool stuck_armed,
-                                   std::int64_t now_ns) noexcept {
+                                   std::int64_t now_ns, bool check_position) noexcept {
   if (joint >= joint_count_) {
     return FaultCode::kNone;
   }
@@ -73,8 +73,8 @@ FaultCode FaultMonitor::checkJoint(std::uint32_t joint, const JointMeasurement& 
   if (!(std::abs(m.step_rad) <= encoder_jump_rad_)) {
     return FaultCode::kEncoderJump;
   }
-  if (!(m.position_rad >= position_low_rad_[joint] &&
-        m.position_rad <= position_high_rad_[joint])) {
+  if (check_position && !(m.position_rad >= position_low_rad_[joint] &&
+                          m.position_rad <= position_high_rad_[joint])) {
     return FaultCode::kPositionLimit;
   }
   if (!(std::abs(m.velocity_rad_s) <= velocity_max_rad_s_[joint])) {

@@ -11,8 +11,16 @@ bool SafetySupervisor::applyCommand(CommandKind kind) noexcept {
         return true;
       }
       return false;
+    case CommandKind::kHome:
+      if (state_ == SafetyState::kDisabled && sensors_valid_) {
+        state_ = SafetyState::kHoming;
+        ++homing_epoch_;
+        return true;
+      }
+      return false;
     case CommandKind::kDisable:
-      if (state_ == SafetyState::kEnabled || state_ == SafetyState::kHold) {
+      if (state_ == SafetyState::kEnabled || state_ == SafetyState::kHold ||
+          state_ == SafetyState::kHoming) {
         state_ = SafetyState::kDisabled;
         return true;
       }
@@ -66,6 +74,14 @@ bool SafetySupervisor::requestHold() noexcept {
     return false;
   }
   enterHold();
+  return true;
+}
+
+bool SafetySupervisor::homingFinished() noexcept {
+  if (state_ != SafetyState::kHoming) {
+    return false;
+  }
+  state_ = SafetyState::kDisabled;
   return true;
 }
 

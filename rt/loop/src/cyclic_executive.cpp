@@ -45,6 +45,7 @@ CyclicExecutive::CyclicExecutive(Controller& controller, hal::CyclicIo& hal,
                                  ControllerChannels& channels, const ExecutiveOptions& options)
     : controller_(controller), hal_(hal), channels_(channels), options_(options) {
   controller_.setSafeOutputs(hal_);
+  controller_.setReferencedAtStart(hal_);
   if (options_.period_ns <= 0) {
     throw std::invalid_argument("cyclic executive: period_ns must be positive, got " +
                                 std::to_string(options_.period_ns));

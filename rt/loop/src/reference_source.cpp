@@ -107,9 +107,20 @@ void ReferenceSource::beforeCycleHook(void* context, std::uint64_t /*cycle*/,
 void ReferenceSource::pollFromLoop(std::int64_t now_ns) noexcept {
   // Enable once the supervisor has left INIT: an enable sent in INIT could be
   // refused, and the operator's procedure is the same (wait for DISABLED).
+  // A joint not referenced yet: home first (once), enable when the homing
+  // has brought the supervisor back to DISABLED with every joint referenced.
   if (generator_.options().auto_enable && channels_.status.read(status_) &&
       !enable_sent_.load(std::memory_order_relaxed) && status_.state == SafetyState::kDisabled) {
-    if (channels_.commands.tryPush(Command{CommandKind::kEnable, 1})) {
+    const std::uint32_t n = generator_.jointCount();
+    const std::uint32_t all = n >= 32 ? ~std::uint32_t{0} : (std::uint32_t{1} << n) - 1U;
+    const bool referenced = (status_.referenced_mask & all) == all;
+    const bool homed_before = home_sent_.load(std::memory_order_relaxed);
+    if (!referenced && !homed_before) {
+      if (channels_.commands.tryPush(Command{CommandKind::kHome, 1, 0})) {
+        home_sent_.store(true, std::memory_order_relaxed);
+      }
+    } else if (referenced &&
+               channels_.commands.tryPush(Command{CommandKind::kEnable, homed_before ? 2U : 1U})) {
       enable_sent_.store(true, std::memory_order_relaxed);
     }
   }

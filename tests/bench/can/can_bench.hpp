@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "../../support/without_homing.hpp"
 #include "../rt_loop/bench_rig.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
 #include "skillsynth/can/sim/virtual_can_rig.hpp"
@@ -25,7 +26,8 @@ inline std::filesystem::path configPath(const std::string& name) {
 struct CanBench {
   explicit CanBench(const std::string& robot_file,
                     rt::InterpolationMode mode = rt::InterpolationMode::kLinear)
-      : robot(hal::loadRobotConfig(configPath(robot_file))),
+      // The CAN loop, not homing: the emulated drives and hand start at zero.
+      : robot(test::withoutHoming(hal::loadRobotConfig(configPath(robot_file)))),
         config(loadCanConfig(configPath(robot_file), robot)),
         rig(std::make_unique<sim::VirtualCanRig>(robot, config)),
         loop(std::make_unique<rt::bench::BenchRig>(mode, robot, rig->hardware())) {}

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "../../support/without_homing.hpp"
 #include "skillsynth/drivers/daq/daq_config_loader.hpp"
 #include "skillsynth/drivers/daq/daq_hardware.hpp"
 #include "skillsynth/drivers/daq/fake/fake_layout.hpp"
@@ -25,10 +26,12 @@
 namespace skillsynth::drivers::daq {
 namespace {
 
+// The DAQ loop, not homing (rt_homing_test homes the mock): the plant behind
+// the fake boards starts at the counters' zero, so the joints trust them.
 hal::RobotConfig gifuRobot() {
   const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
-  return hal::loadRobotConfig(std::filesystem::path(src != nullptr ? src : ".") / "config" /
-                              "gifu_hand.yaml");
+  return test::withoutHoming(hal::loadRobotConfig(
+      std::filesystem::path(src != nullptr ? src : ".") / "config" / "gifu_hand.yaml"));
 }
 
 // The plant's simulated time as the driver's sampling clock.

@@ -26,14 +26,23 @@ inline hal::RobotConfig gifuConfig() {
                               "gifu_hand.yaml");
 }
 
+/// The bench plant for tests that are not about homing: its counters read
+/// the true angle and it says so, so the loop may enable at once.
+inline hal::mock::MockOptions referencedMock() {
+  hal::mock::MockOptions options;
+  options.referenced_at_start = true;
+  return options;
+}
+
 class BenchRig {
  public:
   static constexpr std::int64_t kStartNs = 1'000'000'000;
 
   explicit BenchRig(InterpolationMode mode = InterpolationMode::kHold,
-                    const hal::RobotConfig& config = gifuConfig())
+                    const hal::RobotConfig& config = gifuConfig(),
+                    const hal::mock::MockOptions& mock = referencedMock())
       : config_(config),
-        hardware_(std::make_unique<hal::mock::MockHardware>(config_, hal::mock::MockOptions{})),
+        hardware_(std::make_unique<hal::mock::MockHardware>(config_, mock)),
         hal_(hardware_.get()) {
     init(mode);
   }
@@ -77,8 +86,8 @@ class BenchRig {
   /// Ends the loop as the RT thread does: the final safe cycle.
   void finish() { executive_->finishOnCallingThread(); }
 
-  void command(CommandKind kind) {
-    ASSERT_TRUE(channels_->commands.tryPush(Command{kind, ++command_sequence_}));
+  void command(CommandKind kind, std::uint32_t joint_mask = 0) {
+    ASSERT_TRUE(channels_->commands.tryPush(Command{kind, ++command_sequence_, joint_mask}));
   }
 
   /// Runs `seconds` of cycles, sending `reference(t_s)` at 30 Hz (t_s from

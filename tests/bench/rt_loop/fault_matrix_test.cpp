@@ -58,7 +58,13 @@ struct Row {
   std::function<int(const hal::RobotConfig&)> bound;  // cycles
   std::string bound_rule;
   std::string pending;  // non-empty: not run, with the reason
+  // Homing row: the rig starts unreferenced in DISABLED (no stream), `inject`
+  // sends `home` (after its fault, or followed by it), and the fault must
+  // name kHomingJoint.
+  bool homing = false;
 };
+
+constexpr std::size_t kHomingJoint = 0;  // thumb_j1: the first group of the homing sequence
 
 struct Result {
   int measured = -1;  // cycles from the injection to the expected state, 1 = the next cycle
@@ -137,21 +143,34 @@ class Streamer {
   std::uint64_t rejected_ = 0;
 };
 
+hal::mock::MockOptions unreferencedMock() {
+  hal::mock::MockOptions options;
+  for (std::size_t i = 0; i < hal::kMaxJoints; ++i) {
+    options.initial_position_rad[i] = 0.1;
+    options.encoder_offset_counts[i] = 1234 * static_cast<std::int64_t>(i) - 9000;
+  }
+  return options;
+}
+
 Result runRow(const Row& row) {
-  BenchRig rig;
+  BenchRig rig(InterpolationMode::kHold, gifuConfig(),
+               row.homing ? unreferencedMock() : referencedMock());
   Streamer streamer(rig.config());
   Result r;
-  // Enabled and settled on the stream first.
   rig.cycle();
-  rig.command(CommandKind::kEnable);
-  for (int k = 0; k < 750; ++k) {
-    streamer.tick(rig, Stream::kLive);
-    rig.cycle();
+  if (!row.homing) {
+    // Enabled and settled on the stream first.
+    rig.command(CommandKind::kEnable);
+    for (int k = 0; k < 750; ++k) {
+      streamer.tick(rig, Stream::kLive);
+      rig.cycle();
+    }
+    if (rig.last().state != SafetyState::kEnabled) {
+      r.note = "not ENABLED before the injection";
+      return r;
+    }
   }
-  if (rig.last().state != SafetyState::kEnabled) {
-    r.note = "not ENABLED before the injection";
-    return r;
-  }
+  const Stream stream = row.homing ? Stream::kSilent : row.stream;
   streamer.setTarget(row.target_rad);
   const std::uint64_t limited_before = rig.status().reference_limited_cycles;
   if (row.inject) {
@@ -164,7 +183,7 @@ Result runRow(const Row& row) {
     if (row.each) {
       row.each(rig);
     }
-    streamer.tick(rig, row.stream);
+    streamer.tick(rig, stream);
     const StateSample& s = rig.cycle();
     max_ref_speed = std::max(max_ref_speed, std::abs(s.reference_rad[kJoint] - prev_ref));
     prev_ref = s.reference_rad[kJoint];
@@ -182,7 +201,7 @@ Result runRow(const Row& row) {
     if (row.each) {
       row.each(rig);
     }
-    streamer.tick(rig, row.stream);
+    streamer.tick(rig, stream);
     const StateSample& s = rig.cycle();
     if (s.state != row.expected_state) {
       after_ok = false;
@@ -207,6 +226,21 @@ Result runRow(const Row& row) {
     if (rig.status().fault != row.expected_fault) {
       after_ok = false;
       r.note = std::string("fault ") + std::string(rt::toString(rig.status().fault));
+    }
+    if (row.homing && rig.status().fault_joint != kHomingJoint) {
+      after_ok = false;
+      r.note = "fault names joint " + std::to_string(rig.status().fault_joint);
+    }
+  }
+  if (row.homing && row.expected_state == SafetyState::kDisabled) {
+    const CommandOutcomeLog& log = rig.status().commands;
+    const CommandRefusal refusal =
+        log.total == 0 ? CommandRefusal::kNone : log.at(log.total - 1).refusal;
+    if (refusal != CommandRefusal::kNotReferenced) {
+      after_ok = false;
+      r.note = "enable not refused as not_referenced";
+    } else {
+      r.note = "refused: not_referenced";
     }
   }
   rig.finish();
@@ -448,6 +482,59 @@ std::vector<Row> matrix() {
                   one,
                   "1 (the cycle the command arrives)",
                   ""});
+  // Homing (issue 20): from DISABLED, unreferenced, the stream silent.
+  const auto homing_row = [](std::string fault, std::function<void(BenchRig&)> inject,
+                             SafetyState state, FaultCode code,
+                             std::function<int(const hal::RobotConfig&)> bound, std::string rule) {
+    Row row{
+        std::move(fault), std::move(inject), {}, Stream::kSilent, 0.1, state, code, After::kSafe,
+        std::move(bound), std::move(rule),   ""};
+    row.homing = true;
+    return row;
+  };
+  rows.push_back(homing_row(
+      "enable while a joint is unreferenced",
+      [](BenchRig& rig) { rig.command(CommandKind::kEnable); }, SafetyState::kDisabled,
+      FaultCode::kNone, one, "1 (refused in the cycle it arrives; outputs stay safe)"));
+  rows.push_back(homing_row(
+      "homing: no stop within max_travel_rad",
+      [](BenchRig& rig) {
+        rig.hardware().injectMissingStops(kHomingJoint);
+        rig.command(CommandKind::kHome);
+      },
+      SafetyState::kFault, FaultCode::kHomingNoStop,
+      [](const hal::RobotConfig& c) {
+        const hal::HomingConfig& h = c.actuators[kHomingJoint].homing;
+        return cyclesOf((h.clearance_rad + h.max_travel_rad) / h.speed_rad_s + 0.1, c) + 50;
+      },
+      "(clearance_rad + max_travel_rad) / speed_rad_s / T + 0.1 s / T (clearance settle) + 50 "
+      "(acceleration, filter lag); counted from `home`"));
+  rows.push_back(homing_row(
+      "homing: jammed joint (stop found too early)",
+      [](BenchRig& rig) {
+        rig.hardware().injectJam(kHomingJoint);
+        rig.command(CommandKind::kHome);
+      },
+      SafetyState::kFault, FaultCode::kHomingJammed,
+      [](const hal::RobotConfig& c) {
+        const hal::ActuatorConfig& a = c.actuators[kHomingJoint];
+        const double rise_s =
+            a.homing.stop_current_a / (a.gains.kp_a_per_rad * a.homing.speed_rad_s);
+        return 2 * cyclesOf(a.homing.stop_time_s + rise_s, c) + 2;
+      },
+      "2 x (stop_time_s + stop_current_a / (kp speed_rad_s)) / T + 2 (blocked in the clearance "
+      "move, then at once in the search); counted from `home`"));
+  rows.push_back(homing_row(
+      "homing: HAL error of the joint being homed",
+      [](BenchRig& rig) {
+        rig.command(CommandKind::kHome);
+        for (int k = 0; k < 150; ++k) {
+          rig.cycle();
+        }
+        rig.hardware().injectDeviceError(kHomingJoint);
+      },
+      SafetyState::kFault, FaultCode::kHalError, one,
+      "1 (injected 0.3 s into the homing, while the joint moves)"));
   return rows;
 }
 

@@ -57,10 +57,11 @@ TEST(SkillsynthRtCli, FreeRunSineReportsTrackingAndTiming) {
       (dir / ("skillsynth_rt_cli_test." + std::to_string(::getpid()) + ".json")).string();
   const std::string hist =
       (dir / ("skillsynth_rt_cli_test." + std::to_string(::getpid()) + ".hist")).string();
-  const ProcessResult r = run("--robot config/gifu_hand.yaml --hal mock " + sourceArg() +
-                              "--reference sine --interpolation linear --duration 4 --free-run "
-                              "--allow-non-rt --report " +
-                              report + " --histogram " + hist);
+  const ProcessResult r =
+      run("--robot config/gifu_hand.yaml --hal mock --mock-referenced " + sourceArg() +
+          "--reference sine --interpolation linear --duration 4 --free-run "
+          "--allow-non-rt --report " +
+          report + " --histogram " + hist);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(report);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -156,7 +157,8 @@ SignalledRun runAndSignal(const std::string& args, int sig, double after_s) {
 // the actuators and had no such report).
 TEST(SkillsynthRtCli, SigtermEndsWithTheSafeOutputsOnTheActuators) {
   const SignalledRun r = runAndSignal(
-      "--robot config/gifu_hand.yaml --hal mock --source reference --reference sine "
+      "--robot config/gifu_hand.yaml --hal mock --mock-referenced --source reference "
+      "--reference sine "
       "--duration 60 --allow-non-rt",
       SIGTERM, 1.5);
   EXPECT_EQ(r.status, 0);

@@ -27,6 +27,13 @@ namespace {
 constexpr std::int64_t kStartNs = 1'000'000'000;
 constexpr std::int64_t kSetpointEvery = 17;  // about 30 Hz at 500 Hz
 
+// The cycle's cost, not homing: the plant's counters read the true angles.
+hal::mock::MockOptions referencedMock() {
+  hal::mock::MockOptions options;
+  options.referenced_at_start = true;
+  return options;
+}
+
 hal::RobotConfig gifu() {
   const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
   return hal::loadRobotConfig(std::filesystem::path(src != nullptr ? src : ".") / "config" /
@@ -68,9 +75,10 @@ std::int64_t enable(const hal::RobotConfig& config, Controller& controller,
 
 void BM_ControllerCycle16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
-  hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
+  hal::mock::MockHardware hw(config, referencedMock());
   hw.start();
   Controller controller(config, ControllerOptions{InterpolationMode::kLinear});
+  controller.setReferencedAtStart(hw);
   std::uint64_t sequence = 0;
   std::int64_t now = enable(config, controller, hw, sequence);
   hal::SensorFrame sensors;
@@ -96,9 +104,10 @@ BENCHMARK(BM_ControllerCycle16);
 
 void BM_FullCycleMock16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
-  hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
+  hal::mock::MockHardware hw(config, referencedMock());
   hw.start();
   Controller controller(config, ControllerOptions{InterpolationMode::kLinear});
+  controller.setReferencedAtStart(hw);
   std::uint64_t sequence = 0;
   std::int64_t now = enable(config, controller, hw, sequence);
   hal::SensorFrame sensors;
@@ -143,9 +152,10 @@ void feed(void* context, std::uint64_t cycle, std::int64_t now_ns) noexcept {
 
 void BM_ExecutiveCycleMock16(benchmark::State& bench) {  // NOLINT(readability-identifier-naming)
   const hal::RobotConfig config = gifu();
-  hal::mock::MockHardware hw(config, hal::mock::MockOptions{});
+  hal::mock::MockHardware hw(config, referencedMock());
   hw.start();
   Controller controller(config, ControllerOptions{InterpolationMode::kLinear});
+  controller.setReferencedAtStart(hw);
   auto channels = std::make_unique<ControllerChannels>();
   ExecutiveOptions options;
   options.mode = ClockMode::kFreeRun;

@@ -28,6 +28,9 @@ SafetySupervisor inState(SafetyState target) {
     case SafetyState::kEstop:
       s.applyCommand(CommandKind::kEstop);
       break;
+    case SafetyState::kHoming:
+      s.applyCommand(CommandKind::kHome);
+      break;
     default:
       break;
   }
@@ -47,21 +50,25 @@ constexpr SafetyState kE = SafetyState::kEnabled;
 constexpr SafetyState kH = SafetyState::kHold;
 constexpr SafetyState kF = SafetyState::kFault;
 constexpr SafetyState kX = SafetyState::kEstop;
+constexpr SafetyState kM = SafetyState::kHoming;
+constexpr CommandKind kHome = CommandKind::kHome;
 
-// Every command in every state: 6 x 5 = 30 rows.
-constexpr std::array<Transition, 30> kTable{{
+// Every command in every state: 7 x 6 = 42 rows.
+constexpr std::array<Transition, 42> kTable{{
     {kI, CommandKind::kEnable, kI}, {kI, CommandKind::kDisable, kI}, {kI, CommandKind::kHold, kI},
-    {kI, CommandKind::kEstop, kX},  {kI, CommandKind::kReset, kI},  //
+    {kI, CommandKind::kEstop, kX},  {kI, CommandKind::kReset, kI},   {kI, kHome, kI},  //
     {kD, CommandKind::kEnable, kE}, {kD, CommandKind::kDisable, kD}, {kD, CommandKind::kHold, kD},
-    {kD, CommandKind::kEstop, kX},  {kD, CommandKind::kReset, kD},  //
+    {kD, CommandKind::kEstop, kX},  {kD, CommandKind::kReset, kD},   {kD, kHome, kM},  //
     {kE, CommandKind::kEnable, kE}, {kE, CommandKind::kDisable, kD}, {kE, CommandKind::kHold, kH},
-    {kE, CommandKind::kEstop, kX},  {kE, CommandKind::kReset, kE},  //
+    {kE, CommandKind::kEstop, kX},  {kE, CommandKind::kReset, kE},   {kE, kHome, kE},  //
     {kH, CommandKind::kEnable, kE}, {kH, CommandKind::kDisable, kD}, {kH, CommandKind::kHold, kH},
-    {kH, CommandKind::kEstop, kX},  {kH, CommandKind::kReset, kH},  //
+    {kH, CommandKind::kEstop, kX},  {kH, CommandKind::kReset, kH},   {kH, kHome, kH},  //
     {kF, CommandKind::kEnable, kF}, {kF, CommandKind::kDisable, kF}, {kF, CommandKind::kHold, kF},
-    {kF, CommandKind::kEstop, kX},  {kF, CommandKind::kReset, kD},  //
+    {kF, CommandKind::kEstop, kX},  {kF, CommandKind::kReset, kD},   {kF, kHome, kF},  //
     {kX, CommandKind::kEnable, kX}, {kX, CommandKind::kDisable, kX}, {kX, CommandKind::kHold, kX},
-    {kX, CommandKind::kEstop, kX},  {kX, CommandKind::kReset, kD},
+    {kX, CommandKind::kEstop, kX},  {kX, CommandKind::kReset, kD},   {kX, kHome, kX},  //
+    {kM, CommandKind::kEnable, kM}, {kM, CommandKind::kDisable, kD}, {kM, CommandKind::kHold, kM},
+    {kM, CommandKind::kEstop, kX},  {kM, CommandKind::kReset, kM},   {kM, kHome, kM},
 }};
 
 class CommandTransitionTest : public ::testing::TestWithParam<Transition> {};
@@ -72,11 +79,12 @@ TEST_P(CommandTransitionTest, FollowsTheTable) {
   const bool changed = s.applyCommand(t.command);
   EXPECT_EQ(s.state(), t.to);
   EXPECT_EQ(changed, t.to != t.from);
-  EXPECT_EQ(s.outputsActive(), t.to == kE || t.to == kH);
+  EXPECT_EQ(s.outputsActive(), t.to == kE || t.to == kH || t.to == kM);
 }
 
 std::string transitionName(const ::testing::TestParamInfo<Transition>& param_info) {
-  static constexpr std::array<const char*, 5> kNames{"enable", "disable", "hold", "estop", "reset"};
+  static constexpr std::array<const char*, 6> kNames{"enable", "disable", "hold",
+                                                     "estop",  "reset",   "home"};
   return "in_" + std::string(toString(param_info.param.from)) + "_" +
          kNames[static_cast<std::size_t>(param_info.param.command)];
 }
@@ -96,11 +104,11 @@ TEST_P(EventTransitionTest, SensorsValidOnlyLeavesInit) {
   EXPECT_EQ(s.state(), GetParam() == kI ? kD : GetParam());
 }
 
-TEST_P(EventTransitionTest, FaultFromDisabledEnabledHoldOnly) {
+TEST_P(EventTransitionTest, FaultFromDisabledEnabledHoldHomingOnly) {
   const SafetyState from = GetParam();
   SafetySupervisor s = inState(from);
   const bool changed = s.raiseFault(FaultCode::kEncoderJump, 7);
-  const bool expected = from == kD || from == kE || from == kH;
+  const bool expected = from == kD || from == kE || from == kH || from == kM;
   EXPECT_EQ(changed, expected);
   EXPECT_EQ(s.state(), expected ? kF : from);
   if (expected) {
@@ -118,8 +126,15 @@ TEST_P(EventTransitionTest, HoldRequestOnlyFromEnabled) {
   EXPECT_EQ(s.holdEpoch(), from == kE ? epoch + 1 : epoch);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllStates, EventTransitionTest, ::testing::Values(kI, kD, kE, kH, kF, kX),
-                         stateName);
+TEST_P(EventTransitionTest, HomingFinishedOnlyLeavesHoming) {
+  const SafetyState from = GetParam();
+  SafetySupervisor s = inState(from);
+  EXPECT_EQ(s.homingFinished(), from == kM);
+  EXPECT_EQ(s.state(), from == kM ? kD : from);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllStates, EventTransitionTest,
+                         ::testing::Values(kI, kD, kE, kH, kF, kX, kM), stateName);
 
 TEST(SafetySupervisorTest, StartsInInitWithZeroOutputs) {
   const SafetySupervisor s;

@@ -48,7 +48,9 @@ class FailingWriteHal final : public hal::HardwareInterface {
 
 struct Loop {
   explicit Loop(ExecutiveOptions options = {}) : config(gifu()) {
-    hardware = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+    hal::mock::MockOptions mock_options;
+    mock_options.referenced_at_start = true;  // not about homing (rt_homing_test is)
+    hardware = std::make_unique<hal::mock::MockHardware>(config, mock_options);
     controller = std::make_unique<Controller>(config, ControllerOptions{});
     channels = std::make_unique<ControllerChannels>();
     options.period_ns = config.period_ns;

@@ -28,6 +28,7 @@ constexpr double kSafe = 0.125;  // a backend whose safe output is not zero
 struct Rig {
   explicit Rig(ClockMode mode) : config(gifu()) {
     hal::mock::MockOptions mock_options;
+    mock_options.referenced_at_start = true;  // not about homing (rt_homing_test is)
     for (std::size_t i = 0; i < config.actuators.size(); ++i) {
       mock_options.safe_output[i] = kSafe;
     }

@@ -76,6 +76,7 @@ TEST(ReferenceSource, PolledSourceSendsAt30HzEnablesOnDisabledAndDrainsStates) {
   ReferenceSource source(twoJointConfig(), o, *channels);
   StatusSnapshot status;
   status.state = SafetyState::kInit;
+  status.referenced_mask = 0b11;  // both joints know their angle
   channels->status.write(status);
   const std::int64_t t0 = 5'000'000'000;
   const std::int64_t period = 2'000'000;
@@ -100,6 +101,48 @@ TEST(ReferenceSource, PolledSourceSendsAt30HzEnablesOnDisabledAndDrainsStates) {
   ASSERT_TRUE(channels->setpoints.read(latest));
   EXPECT_EQ(latest.sequence, 30U);
   EXPECT_EQ(latest.joint_count, 2U);
+}
+
+TEST(ReferenceSource, AnUnreferencedRobotIsHomedOnceBeforeItIsEnabled) {
+  auto channels = std::make_unique<ControllerChannels>();
+  ReferenceOptions o;
+  o.auto_enable = true;
+  ReferenceSource source(twoJointConfig(), o, *channels);
+  StatusSnapshot status;
+  status.state = SafetyState::kDisabled;
+  status.referenced_mask = 0b01;  // joint 1 not referenced
+  channels->status.write(status);
+  const std::int64_t period = 2'000'000;
+  std::int64_t now = 5'000'000'000;
+  const auto poll = [&](int cycles) {
+    for (int k = 0; k < cycles; ++k) {
+      source.pollFromLoop(now += period);
+    }
+  };
+  poll(20);
+  Command c;
+  ASSERT_TRUE(channels->commands.tryPop(c));
+  EXPECT_EQ(c.kind, CommandKind::kHome);
+  EXPECT_EQ(c.joint_mask, 0U);  // every joint with a homing method
+  EXPECT_FALSE(channels->commands.tryPop(c)) << "home is sent once";
+  EXPECT_TRUE(source.homeSent());
+  EXPECT_FALSE(source.enableSent());
+  status.state = SafetyState::kHoming;
+  channels->status.write(status);
+  poll(20);
+  EXPECT_FALSE(channels->commands.tryPop(c));
+  // Back in DISABLED but a joint still unreferenced (the homing failed or was
+  // aborted): no second home, no enable.
+  status.state = SafetyState::kDisabled;
+  channels->status.write(status);
+  poll(20);
+  EXPECT_FALSE(channels->commands.tryPop(c));
+  status.referenced_mask = 0b11;
+  channels->status.write(status);
+  poll(20);
+  ASSERT_TRUE(channels->commands.tryPop(c));
+  EXPECT_EQ(c.kind, CommandKind::kEnable);
+  EXPECT_TRUE(source.enableSent());
 }
 
 TEST(ReferenceSource, WithoutAutoEnableItNeverEnablesTheRobot) {

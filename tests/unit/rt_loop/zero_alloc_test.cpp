@@ -1,7 +1,9 @@
 // Fixed memory, proven: after start-up the RT thread neither allocates nor
 // frees heap memory and takes no page fault, over 100 000 free-running cycles
 // of the full loop (Gifu Hand config, mock plant, controller, executive, the
-// built-in sine reference polled on the loop thread).
+// built-in sine reference polled on the loop thread). The mock starts
+// unreferenced, so the run begins with the hard-stop homing of every joint
+// (about 11 000 cycles) inside the measured span.
 //
 // malloc/free/calloc/realloc, the aligned allocators and every operator
 // new/delete are interposed in this binary (tests/support/alloc_counter.cpp)
@@ -18,6 +20,7 @@
 #include <memory>
 #include <new>
 
+#include "../../support/without_homing.hpp"
 #include "alloc_counter.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
 #include "skillsynth/can/sim/virtual_can_rig.hpp"
@@ -137,7 +140,8 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
   // The loop really did the work: the stream reached the controller, which
   // is tracking it (not parked in DISABLED or FAULT with zero outputs).
   EXPECT_GT(stats.setpoints_offered, kCycles * 2 / 1000 * 30 - 10);
-  EXPECT_EQ(stats.commands_applied, 1U);
+  EXPECT_EQ(stats.commands_applied, 2U);  // home, then enable
+  EXPECT_TRUE(reference->homeSent());
   EXPECT_EQ(controller->status().state, SafetyState::kEnabled)
       << "fault " << toString(controller->status().fault);
   EXPECT_TRUE(stats.final_safe_cycle);   // inside the measured span (before loop_end)
@@ -167,7 +171,11 @@ TEST(RtZeroAlloc, HundredThousandFreeRunningCyclesAllocateNothingAndTakeNoPageFa
 // burst per cycle over the virtual bus, the emulated drives (or hand)
 // answering inside the sends on the same thread, so their work is counted too.
 void runCanLoop(const char* robot_file, std::uint64_t cycles) {
-  hal::RobotConfig config = hal::loadRobotConfig(configFile(robot_file));
+  // The packed hand sends no currents on classic CAN (current_base_id 0), so
+  // hard-stop homing cannot see its stops there: these loops trust the
+  // emulated hand's counters, which start at zero (homing: rt_homing_test and
+  // the mock loop above).
+  hal::RobotConfig config = test::withoutHoming(hal::loadRobotConfig(configFile(robot_file)));
   // Timing faults are not this test's subject (they are the fault matrix's):
   // free run charges a cycle's real compute time, and in the RT VM's software
   // emulation one cycle now and then takes longer than stall_fault_s.

@@ -25,6 +25,7 @@ enum class CommandRefusal : std::uint8_t {
   kBadSequence = 7,        ///< sequence number 0
   kQueueFull = 8,          ///< the command ring to the loop was full
   kPositionUnknown = 9,    ///< enable while a joint's angle is unknown (after an outage)
+  kNotReferenced = 10,     ///< enable while a joint has not been homed yet
 };
 
 [[nodiscard]] constexpr std::string_view toString(CommandRefusal r) noexcept {
@@ -49,6 +50,8 @@ enum class CommandRefusal : std::uint8_t {
       return "queue_full";
     case CommandRefusal::kPositionUnknown:
       return "position_unknown";
+    case CommandRefusal::kNotReferenced:
+      return "not_referenced";
   }
   return "unknown";
 }

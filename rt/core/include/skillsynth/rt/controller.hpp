@@ -10,6 +10,7 @@
 #include "skillsynth/hal/hardware_interface.hpp"
 #include "skillsynth/hal/robot_config.hpp"
 #include "skillsynth/rt/controller_channels.hpp"
+#include "skillsynth/rt/homing_sequencer.hpp"
 
 namespace skillsynth::rt {
 
@@ -31,10 +32,15 @@ struct CycleTiming {
 
 /// Per-actuator view the status does not carry (tests, reports).
 struct ActuatorHealth {
-  std::uint32_t lost_frames = 0;    ///< consecutive cycles without data now
-  bool position_known = true;       ///< false after an outage the unwrap cannot bridge
-  double filtered_current_a = 0.0;  ///< the current limit's filtered current
-  double i2t_fraction = 0.0;        ///< spent share of the I2t budget (1 = FAULT)
+  std::uint32_t lost_frames = 0;  ///< consecutive cycles without data now
+  /// Referenced: false until homed (a joint with a homing method the backend
+  /// does not vouch for), and after an outage the unwrap cannot bridge.
+  bool position_known = true;
+  double filtered_current_a = 0.0;    ///< the current limit's filtered current
+  double i2t_fraction = 0.0;          ///< spent share of the I2t budget (1 = FAULT)
+  double reference_offset_rad = 0.0;  ///< what homing added to the decoded angle
+  HomingPhase homing_phase = HomingPhase::kIdle;
+  std::uint64_t homing_done_cycle = 0;  ///< cycle of the homing it got done in (0: not)
 };
 
 class Controller {
@@ -60,6 +66,11 @@ class Controller {
   /// Non-RT, before the loop runs. The backend's safe output per actuator
   /// (device units), written in every state without active control.
   void setSafeOutputs(const hal::CyclicIo& io) noexcept;
+
+  /// Non-RT, before the loop runs. Joints whose angle the backend already
+  /// knows at start (CyclicIo::referencedAtStart) count as referenced; the
+  /// others with a homing method wait for `home`.
+  void setReferencedAtStart(const hal::CyclicIo& io) noexcept;
 
   /// RT thread. One cycle at time `now_ns` (CLOCK_MONOTONIC or simulated):
   /// reads `sensors`, writes `outputs` (zero in every state but ENABLED/HOLD)

@@ -39,11 +39,14 @@ enum class CommandKind : std::uint8_t {
   kHold = 2,
   kEstop = 3,
   kReset = 4,
+  kHome = 5,  ///< DISABLED -> HOMING for the joints of joint_mask
 };
 
 struct Command {
   CommandKind kind = CommandKind::kDisable;
   std::uint64_t sequence = 0;
+  /// kHome: bit i = actuator i; 0 = every joint with a homing method.
+  std::uint32_t joint_mask = 0;
 };
 
 /// One cycle's state, RT -> comms (decimated by the comms thread).
@@ -90,6 +93,12 @@ struct StatusSnapshot {
   std::uint64_t setpoints_refused = 0;         ///< refused by the RT side (stamp not plausible)
   std::uint64_t reference_limited_cycles = 0;  ///< cycles the velocity/acceleration limits bound
   std::uint64_t state_samples_dropped = 0;     ///< the state ring was full
+  /// Bit i: actuator i's angle is referenced (homed, or trusted at start).
+  /// Enable is refused unless every actuator's bit is set.
+  std::uint32_t referenced_mask = 0;
+  std::uint32_t homing_mask = 0;               ///< the joints of the current (or last) homing
+  hal::PerJoint<std::uint8_t> homing_phase{};  ///< rt::HomingPhase per actuator
+  hal::JointVector reference_offset_rad{};     ///< added to each decoded angle by referencing
   LatencySummary wakeup;
   LatencySummary compute;
 };

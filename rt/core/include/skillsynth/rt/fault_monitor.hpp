@@ -59,9 +59,12 @@ class FaultMonitor {
   }
 
   /// RT. Checks actuator `joint` at RT time `now_ns`. `stuck_armed`: the
-  /// outputs are active (ENABLED/HOLD); when false the stuck timer restarts.
+  /// outputs are active (ENABLED/HOLD/HOMING); when false the stuck timer
+  /// restarts. `check_position`: false while the angle is not referenced
+  /// (homing), when the position limit cannot be judged.
   [[nodiscard]] FaultCode checkJoint(std::uint32_t joint, const JointMeasurement& m,
-                                     bool stuck_armed, std::int64_t now_ns) noexcept;
+                                     bool stuck_armed, std::int64_t now_ns,
+                                     bool check_position = true) noexcept;
 
   /// RT. Feeds one fresh current measurement of actuator `joint` (A) into its
   /// filter and I2t budget. Called every cycle with data, in every state: a

@@ -14,6 +14,7 @@ enum class SafetyState : std::uint8_t {
   kHold = 3,      ///< stale stream or operator hold: hold measured position, damped
   kFault = 4,     ///< outputs zero, latched until reset
   kEstop = 5,     ///< outputs zero, latched until reset
+  kHoming = 6,    ///< referencing joints (from DISABLED): homing moves only, no setpoints
 };
 
 enum class FaultCode : std::uint8_t {
@@ -32,6 +33,8 @@ enum class FaultCode : std::uint8_t {
   kI2t = 12,          ///< an actuator's I2t (thermal) budget is spent
   kPositionUnknown = 13,  ///< an outage longer than the encoder unwrap can bridge
   kClockError = 14,       ///< the sleep to a deadline failed (not an interruption)
+  kHomingNoStop = 15,     ///< homing: no stop within the configured travel
+  kHomingJammed = 16,     ///< homing: a stop (current up, velocity down) far too early
 };
 
 [[nodiscard]] constexpr std::string_view toString(SafetyState s) noexcept {
@@ -48,6 +51,8 @@ enum class FaultCode : std::uint8_t {
       return "FAULT";
     case SafetyState::kEstop:
       return "ESTOP";
+    case SafetyState::kHoming:
+      return "HOMING";
   }
   return "UNKNOWN";
 }
@@ -84,6 +89,10 @@ enum class FaultCode : std::uint8_t {
       return "position_unknown";
     case FaultCode::kClockError:
       return "clock_error";
+    case FaultCode::kHomingNoStop:
+      return "homing_no_stop";
+    case FaultCode::kHomingJammed:
+      return "homing_jammed";
   }
   return "unknown";
 }

@@ -6,13 +6,16 @@
 //   event / command     from                 to
 //   first valid read    INIT                 DISABLED
 //   enable              DISABLED, HOLD       ENABLED  (a new enable epoch: ramp again)
-//   disable             ENABLED, HOLD        DISABLED
+//   home                DISABLED             HOMING   (a new homing epoch)
+//   homing finished     HOMING               DISABLED
+//   disable             ENABLED, HOLD,       DISABLED
+//                       HOMING
 //   hold                ENABLED              HOLD
 //   estop               any                  ESTOP    (fault code kEstopCommand)
 //   reset               FAULT, ESTOP         DISABLED (INIT if no valid read yet)
 //   stale/held stream   ENABLED              HOLD
 //   fault               DISABLED, ENABLED,   FAULT    (first fault latched until reset)
-//                       HOLD
+//                       HOLD, HOMING
 // Anything else is refused and leaves the state unchanged.
 
 #include <cstdint>
@@ -38,18 +41,24 @@ class SafetySupervisor {
   /// RT. Stale stream or an operator hold from the stream: ENABLED -> HOLD.
   bool requestHold() noexcept;
 
+  /// RT. Every joint of the homing is referenced: HOMING -> DISABLED.
+  bool homingFinished() noexcept;
+
   [[nodiscard]] SafetyState state() const noexcept { return state_; }
   [[nodiscard]] FaultCode fault() const noexcept { return fault_; }
   [[nodiscard]] std::uint32_t faultJoint() const noexcept { return fault_joint_; }
-  /// True in ENABLED and HOLD: the only states with non-zero outputs.
+  /// True in ENABLED, HOLD and HOMING: the only states with non-zero outputs.
   [[nodiscard]] bool outputsActive() const noexcept {
-    return state_ == SafetyState::kEnabled || state_ == SafetyState::kHold;
+    return state_ == SafetyState::kEnabled || state_ == SafetyState::kHold ||
+           state_ == SafetyState::kHoming;
   }
   /// Increments on every accepted enable, so a caller sees each one even when
   /// several commands arrive between two cycles.
   [[nodiscard]] std::uint64_t enableEpoch() const noexcept { return enable_epoch_; }
   /// Increments on every entry into HOLD.
   [[nodiscard]] std::uint64_t holdEpoch() const noexcept { return hold_epoch_; }
+  /// Increments on every accepted home command.
+  [[nodiscard]] std::uint64_t homingEpoch() const noexcept { return homing_epoch_; }
 
  private:
   void enterHold() noexcept;
@@ -60,6 +69,7 @@ class SafetySupervisor {
   bool sensors_valid_ = false;
   std::uint64_t enable_epoch_ = 0;
   std::uint64_t hold_epoch_ = 0;
+  std::uint64_t homing_epoch_ = 0;
 };
 
 }  // namespace skillsynth::rt

@@ -35,8 +35,10 @@ struct ReferenceOptions {
   double amplitude_rad = 0.2;      ///< sine amplitude
   double frequency_hz = 0.5;       ///< sine frequency
   double limit_margin_rad = 0.05;  ///< the reference keeps this far inside the position limits
-  /// Send `enable` by itself once the supervisor is DISABLED. Off by default:
-  /// fine on the bench mock, on real hardware only when the operator asks.
+  /// Send `enable` by itself once the supervisor is DISABLED, and before it
+  /// `home` when a joint is not referenced (enable waits for the homing to
+  /// end). Off by default: fine on the bench mock, on real hardware only when
+  /// the operator asks.
   bool auto_enable = false;
 };
 
@@ -90,6 +92,7 @@ class ReferenceSource final : public CommsEndpoint {
   [[nodiscard]] std::uint64_t setpointsRejected() const noexcept { return rejected_.load(); }
   [[nodiscard]] std::uint64_t statesDrained() const noexcept { return drained_.load(); }
   [[nodiscard]] bool enableSent() const noexcept { return enable_sent_.load(); }
+  [[nodiscard]] bool homeSent() const noexcept { return home_sent_.load(); }
   [[nodiscard]] const ReferenceGenerator& generator() const noexcept { return generator_; }
 
  private:
@@ -115,6 +118,7 @@ class ReferenceSource final : public CommsEndpoint {
   std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> drained_{0};
   std::atomic<bool> enable_sent_{false};
+  std::atomic<bool> home_sent_{false};
 };
 
 }  // namespace skillsynth::rt

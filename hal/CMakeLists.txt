@@ -7,6 +7,7 @@ add_library(skillsynth_hal STATIC
   src/config_error.cpp
   src/conversions.cpp
   src/robot_config_loader.cpp
+  src/stored_offsets.cpp
   src/yaml_fields.cpp
 )
 target_include_directories(skillsynth_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -2,7 +2,6 @@
 // command and waits for the controller to report its result in its status:
 // exit 0 accepted, 1 refused (the reason printed) or never acknowledged.
 
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <iostream>
@@ -27,11 +26,9 @@ struct CommandOptions {
 
 /// The controller's reason, for people.
 std::string explain(const CommandOptions& o, const host::dds::CommandResult& r) {
-  static constexpr std::array<const char*, 6> kStates = {"INIT", "DISABLED", "ENABLED",
-                                                         "HOLD", "FAULT",    "ESTOP"};
   std::string why = r.reason;
   if (r.reason == "not_allowed_in_state") {
-    const char* state = r.judged_in_state < kStates.size() ? kStates[r.judged_in_state] : "?";
+    const char* state = host::dds::stateName(r.judged_in_state);
     why += std::string(" (the controller was ") + state;
     if (r.status && r.status->fault_code != 0) {
       why += ", fault " + host::dds::statusToJson(*r.status)["fault"].get<std::string>();
@@ -44,7 +41,11 @@ std::string explain(const CommandOptions& o, const host::dds::CommandResult& r) 
     }
     why += ")";
   } else if (r.reason == "robot_id_required") {
-    why += " (enable and reset must name the robot: --robot ID)";
+    why += " (enable, reset and home must name the robot: --robot ID)";
+  } else if (r.reason == "not_referenced") {
+    why += " (a joint is not homed yet: `skillsynth home --robot ID` first)";
+  } else if (r.reason == "position_unknown") {
+    why += " (a joint lost its position in an outage: home it again)";
   } else if (r.reason == "expired") {
     why += " (it arrived after its lifespan: a slow network, or raise --lifespan)";
   }

@@ -125,24 +125,7 @@ ColumnPlan planColumns(const PlayOptions& o, const std::vector<std::string>& fil
   return plan;
 }
 
-const char* stateName(std::uint8_t state) {
-  switch (state) {
-    case skillsynth_proto_SAFETY_STATE_INIT:
-      return "INIT";
-    case skillsynth_proto_SAFETY_STATE_DISABLED:
-      return "DISABLED";
-    case skillsynth_proto_SAFETY_STATE_ENABLED:
-      return "ENABLED";
-    case skillsynth_proto_SAFETY_STATE_HOLD:
-      return "HOLD";
-    case skillsynth_proto_SAFETY_STATE_FAULT:
-      return "FAULT";
-    case skillsynth_proto_SAFETY_STATE_ESTOP:
-      return "ESTOP";
-    default:
-      return "?";
-  }
-}
+using host::dds::stateName;
 
 int runPlay(const PlayOptions& o) {
   const host::Recording rec = host::readRecording(o.file);  // InputError -> exit 2

@@ -8,7 +8,7 @@ domain=7
 check "lo is UP" sh -c 'ip link show lo | grep -q UP'
 check "CYCLONEDDS_URI names an existing file" test -f "${CYCLONEDDS_URI#file://}"
 
-skillsynth-rt --robot "$robot" --hal mock --source dds --domain $domain --duration 60 \
+skillsynth-rt --robot "$robot" --hal mock --mock-referenced --source dds --domain $domain --duration 60 \
   --report /tmp/dds-rt.json >/tmp/dds-rt.out 2>&1 &
 rt=$!
 skillsynth status --domain $domain --timeout 30 --json >/tmp/status0.json 2>/tmp/status0.err

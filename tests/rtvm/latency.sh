@@ -13,7 +13,7 @@ cyclictest -m -p $priority -i 2000 -h 10000 -D $duration -q \
   --histfile=/tmp/lat/cyclictest.1.hist >/tmp/lat/cyclictest.out 2>&1
 check "cyclictest -m -p $priority -i 2000 -D $duration exits 0" test $? -eq 0
 check "cyclictest histogram has samples" grep -q '^# Total: *0*[1-9]' /tmp/lat/cyclictest.1.hist
-skillsynth-rt --robot "$robot" --hal mock --source reference --duration $duration \
+skillsynth-rt --robot "$robot" --hal mock --mock-referenced --source reference --duration $duration \
   --priority $priority --histogram /tmp/lat/skillsynth.1.hist --report /tmp/lat/skillsynth.1.json \
   >/tmp/lat/skillsynth.out 2>&1
 check "skillsynth-rt --priority $priority --duration $duration exits 0 (full RT set-up)" test $? -eq 0

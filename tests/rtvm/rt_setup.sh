@@ -9,7 +9,7 @@ priority=$(sed -n 's/^rt_priority: *\([0-9]*\).*/\1/p' "$robot")
 check "/sys/kernel/realtime reads 1" test "$(cat /sys/kernel/realtime 2>/dev/null)" = 1
 check "uname -v names PREEMPT_RT" sh -c 'uname -v | grep PREEMPT_RT'
 
-skillsynth-rt --robot "$robot" --hal mock --source reference --reference sine --duration 6 \
+skillsynth-rt --robot "$robot" --hal mock --mock-referenced --source reference --reference sine --duration 6 \
   --report /tmp/rt.json >/tmp/rt.out 2>&1 &
 pid=$!
 # While it runs: some thread of the process is SCHED_FIFO (policy 1, field 41

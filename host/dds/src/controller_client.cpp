@@ -11,8 +11,9 @@ namespace skillsynth::host::dds {
 
 namespace {
 
-constexpr std::array<std::string_view, 5> kCommandNames = {"enable", "disable", "hold", "estop",
-                                                           "reset"};
+// Index = wire kind (proto/idl/ControllerCommand.idl COMMAND_*).
+constexpr std::array<std::string_view, 6> kCommandNames = {"enable", "disable", "hold",
+                                                           "estop",  "reset",   "home"};
 
 }  // namespace
 
@@ -65,7 +66,8 @@ std::optional<skillsynth_proto_CommandResult> findCommandResult(const Status& st
 }
 
 CommandResult sendCommand(const Domain& domain, const std::string& robot, std::uint8_t kind,
-                          std::chrono::milliseconds timeout, std::chrono::milliseconds lifespan) {
+                          std::chrono::milliseconds timeout, std::chrono::milliseconds lifespan,
+                          std::uint32_t joint_mask) {
   if (robot.size() >= sizeof(skillsynth_proto_RobotId)) {
     throw std::invalid_argument("robot id '" + robot + "' is too long");
   }
@@ -99,6 +101,7 @@ CommandResult sendCommand(const Domain& domain, const std::string& robot, std::u
   }
   msg.sequence_number = static_cast<std::uint64_t>(msg.stamp_ns);
   msg.kind = kind;
+  msg.joint_mask = joint_mask;
   writer.write(msg);
   result.delivered = true;
   result.sequence = msg.sequence_number;

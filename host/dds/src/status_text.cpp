@@ -19,11 +19,35 @@ nlohmann::json latency(const skillsynth_proto_LatencySummary& l) {
   return {{"p50_us", l.p50_us}, {"p99_us", l.p99_us}, {"max_us", l.max_us}};
 }
 
+const char* topicName(std::uint8_t topic);
+
+}  // namespace
+
 const char* stateName(std::uint8_t state) {
-  static constexpr std::array<const char*, 6> kNames = {"INIT", "DISABLED", "ENABLED",
-                                                        "HOLD", "FAULT",    "ESTOP"};
+  // Index = proto SAFETY_STATE_* (rt::SafetyState).
+  static constexpr std::array<const char*, 7> kNames = {"INIT",  "DISABLED", "ENABLED", "HOLD",
+                                                        "FAULT", "ESTOP",    "HOMING"};
   return state < kNames.size() ? kNames[state] : "UNKNOWN";
 }
+
+const char* homingPhaseName(std::uint8_t phase) {
+  // Index = ControllerStatus.homing_phase (rt::HomingPhase).
+  static constexpr std::array<const char*, 7> kNames = {"idle",    "waiting", "clearance", "search",
+                                                        "backoff", "done",    "failed"};
+  return phase < kNames.size() ? kNames[phase] : "unknown";
+}
+
+bool jointReferenced(const Status& status, std::uint32_t joint) noexcept {
+  return joint < 32 && ((status.referenced_mask >> joint) & 1U) != 0;
+}
+
+bool allReferenced(const Status& status) noexcept {
+  const std::uint32_t n = status.joint_count;
+  const std::uint32_t all = n >= 32 ? ~std::uint32_t{0} : (std::uint32_t{1} << n) - 1U;
+  return (status.referenced_mask & all) == all;
+}
+
+namespace {
 
 const char* topicName(std::uint8_t topic) {
   return topic == skillsynth_proto_WRITER_TOPIC_COMMAND ? "command" : "setpoint";
@@ -124,6 +148,28 @@ std::string statusToText(const Status& s) {
   if (s.untracked_writer_rejections != 0) {
     o << "  rejections of writers past the table " << s.untracked_writer_rejections << "\n";
   }
+  const std::vector<std::string> names = jointNamesOf(s);
+  std::size_t referenced = 0;
+  std::string unreferenced;
+  for (std::uint32_t i = 0; i < names.size(); ++i) {
+    if (jointReferenced(s, i)) {
+      ++referenced;
+    } else {
+      unreferenced += (unreferenced.empty() ? "" : ", ") + names[i];
+    }
+  }
+  o << "  referenced " << referenced << "/" << names.size() << " joints";
+  if (!unreferenced.empty()) {
+    o << " (not: " << unreferenced << "; `skillsynth home` before enable)";
+  }
+  o << "\n";
+  for (std::uint32_t i = 0; i < names.size(); ++i) {
+    if (s.homing_phase[i] != 0) {
+      std::snprintf(buf, sizeof buf, "  homing %-14s %-9s offset %+.5f rad\n", names[i].c_str(),
+                    homingPhaseName(s.homing_phase[i]), s.reference_offset_rad[i]);
+      o << buf;
+    }
+  }
   return o.str();
 }
 
@@ -190,6 +236,15 @@ nlohmann::json statusToJson(const Status& s) {
   j["wakeup"] = latency(s.wakeup);
   j["compute"] = latency(s.compute);
   j["joints"] = jointNamesOf(s);
+  j["all_referenced"] = allReferenced(s);
+  j["referencing"] = nlohmann::json::array();
+  const std::vector<std::string> names = jointNamesOf(s);
+  for (std::uint32_t i = 0; i < names.size(); ++i) {
+    j["referencing"].push_back({{"joint", names[i]},
+                                {"referenced", jointReferenced(s, i)},
+                                {"homing_phase", homingPhaseName(s.homing_phase[i])},
+                                {"offset_rad", s.reference_offset_rad[i]}});
+  }
   return j;
 }
 

@@ -83,6 +83,9 @@ class DdsFixture : public ::testing::Test {
                                      "--allow-non-rt",
                                      "--duration",
                                      "120"};
+    if (mock_referenced_) {
+      argv.emplace_back("--mock-referenced");  // not about homing: enable at once
+    }
     argv.insert(argv.end(), extra.begin(), extra.end());
     rt_ = std::make_unique<ChildProcess>(argv, logPath("rt"));
     const auto ready = waitStatus(
@@ -219,6 +222,8 @@ class DdsFixture : public ::testing::Test {
   std::string binary_dir_;
   std::string rt_binary_;
   std::string cli_binary_;
+  /// false: the mock starts unreferenced, as the hand does (the homing tests).
+  bool mock_referenced_ = true;
   hal::RobotConfig config_;
   std::unique_ptr<dds::Domain> host_;
   std::unique_ptr<dds::Reader<dds::Status>> status_reader_;

@@ -14,7 +14,7 @@
 namespace skillsynth::host::dds {
 
 /// Wire value of a command name ("enable", "disable", "hold", "estop",
-/// "reset"); nullopt for anything else.
+/// "reset", "home"); nullopt for anything else.
 [[nodiscard]] std::optional<std::uint8_t> commandKindFromName(std::string_view name);
 [[nodiscard]] std::string_view commandName(std::uint8_t kind) noexcept;
 
@@ -55,10 +55,11 @@ inline constexpr std::chrono::milliseconds kDefaultCommandLifespan{1000};
 /// controller's clock taken from a status it published, plus the time since
 /// this host received that status, plus `lifespan` (an estimate that errs
 /// early, never late). Waits up to `timeout` in total for a controller to
-/// match and report the command's result in its status.
+/// match and report the command's result in its status. `joint_mask`: the
+/// joints of a home command (bit i = actuator i; 0 all).
 [[nodiscard]] CommandResult sendCommand(
     const Domain& domain, const std::string& robot, std::uint8_t kind,
-    std::chrono::milliseconds timeout,
-    std::chrono::milliseconds lifespan = kDefaultCommandLifespan);
+    std::chrono::milliseconds timeout, std::chrono::milliseconds lifespan = kDefaultCommandLifespan,
+    std::uint32_t joint_mask = 0);
 
 }  // namespace skillsynth::host::dds

@@ -25,4 +25,13 @@ namespace skillsynth::host::dds {
 /// Joint names the controller announced (actuator order).
 [[nodiscard]] std::vector<std::string> jointNamesOf(const Status& status);
 
+/// "DISABLED", "HOMING", ... of a safety_state octet.
+[[nodiscard]] const char* stateName(std::uint8_t state);
+/// "search", "done", ... of a ControllerStatus.homing_phase entry.
+[[nodiscard]] const char* homingPhaseName(std::uint8_t phase);
+/// Actuator `joint` is referenced (homed, or known at start).
+[[nodiscard]] bool jointReferenced(const Status& status, std::uint32_t joint) noexcept;
+/// Every actuator is referenced: enable may be accepted.
+[[nodiscard]] bool allReferenced(const Status& status) noexcept;
+
 }  // namespace skillsynth::host::dds

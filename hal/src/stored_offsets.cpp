@@ -1,0 +1,80 @@
+#include "skillsynth/hal/stored_offsets.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string_view>
+
+#include "skillsynth/hal/config_error.hpp"
+#include "yaml_fields.hpp"
+
+namespace skillsynth::hal {
+
+using detail::Field;
+using detail::MapView;
+using detail::YamlContext;
+
+StoredOffsets loadStoredOffsetsFromString(const std::string& text,
+                                          const std::string& name_for_messages,
+                                          const RobotConfig& config) {
+  const YamlContext ctx(name_for_messages);
+  YAML::Node document;
+  try {
+    document = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                      "YAML syntax error: " + e.msg);
+  }
+  const MapView root(ctx, Field{document, ""}, {"robot", "offsets_rad"});
+  const Field robot = root.require("robot");
+  if (const std::string id = ctx.identifier(robot); id != config.name) {
+    ctx.fail(robot, "the offsets of robot '" + id + "', not of '" + config.name + "'");
+  }
+  std::vector<std::string_view> names;
+  names.reserve(config.actuators.size());
+  for (const ActuatorConfig& a : config.actuators) {
+    names.emplace_back(a.name);
+  }
+  StoredOffsets out(config.actuators.size());
+  const MapView offsets(ctx, root.require("offsets_rad"), names);
+  for (std::size_t i = 0; i < config.actuators.size(); ++i) {
+    if (const std::optional<Field> f = offsets.find(config.actuators[i].name)) {
+      out[i] = ctx.number(*f);
+    }
+  }
+  return out;
+}
+
+StoredOffsets loadStoredOffsets(const std::filesystem::path& path, const RobotConfig& config) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return loadStoredOffsetsFromString(text, name, config);
+}
+
+std::string formatStoredOffsets(const std::string& robot, const std::vector<std::string>& names,
+                                const StoredOffsets& offsets_rad) {
+  std::string out =
+      "# written by skillsynth home --save: what referencing adds to each\n"
+      "# decoded angle, rad (docs/safety.md, Homing)\nrobot: " +
+      robot + "\noffsets_rad:";
+  char value[64];
+  bool any = false;
+  for (std::size_t i = 0; i < names.size() && i < offsets_rad.size(); ++i) {
+    if (offsets_rad[i]) {
+      std::snprintf(value, sizeof value, "%.17g", *offsets_rad[i]);
+      out += "\n  " + names[i] + ": " + value;
+      any = true;
+    }
+  }
+  return out + (any ? "\n" : " {}\n");
+}
+
+}  // namespace skillsynth::hal

@@ -55,6 +55,7 @@
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/rt/comms/dds_comms.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/cyclic_executive.hpp"
@@ -156,6 +157,7 @@ struct Arguments {
   bool can_sim = false;
   std::vector<std::string> can_interfaces;
   bool mock_referenced = false;  // --mock-referenced: the bench plant needs no homing
+  std::string offsets_path;      // --offsets: skillsynth home --save's file
 };
 
 // --check-config: the description and, when it has one, its CAN set-up with
@@ -247,6 +249,15 @@ int run(const Arguments& args) {
       return kExitBadInput;
     }
   }
+  hal::StoredOffsets stored_offsets;
+  if (!args.offsets_path.empty()) {
+    try {
+      stored_offsets = hal::loadStoredOffsets(args.offsets_path, config);
+    } catch (const hal::ConfigError& e) {
+      std::fprintf(stderr, "skillsynth-rt: --offsets: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
   can::CanConfig can_config;
   if (args.hal == "can") {
     try {
@@ -319,6 +330,7 @@ int run(const Arguments& args) {
       hardware = &can_backend->hardware();
     }
     controller = std::make_unique<rt::Controller>(config, controller_options);
+    controller->setStoredOffsets(stored_offsets);
     reference = std::make_unique<rt::ReferenceSource>(config, ref_options, *channels);
     if (use_dds) {
       rt::DdsCommsOptions comms_options;
@@ -559,6 +571,9 @@ int main(int argc, char** argv) {
                "--hal mock: the bench plant's counters read the true angles from the start, so "
                "no joint needs homing (tests and benchmarks that are not about homing; without "
                "it the mock starts unreferenced, like the hand)");
+  app.add_option("--offsets", args.offsets_path,
+                 "stored reference offsets (skillsynth home --save): the joints with "
+                 "homing.method absolute take theirs, checked against their plausibility window");
   app.add_flag("--can-sim", args.can_sim,
                "--hal can: in-process virtual buses with the drives emulated on the bench plant");
   app.add_option("--can-iface", args.can_interfaces,

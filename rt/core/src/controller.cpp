@@ -94,6 +94,9 @@ struct Controller::Impl {
       // Only a joint without a homing method trusts its counter at start;
       // the backend may vouch for the others (setReferencedAtStart).
       trusts_counter[i] = a.homing.method == hal::HomingMethod::kNone;
+      homing_method[i] = a.homing.method;
+      window_low_rad[i] = a.limits.position_min_rad - a.homing.plausibility_rad;
+      window_high_rad[i] = a.limits.position_max_rad + a.homing.plausibility_rad;
       position_known[i] = trusts_counter[i];
     }
   }
@@ -102,6 +105,7 @@ struct Controller::Impl {
               std::int64_t now_ns) noexcept;
   [[nodiscard]] bool allPositionsKnown() const noexcept;
   [[nodiscard]] bool anyReferenceLost() const noexcept;
+  [[nodiscard]] bool anyOffsetImplausible() const noexcept;
   void superviseHoming() noexcept;
   void shiftReference(std::uint32_t i, double shift_rad) noexcept;
   void publishReferencing() noexcept;
@@ -127,6 +131,11 @@ struct Controller::Impl {
   hal::JointVector safe_output{};
   hal::PerJoint<std::uint32_t> bridge_cycles{};
   hal::PerJoint<bool> trusts_counter{};  // homing method none: the counter reads the angle
+  hal::PerJoint<hal::HomingMethod> homing_method{};
+  hal::PerJoint<bool> stored_offset{};  // absolute: an offset was stored, checked at first read
+  hal::PerJoint<bool> offset_implausible{};  // ... and it put the joint outside its window
+  hal::JointVector window_low_rad{};         // absolute: limits widened by plausibility_rad
+  hal::JointVector window_high_rad{};
   hal::PerJoint<PdController> homing_pd{};
 
   // The pieces with state.
@@ -239,6 +248,13 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, hal::HalStatus ha
       }
       decoders[i].reset(counts);
       m.position_rad = decoders[i].positionRad() + offset_rad[i];
+      if (!have_data[i] && stored_offset[i]) {
+        // An absolute encoder with its stored offset: trusted if plausible.
+        const bool plausible =
+            m.position_rad >= window_low_rad[i] && m.position_rad <= window_high_rad[i];
+        position_known[i] = plausible;
+        offset_implausible[i] = !plausible;
+      }
       filters[i].reset(m.position_rad);
       m.velocity_rad_s = 0.0;
       m.step_rad = 0.0;
@@ -262,6 +278,15 @@ void Controller::Impl::decode(const hal::SensorFrame& sensors, hal::HalStatus ha
 bool Controller::Impl::anyReferenceLost() const noexcept {
   for (std::uint32_t i = 0; i < joint_count; ++i) {
     if (reference_lost[i]) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Controller::Impl::anyOffsetImplausible() const noexcept {
+  for (std::uint32_t i = 0; i < joint_count; ++i) {
+    if (offset_implausible[i] && !position_known[i]) {
       return true;
     }
   }
@@ -440,6 +465,7 @@ void Controller::Impl::superviseHoming() noexcept {
     if (homing.phase(i) == HomingPhase::kDone && !position_known[i]) {
       position_known[i] = true;
       reference_lost[i] = false;
+      offset_implausible[i] = false;
     }
   }
   if (step.fault != FaultCode::kNone) {
@@ -560,8 +586,9 @@ void Controller::applyCommand(const Command& command) noexcept {
   bool rereferenced = false;
   if (command.kind == CommandKind::kEnable && !known) {
     // Refused: a joint is not homed yet, or its angle was lost in an outage (see decode).
-    refusal =
-        d.anyReferenceLost() ? CommandRefusal::kPositionUnknown : CommandRefusal::kNotReferenced;
+    refusal = d.anyReferenceLost()       ? CommandRefusal::kPositionUnknown
+              : d.anyOffsetImplausible() ? CommandRefusal::kOffsetImplausible
+                                         : CommandRefusal::kNotReferenced;
   } else if (command.kind == CommandKind::kReset && !known && before == SafetyState::kDisabled) {
     // The operator's re-reference of the joints that trust their counter
     // (no homing method): the counters as they read now are the angles. A
@@ -607,6 +634,17 @@ void Controller::setSafeOutputs(const hal::CyclicIo& io) noexcept {
   for (std::uint32_t i = 0; i < impl_->joint_count; ++i) {
     impl_->safe_output[i] = io.safeOutput(i);
   }
+}
+
+void Controller::setStoredOffsets(const hal::StoredOffsets& offsets_rad) noexcept {
+  Impl& d = *impl_;
+  for (std::uint32_t i = 0; i < d.joint_count && i < offsets_rad.size(); ++i) {
+    if (d.homing_method[i] == hal::HomingMethod::kAbsolute && offsets_rad[i]) {
+      d.offset_rad[i] = *offsets_rad[i];
+      d.stored_offset[i] = true;
+    }
+  }
+  d.publishReferencing();
 }
 
 void Controller::setReferencedAtStart(const hal::CyclicIo& io) noexcept {

@@ -31,6 +31,8 @@ HomingSequencer::HomingSequencer(const hal::RobotConfig& config, double period_s
     // that a blocked joint's reference runs away from it.
     j.lead_rad =
         a.gains.kp_a_per_rad > 0.0 ? 1.5 * a.homing.current_limit_a / a.gains.kp_a_per_rad : 0.1;
+    j.window_low_rad = a.limits.position_min_rad - a.homing.plausibility_rad;
+    j.window_high_rad = a.limits.position_max_rad + a.homing.plausibility_rad;
     j.stop_cycles = std::max<std::uint32_t>(
         1, static_cast<std::uint32_t>(std::ceil(a.homing.stop_time_s / period_s - 1e-9)));
   }
@@ -58,7 +60,8 @@ HomingSequencer::HomingSequencer(const hal::RobotConfig& config, double period_s
 }
 
 bool HomingSequencer::homeable(std::uint32_t i) const noexcept {
-  return i < joint_count_ && joints_[i].config.method == hal::HomingMethod::kHardStop;
+  return i < joint_count_ && (joints_[i].config.method == hal::HomingMethod::kHardStop ||
+                              joints_[i].config.method == hal::HomingMethod::kAbsolute);
 }
 
 std::uint32_t HomingSequencer::effectiveMask(std::uint32_t mask) const noexcept {
@@ -100,7 +103,9 @@ void HomingSequencer::startGroup(const hal::PerJoint<HomingInput>& inputs) noexc
       search_start_rad_[i] = inputs[i].position_rad;
       condition_cycles_[i] = 0;
       settled_cycles_[i] = 0;
-      phase_[i] = h.clearance_rad > 0.0 ? HomingPhase::kClearance : HomingPhase::kSearch;
+      const bool absolute = h.method == hal::HomingMethod::kAbsolute;
+      phase_[i] =
+          h.clearance_rad > 0.0 && !absolute ? HomingPhase::kClearance : HomingPhase::kSearch;
     }
     if (any) {
       return;
@@ -143,7 +148,6 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
                                             hal::PerJoint<JointReference>& references) noexcept {
   Step result;
   ++cycles_;
-  bool group_busy = false;
   for (std::uint32_t i = 0; i < joint_count_; ++i) {
     const HomingInput& in = inputs[i];
     const hal::HomingConfig& h = joints_[i].config;
@@ -151,7 +155,6 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
     const double speed = d * h.speed_rad_s;
     switch (phase_[i]) {
       case HomingPhase::kClearance: {
-        group_busy = true;
         const bool arrived = moveTowards(i, target_rad_[i], in.position_rad);
         condition_cycles_[i] = stopCondition(i, in) ? condition_cycles_[i] + 1 : 0;
         settled_cycles_[i] = arrived ? settled_cycles_[i] + 1 : 0;
@@ -167,7 +170,20 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
         break;
       }
       case HomingPhase::kSearch: {
-        group_busy = true;
+        if (h.method == hal::HomingMethod::kAbsolute) {
+          // No motion: the absolute angle is plausible, or the offset is wrong.
+          references[i] = {reference_rad_[i], 0.0, 0.0};
+          if (!(in.position_rad >= joints_[i].window_low_rad &&
+                in.position_rad <= joints_[i].window_high_rad)) {
+            phase_[i] = HomingPhase::kFailed;
+            result.fault = FaultCode::kHomingOffsetImplausible;
+            result.fault_joint = i;
+            return result;
+          }
+          phase_[i] = HomingPhase::kDone;
+          done_cycle_[i] = cycles_;
+          break;
+        }
         const double travel = d * (in.position_rad - search_start_rad_[i]);
         condition_cycles_[i] = stopCondition(i, in) ? condition_cycles_[i] + 1 : 0;
         if (condition_cycles_[i] >= joints_[i].stop_cycles) {
@@ -202,7 +218,6 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
         break;
       }
       case HomingPhase::kBackoff: {
-        group_busy = true;
         const bool arrived = moveTowards(i, target_rad_[i], in.position_rad);
         settled_cycles_[i] = arrived ? settled_cycles_[i] + 1 : 0;
         if (settled_cycles_[i] >= settle_cycles_) {
@@ -219,6 +234,13 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
         references[i] = {reference_rad_[i], 0.0, 0.0};
         break;
     }
+  }
+  // The group is over once none of its joints still moves (a joint done this
+  // cycle lets the next group start in the same cycle).
+  bool group_busy = false;
+  for (std::uint32_t i = 0; i < joint_count_; ++i) {
+    group_busy = group_busy || phase_[i] == HomingPhase::kClearance ||
+                 phase_[i] == HomingPhase::kSearch || phase_[i] == HomingPhase::kBackoff;
   }
   if (!group_busy) {
     ++group_;

@@ -9,3 +9,7 @@ skillsynth_add_gtest(hal_config_test LABEL unit
 skillsynth_add_gtest(base_atomic_file_test LABEL unit
   SOURCES atomic_file_test.cpp
   LIBS skillsynth_base)
+
+skillsynth_add_gtest(hal_stored_offsets_test LABEL unit
+  SOURCES stored_offsets_test.cpp
+  LIBS skillsynth_hal)

@@ -29,3 +29,9 @@ skillsynth_add_gtest(rt_controller_alloc_test LABEL unit
 skillsynth_add_gtest(rt_safety_edges_test LABEL unit
   SOURCES safety_edges_test.cpp
   LIBS skillsynth_rt_core)
+
+# Referencing without motion (issue 20): trusted counters, stored offsets of
+# absolute joints and their plausibility window.
+skillsynth_add_gtest(rt_referencing_test LABEL unit
+  SOURCES referencing_test.cpp
+  LIBS skillsynth_rt_core)

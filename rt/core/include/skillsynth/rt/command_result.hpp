@@ -15,17 +15,18 @@
 namespace skillsynth::rt {
 
 enum class CommandRefusal : std::uint8_t {
-  kNone = 0,               ///< accepted
-  kNotAllowedInState = 1,  ///< the supervisor refuses it in its current state
-  kExpired = 2,            ///< arrived after its valid_until (a late retransmission)
-  kNoLifespan = 3,         ///< carries no valid_until (only estop may)
-  kLifespanTooLong = 4,    ///< valid_until further ahead than the allowed lifespan
-  kRobotIdRequired = 5,    ///< enable/reset addressed to every robot ("")
-  kUnknownKind = 6,        ///< not a CommandKind value
-  kBadSequence = 7,        ///< sequence number 0
-  kQueueFull = 8,          ///< the command ring to the loop was full
-  kPositionUnknown = 9,    ///< enable while a joint's angle is unknown (after an outage)
-  kNotReferenced = 10,     ///< enable while a joint has not been homed yet
+  kNone = 0,                ///< accepted
+  kNotAllowedInState = 1,   ///< the supervisor refuses it in its current state
+  kExpired = 2,             ///< arrived after its valid_until (a late retransmission)
+  kNoLifespan = 3,          ///< carries no valid_until (only estop may)
+  kLifespanTooLong = 4,     ///< valid_until further ahead than the allowed lifespan
+  kRobotIdRequired = 5,     ///< enable/reset addressed to every robot ("")
+  kUnknownKind = 6,         ///< not a CommandKind value
+  kBadSequence = 7,         ///< sequence number 0
+  kQueueFull = 8,           ///< the command ring to the loop was full
+  kPositionUnknown = 9,     ///< enable while a joint's angle is unknown (after an outage)
+  kNotReferenced = 10,      ///< enable while a joint has not been homed yet
+  kOffsetImplausible = 11,  ///< enable while a stored offset put a joint outside its window
 };
 
 [[nodiscard]] constexpr std::string_view toString(CommandRefusal r) noexcept {
@@ -52,6 +53,8 @@ enum class CommandRefusal : std::uint8_t {
       return "position_unknown";
     case CommandRefusal::kNotReferenced:
       return "not_referenced";
+    case CommandRefusal::kOffsetImplausible:
+      return "offset_implausible";
   }
   return "unknown";
 }

@@ -9,6 +9,7 @@
 
 #include "skillsynth/hal/hardware_interface.hpp"
 #include "skillsynth/hal/robot_config.hpp"
+#include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/rt/controller_channels.hpp"
 #include "skillsynth/rt/homing_sequencer.hpp"
 
@@ -71,6 +72,15 @@ class Controller {
   /// knows at start (CyclicIo::referencedAtStart) count as referenced; the
   /// others with a homing method wait for `home`.
   void setReferencedAtStart(const hal::CyclicIo& io) noexcept;
+
+  /// Non-RT, before the loop runs. The offsets stored by `skillsynth home
+  /// --save` (one per actuator, in order): each joint with
+  /// homing.method absolute takes its own, and is referenced at its first
+  /// read if the angle then lies within its limits widened by
+  /// homing.plausibility_rad (else enable is refused: offset_implausible).
+  /// Other joints ignore theirs (an incremental counter's offset does not
+  /// survive a power cycle).
+  void setStoredOffsets(const hal::StoredOffsets& offsets_rad) noexcept;
 
   /// RT thread. One cycle at time `now_ns` (CLOCK_MONOTONIC or simulated):
   /// reads `sensors`, writes `outputs` (zero in every state but ENABLED/HOLD)

@@ -19,6 +19,10 @@
 //              (reported once in Step::shift_rad: the controller adds it to
 //              its decoded angle, and so do the references here)
 //   backoff    move to stop_angle_rad - d x backoff_rad and settle: referenced
+// An absolute joint (homing.method absolute) does not move: its angle (the
+// decoded one plus its stored offset) must lie within the position limits
+// widened by plausibility_rad, then it is referenced, else
+// kHomingOffsetImplausible.
 // Joints of later groups, and those done, hold where they are.
 // Fixed memory, noexcept after construction.
 
@@ -88,7 +92,8 @@ class HomingSequencer {
   /// `period_s` > 0.
   HomingSequencer(const hal::RobotConfig& config, double period_s);
 
-  /// True when actuator `i` has a homing method the sequencer runs (hard stop).
+  /// True when actuator `i` has a homing method the sequencer runs (hard
+  /// stop, or the absolute check).
   [[nodiscard]] bool homeable(std::uint32_t i) const noexcept;
   /// The joints `mask` asks for (0: every homeable joint) that are homeable.
   [[nodiscard]] std::uint32_t effectiveMask(std::uint32_t mask) const noexcept;
@@ -115,6 +120,8 @@ class HomingSequencer {
  private:
   struct Joint {
     hal::HomingConfig config;
+    double window_low_rad = 0.0;  // absolute: limits widened by plausibility_rad
+    double window_high_rad = 0.0;
     double lead_rad = 0.0;          // how far the search reference may run ahead
     std::uint32_t stop_cycles = 1;  // stop_time_s in cycles
   };

@@ -31,10 +31,11 @@ enum class FaultCode : std::uint8_t {
   kStall = 10,        ///< one cycle started later than safety.stall_fault_s after its deadline
   kLostFrames = 11,   ///< an actuator delivered no data for more than lost_frame_tolerance cycles
   kI2t = 12,          ///< an actuator's I2t (thermal) budget is spent
-  kPositionUnknown = 13,  ///< an outage longer than the encoder unwrap can bridge
-  kClockError = 14,       ///< the sleep to a deadline failed (not an interruption)
-  kHomingNoStop = 15,     ///< homing: no stop within the configured travel
-  kHomingJammed = 16,     ///< homing: a stop (current up, velocity down) far too early
+  kPositionUnknown = 13,          ///< an outage longer than the encoder unwrap can bridge
+  kClockError = 14,               ///< the sleep to a deadline failed (not an interruption)
+  kHomingNoStop = 15,             ///< homing: no stop within the configured travel
+  kHomingJammed = 16,             ///< homing: a stop (current up, velocity down) far too early
+  kHomingOffsetImplausible = 17,  ///< homing an absolute joint: its angle is outside the window
 };
 
 [[nodiscard]] constexpr std::string_view toString(SafetyState s) noexcept {
@@ -93,6 +94,8 @@ enum class FaultCode : std::uint8_t {
       return "homing_no_stop";
     case FaultCode::kHomingJammed:
       return "homing_jammed";
+    case FaultCode::kHomingOffsetImplausible:
+      return "homing_offset_implausible";
   }
   return "unknown";
 }

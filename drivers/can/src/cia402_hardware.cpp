@@ -1,5 +1,6 @@
 #include "skillsynth/can/cia402_hardware.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include "skillsynth/can/bus_error.hpp"
 #include "skillsynth/can/cia301.hpp"
 #include "skillsynth/can/pdo_codec.hpp"
+#include "skillsynth/hal/conversions.hpp"
 
 namespace skillsynth::can {
 namespace {
@@ -52,6 +54,18 @@ Cia402Hardware::Cia402Hardware(const hal::RobotConfig& robot, const CanConfig& c
     drives_[i].bus = c.bus_index;
     drives_[i].actuator = c.actuator;
     drives_[i].status.node_id = c.node_id;
+    const hal::ActuatorConfig* a = nullptr;
+    for (const hal::ActuatorConfig& candidate : robot.actuators) {
+      a = candidate.name == c.actuator ? &candidate : a;
+    }
+    if (a != nullptr && a->homing.method == hal::HomingMethod::kDrive) {
+      drives_[i].drive_homing = true;
+      drives_[i].homing_method = static_cast<std::int8_t>(a->homing.drive_method);
+      // 607Ch is in position units (counts of 6064h), the joint's decoded scale.
+      drives_[i].home_offset_counts = static_cast<std::int32_t>(std::llround(
+          std::clamp(a->homing.drive_offset_rad / hal::EncoderDecoder(a->encoder).radPerCount(),
+                     -2147483648.0, 2147483647.0)));
+    }
   }
   bus_off_.assign(buses_.size(), false);
   dropped_seen_.assign(buses_.size(), 0);
@@ -198,6 +212,9 @@ hal::HalStatus Cia402Hardware::sendCycle(const hal::OutputFrame* outputs, bool e
     } else {
       pdo.controlword = cia402::nextControlword(d.status.state, enable, d.fault_reset_high);
       d.fault_reset_high = (pdo.controlword & cia402::kCwFaultReset) != 0;
+      if (d.homing_start && d.status.state == DriveState::kOperationEnabled) {
+        pdo.controlword |= cia402::kCwHomingStart;
+      }
       if (outputs != nullptr && d.status.state == DriveState::kOperationEnabled) {
         const double v = outputs->output[i];
         pdo.target = std::isfinite(v) ? static_cast<std::int32_t>(std::lround(v)) : 0;
@@ -312,8 +329,14 @@ void Cia402Hardware::configureDrive(Drive& d) {
   const Cia402Config& c = config_.cia402;
   const std::uint32_t node = d.node;
   const auto ms = [](double s) { return static_cast<std::uint32_t>(std::lround(s * 1000.0)); };
+  if (d.drive_homing) {
+    sdoWrite(d, cia402::kHomingMethod, 0, static_cast<std::uint8_t>(d.homing_method), 1);
+    sdoWrite(d, cia402::kHomeOffset, 0, static_cast<std::uint32_t>(d.home_offset_counts), 4);
+  }
   sdoWrite(d, cia402::kModesOfOperation, 0,
-           static_cast<std::uint8_t>(cia402::kModeCyclicSyncTorque), 1);
+           static_cast<std::uint8_t>(d.drive_homing ? cia402::kModeHoming
+                                                    : cia402::kModeCyclicSyncTorque),
+           1);
   // Quick stop option 2 (slow down on the quick stop ramp, then switch on
   // disabled) and quick stop as the reaction to a lost controller (6007h = 3).
   sdoWrite(d, cia402::kQuickStopOption, 0, 2, 2);
@@ -377,6 +400,66 @@ void Cia402Hardware::enableAll() {
   }
 }
 
+void Cia402Hardware::homeDrives() {
+  bool any = false;
+  for (std::size_t i = 0; i < count_; ++i) {
+    drives_[i].homing_start = drives_[i].drive_homing;
+    any = any || drives_[i].drive_homing;
+  }
+  if (!any) {
+    return;
+  }
+  const std::int64_t deadline =
+      monotonicNs() + static_cast<std::int64_t>(config_.cia402.state_timeout_s * 1e9);
+  constexpr std::uint16_t kDone = cia402::kSwHomingAttained | cia402::kSwTargetReached;
+  while (true) {
+    bool all = true;
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Drive& d = drives_[i];
+      if (!d.drive_homing) {
+        continue;
+      }
+      if ((d.status.statusword & cia402::kSwHomingError) != 0) {
+        throw std::runtime_error(d.actuator + " (node " + std::to_string(d.node) +
+                                 "): CiA 402 homing method " + std::to_string(d.homing_method) +
+                                 " reported a homing error (statusword 0x" +
+                                 hex(d.status.statusword, 4) + ")");
+      }
+      all = all && (d.status.statusword & kDone) == kDone;
+    }
+    if (all) {
+      break;
+    }
+    if (monotonicNs() > deadline) {
+      std::string open;
+      for (std::size_t i = 0; i < count_; ++i) {
+        const Drive& d = drives_[i];
+        if (d.drive_homing && (d.status.statusword & kDone) != kDone) {
+          open += (open.empty() ? "" : ", ") + d.actuator + " (node " + std::to_string(d.node) +
+                  ", statusword 0x" + hex(d.status.statusword, 4) + ")";
+        }
+      }
+      throw std::runtime_error("CiA 402 homing: not attained within " +
+                               std::to_string(config_.cia402.state_timeout_s) + " s: " + open);
+    }
+    hal::OutputFrame zero;
+    zero.actuator_count = count_;
+    if (sendCycle(&zero, true) != hal::HalStatus::kOk) {
+      throw std::runtime_error("CiA 402 homing: a bus refused the cycle's frames");
+    }
+    (void)pumpUntil(static_cast<double>(period_ns_) * 1e-9, [] { return false; });
+  }
+  // Homed: back to cyclic synchronous torque for the loop.
+  for (std::size_t i = 0; i < count_; ++i) {
+    Drive& d = drives_[i];
+    d.homing_start = false;
+    if (d.drive_homing) {
+      sdoWrite(d, cia402::kModesOfOperation, 0,
+               static_cast<std::uint8_t>(cia402::kModeCyclicSyncTorque), 1);
+    }
+  }
+}
+
 void Cia402Hardware::start() {
   started_ = false;
   tripped_ = false;
@@ -424,6 +507,7 @@ void Cia402Hardware::start() {
                 "NMT start");
   }
   enableAll();
+  homeDrives();
   // Feedback of the last SYNC is what the first RT read sees.
   for (std::size_t i = 0; i < count_; ++i) {
     drives_[i].status.missing_cycles = 0;

@@ -2,7 +2,7 @@
 # executive of skillsynth-rt, Cia402Hardware / PackedHandHardware, and the
 # emulated drives on the bench plant. About 10 s on the 2-core machine.
 skillsynth_add_gtest(can_bench_test LABEL bench
-  SOURCES closed_loop_test.cpp fault_test.cpp startup_test.cpp
+  SOURCES closed_loop_test.cpp fault_test.cpp startup_test.cpp drive_homing_test.cpp
   LIBS skillsynth_can_sim skillsynth_rt_loop)
 
 # skillsynth-rt --hal can and skillsynth-drive-sim as processes (about 3 s).

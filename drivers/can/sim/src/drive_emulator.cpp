@@ -41,12 +41,43 @@ void DriveEmulator::send(std::size_t bus, const CanFrame& frame) noexcept {
 }
 
 std::uint16_t DriveEmulator::statuswordOf(const Node& n) const noexcept {
-  return n.machine.statusword();
+  std::uint16_t sw = n.machine.statusword();
+  if (n.od.mode == cia402::kModeHoming) {
+    sw |= n.homing_attained ? cia402::kSwHomingAttained | cia402::kSwTargetReached : 0;
+    sw |= n.homing_error ? cia402::kSwHomingError : 0;
+  }
+  return sw;
+}
+
+void DriveEmulator::applyControlword(Node& n, std::size_t actuator,
+                                     std::uint16_t controlword) noexcept {
+  n.machine.applyControlword(controlword);
+  const bool start = (controlword & cia402::kCwHomingStart) != 0;
+  if (start && !n.homing_start_high && n.od.mode == cia402::kModeHoming &&
+      n.machine.state() == cia402::DriveState::kOperationEnabled) {
+    n.homing_attained = false;
+    n.homing_error = false;
+    if (n.od.homing_method == cia402::kHomingOnCurrentPosition ||
+        n.od.homing_method == cia402::kHomingOnCurrentPositionOld) {
+      // The current position becomes the home offset (wraps as the 32-bit
+      // position actual does).
+      n.position_offset_counts =
+          static_cast<std::uint32_t>(n.od.home_offset) - sensors_.encoder_counts[actuator];
+      n.homing_attained = true;
+    } else {
+      n.homing_error = true;
+    }
+  }
+  n.homing_start_high = start;
 }
 
 void DriveEmulator::resetNode(Node& n) noexcept {
   n.machine.reset();
   n.od.reset(n.id);
+  n.position_offset_counts = 0;
+  n.homing_start_high = false;
+  n.homing_attained = false;
+  n.homing_error = false;
   n.target = 0;
   n.nmt = Nmt::kPreOperational;
   send(n.bus, cia301::makeHeartbeat(n.id, cia301::NmtState::kBootUp));
@@ -80,7 +111,7 @@ void DriveEmulator::onSdo(Node& n, const cia301::SdoMessage& m) noexcept {
   } else if (m.at == SdoAddress{cia402::kModesOfOperationDisplay, 0}) {
     v = {static_cast<std::uint8_t>(n.od.mode), 1};
   } else if (m.at == SdoAddress{cia402::kPositionActual, 0}) {
-    v = {sensors_.encoder_counts[i], 4};
+    v = {sensors_.encoder_counts[i] + n.position_offset_counts, 4};
   }
   if (!v) {
     ++counters_.sdo_aborts;
@@ -114,7 +145,8 @@ void DriveEmulator::onSync(std::size_t bus) noexcept {
     }
     TxPdo1 pdo;
     pdo.statusword = statuswordOf(n);
-    pdo.position_counts = static_cast<std::int32_t>(sensors_.encoder_counts[i]);
+    pdo.position_counts =
+        static_cast<std::int32_t>(sensors_.encoder_counts[i] + n.position_offset_counts);
     pdo.current_per_mille = static_cast<std::int16_t>(sensors_.adc_codes[i] - 32768);
     send(bus, encodeTxPdo1(n.id, pdo));
     ++counters_.tpdos_sent;
@@ -176,7 +208,7 @@ void DriveEmulator::onFrame(std::size_t bus, const CanFrame& frame) noexcept {
     }
     if (const std::optional<RxPdo1> pdo = decodeRxPdo1(frame, n.id, DriveMode::kCyclicSyncTorque)) {
       ++counters_.rpdos_taken;
-      n.machine.applyControlword(pdo->controlword);
+      applyControlword(n, static_cast<std::size_t>(&n - nodes_.data()), pdo->controlword);
       n.target = pdo->target;
       return;
     }

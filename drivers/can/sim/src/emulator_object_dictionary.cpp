@@ -38,11 +38,30 @@ std::optional<std::uint32_t> EmulatorObjects::write(cia301::SdoAddress at, std::
       if (auto a = need(1)) {
         return a;
       }
-      // Only CST is emulated: the plant is torque driven.
-      if (static_cast<std::int8_t>(value) != cia402::kModeCyclicSyncTorque) {
+      // CST (the plant is torque driven) and homing (methods 35/37 only).
+      if (static_cast<std::int8_t>(value) != cia402::kModeCyclicSyncTorque &&
+          static_cast<std::int8_t>(value) != cia402::kModeHoming) {
         return kAbortValueRange;
       }
       mode = static_cast<std::int8_t>(value);
+      return std::nullopt;
+    case cia402::kHomingMethod:
+      if (at.sub != 0) {
+        return kAbortNoSubIndex;
+      }
+      if (auto a = need(1)) {
+        return a;
+      }
+      homing_method = static_cast<std::int8_t>(value);
+      return std::nullopt;
+    case cia402::kHomeOffset:
+      if (at.sub != 0) {
+        return kAbortNoSubIndex;
+      }
+      if (auto a = need(4)) {
+        return a;
+      }
+      home_offset = static_cast<std::int32_t>(value);
       return std::nullopt;
     case cia402::kQuickStopOption:
     case cia402::kAbortConnectionOption:

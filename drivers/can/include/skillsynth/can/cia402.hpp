@@ -28,10 +28,27 @@ inline constexpr std::uint16_t kTargetTorque = 0x6071;
 inline constexpr std::uint16_t kTorqueActual = 0x6077;
 inline constexpr std::uint16_t kCurrentActual = 0x6078;
 inline constexpr std::uint16_t kTargetPosition = 0x607A;
+// Homing (CiA 402-2 section 12: 607Ch home offset, 6098h homing method).
+inline constexpr std::uint16_t kHomeOffset = 0x607C;
+inline constexpr std::uint16_t kHomingMethod = 0x6098;
 
 /// Modes of operation (6060h values).
 inline constexpr std::int8_t kModeCyclicSyncPosition = 8;
 inline constexpr std::int8_t kModeCyclicSyncTorque = 10;
+inline constexpr std::int8_t kModeHoming = 6;
+
+/// Homing methods 35 and 37 (CiA 402-2 12.4: the current position is the
+/// home position, no motion; 35 is the older number of 37).
+inline constexpr std::int8_t kHomingOnCurrentPosition = 37;
+inline constexpr std::int8_t kHomingOnCurrentPositionOld = 35;
+
+/// Controlword bit 4 in homing mode: homing operation start (rising edge).
+inline constexpr std::uint16_t kCwHomingStart = 0x0010;
+/// Statusword bits in homing mode (CiA 402-2 12.2, table 59): 10 target
+/// reached, 12 homing attained, 13 homing error.
+inline constexpr std::uint16_t kSwTargetReached = 0x0400;
+inline constexpr std::uint16_t kSwHomingAttained = 0x1000;
+inline constexpr std::uint16_t kSwHomingError = 0x2000;
 
 /// CiA 402 error code "communication: heartbeat / life guard error" class
 /// (CiA 301 table 21: 8130h life guard error or heartbeat error).

@@ -8,6 +8,13 @@
 // connection reaction (6007h = 3), NMT start, then SYNC + RPDO1 cycles walking
 // the CiA 402 state machine to OPERATION ENABLED from the statusword; any
 // step that times out throws naming the node, actuator and state it stuck in.
+// A joint with homing.method drive is homed by its drive in between: homing
+// method (6098h) and home offset (607Ch, from drive_offset_rad) by SDO, mode
+// 6, then in OPERATION ENABLED controlword bit 4 until the statusword shows
+// homing attained (bit 12) with target reached (bit 10), then mode 10; a
+// homing error (bit 13) or a timeout throws naming the joint and the
+// statusword. Such a joint is referenced from the first read on
+// (referencedAtStart): start() does not return without its homing.
 //
 // Every cycle (RT): readFromRt drains every bus once (TPDO1, EMCY, heartbeat,
 // error frames) into the frame; writeFromRt sends one RPDO1 per drive, SYNC on
@@ -47,6 +54,10 @@ class Cia402Hardware final : public hal::HardwareInterface {
                  std::vector<CanBus*> buses);
 
   [[nodiscard]] std::size_t actuatorCount() const noexcept override { return count_; }
+  /// True for the joints their drive homes in start() (homing.method drive).
+  [[nodiscard]] bool referencedAtStart(std::size_t actuator) const noexcept override {
+    return actuator < count_ && drives_[actuator].drive_homing;
+  }
   void start() override;
   void stop() noexcept override;
   [[nodiscard]] hal::HalStatus readFromRt(hal::SensorFrame& frame) noexcept override;
@@ -73,6 +84,10 @@ class Cia402Hardware final : public hal::HardwareInterface {
     std::int32_t position_counts = 0;
     std::int16_t current_per_mille = 0;
     bool fault_reset_high = false;
+    bool drive_homing = false;  // homing.method drive: homed by the drive in start()
+    std::int8_t homing_method = 0;
+    std::int32_t home_offset_counts = 0;
+    bool homing_start = false;  // controlword bit 4 in the start-up cycles
     // start-up only
     bool booted = false;
     bool sdo_answered = false;
@@ -91,6 +106,7 @@ class Cia402Hardware final : public hal::HardwareInterface {
                 std::uint8_t size);
   void configureDrive(Drive& d);
   void enableAll();
+  void homeDrives();
 
   std::size_t count_ = 0;
   CanConfig config_;

@@ -6,7 +6,11 @@
 // target torque on SYNC and answers it with TPDO1, produces its heartbeat,
 // consumes the controller's heartbeat and quick-stops when it is lost, and
 // takes injected faults: TPDOs dropped, an EMCY (the node then goes to FAULT),
-// bus-off.
+// bus-off. Homing mode (6060h = 6): on the rising edge of controlword bit 4
+// in OPERATION ENABLED, methods 35/37 make the current position read the
+// home offset (607Ch) and set statusword bits 10 and 12 (target reached,
+// homing attained); any other method sets bit 13 (homing error): the plant
+// has no switches or index pulses to home on.
 //
 // Time: every SYNC on the first bus advances the plant one robot period and
 // the emulator's clock with it; advanceTime() moves the clock without SYNC
@@ -85,7 +89,13 @@ class DriveEmulator {
     std::int32_t target = 0;  // per mille, latched from RPDO1
     bool drop_tpdo = false;
     std::int64_t next_heartbeat_ns = 0;
+    std::uint32_t position_offset_counts = 0;  // set by homing, added to 6064h
+    bool homing_start_high = false;            // controlword bit 4 last time
+    bool homing_attained = false;
+    bool homing_error = false;
   };
+
+  void applyControlword(Node& n, std::size_t actuator, std::uint16_t controlword) noexcept;
 
   void send(std::size_t bus, const CanFrame& frame) noexcept;
   void onSync(std::size_t bus) noexcept;

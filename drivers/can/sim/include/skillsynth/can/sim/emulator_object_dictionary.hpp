@@ -25,6 +25,8 @@ struct EmulatorObjects {
   std::uint8_t tpdo1_count = 3;              ///< 1A00h:00
   std::uint16_t producer_heartbeat_ms = 0;   ///< 1017h
   std::uint32_t consumer_heartbeat = 0;      ///< 1016h:01 = node << 16 | ms
+  std::int8_t homing_method = 0;             ///< 6098h
+  std::int32_t home_offset = 0;              ///< 607Ch, counts
 
   /// Defaults after NMT reset for node `node`: the fixed PDO mapping enabled.
   void reset(std::uint8_t node) noexcept;

@@ -55,6 +55,7 @@
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/rt/comms/dds_comms.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/cyclic_executive.hpp"
@@ -155,6 +156,8 @@ struct Arguments {
   bool check_config = false;
   bool can_sim = false;
   std::vector<std::string> can_interfaces;
+  bool mock_referenced = false;  // --mock-referenced: the bench plant needs no homing
+  std::string offsets_path;      // --offsets: skillsynth home --save's file
 };
 
 // --check-config: the description and, when it has one, its CAN set-up with
@@ -246,6 +249,15 @@ int run(const Arguments& args) {
       return kExitBadInput;
     }
   }
+  hal::StoredOffsets stored_offsets;
+  if (!args.offsets_path.empty()) {
+    try {
+      stored_offsets = hal::loadStoredOffsets(args.offsets_path, config);
+    } catch (const hal::ConfigError& e) {
+      std::fprintf(stderr, "skillsynth-rt: --offsets: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
   can::CanConfig can_config;
   if (args.hal == "can") {
     try {
@@ -300,7 +312,9 @@ int run(const Arguments& args) {
   }
   try {
     if (args.hal == "mock") {
-      mock = std::make_unique<hal::mock::MockHardware>(config, hal::mock::MockOptions{});
+      hal::mock::MockOptions mock_options;
+      mock_options.referenced_at_start = args.mock_referenced;
+      mock = std::make_unique<hal::mock::MockHardware>(config, mock_options);
       hardware = mock.get();
     } else if (args.hal == "daq") {
       // The Gifu Hand's comedi boards; opened and checked in start().
@@ -316,6 +330,7 @@ int run(const Arguments& args) {
       hardware = &can_backend->hardware();
     }
     controller = std::make_unique<rt::Controller>(config, controller_options);
+    controller->setStoredOffsets(stored_offsets);
     reference = std::make_unique<rt::ReferenceSource>(config, ref_options, *channels);
     if (use_dds) {
       rt::DdsCommsOptions comms_options;
@@ -552,6 +567,13 @@ int main(int argc, char** argv) {
   app.add_flag("--check-config", args.check_config,
                "validate the robot description and its CAN set-up, print each bus's worst-case "
                "load (--json: as one object), touch no hardware");
+  app.add_flag("--mock-referenced", args.mock_referenced,
+               "--hal mock: the bench plant's counters read the true angles from the start, so "
+               "no joint needs homing (tests and benchmarks that are not about homing; without "
+               "it the mock starts unreferenced, like the hand)");
+  app.add_option("--offsets", args.offsets_path,
+                 "stored reference offsets (skillsynth home --save): the joints with "
+                 "homing.method absolute take theirs, checked against their plausibility window");
   app.add_flag("--can-sim", args.can_sim,
                "--hal can: in-process virtual buses with the drives emulated on the bench plant");
   app.add_option("--can-iface", args.can_interfaces,
@@ -580,6 +602,10 @@ int main(int argc, char** argv) {
   }
   if (args.hal != "can" && (args.can_sim || !args.can_interfaces.empty())) {
     std::fprintf(stderr, "skillsynth-rt: --can-sim and --can-iface need --hal can\n");
+    return kExitBadInput;
+  }
+  if (args.hal != "mock" && args.mock_referenced) {
+    std::fprintf(stderr, "skillsynth-rt: --mock-referenced needs --hal mock\n");
     return kExitBadInput;
   }
   try {

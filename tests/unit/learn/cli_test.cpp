@@ -1,5 +1,5 @@
 // End to end through the built `skillsynth` binary: dtw, dmp fit | rollout,
-// embody, learn.
+// embody, learn, segment, classify.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -24,6 +24,18 @@ using skillsynth::test::CommandResult;
 class CliTest : public skillsynth::test::CliFixture {
  protected:
   CliTest() : CliFixture("skillsynth_learn_cli") {}
+
+  /// The shipped run and its manual segmentation copied into demos/ as
+  /// <name>.tsv and <name>_manually_segmented.json; returns the folder.
+  fs::path copyShippedRun(const std::string& name = "subject1_run1") const {
+    const std::string shipped =
+        std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/tests/data/pick_and_place_mocap/subject1_run1";
+    const fs::path data = dir_ / "demos";
+    fs::create_directories(data);
+    fs::copy_file(shipped + ".tsv", data / (name + ".tsv"));
+    fs::copy_file(shipped + "_manually_segmented.json", data / (name + "_manually_segmented.json"));
+    return data;
+  }
 };
 
 TEST_F(CliTest, DtwOfTheDtaidistanceExampleAndItsAverage) {
@@ -178,6 +190,131 @@ TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
   EXPECT_TRUE(fs::exists(path("out/report.json")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_joints.csv")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_dmp.json")));
+}
+
+TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {
+  const fs::path data = copyShippedRun();
+  const std::string tsv = (data / "subject1_run1.tsv").string();
+  const auto r = run("segment " + tsv + " -o " + path("seg.json") + " --score --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The Python reference (seed 0) on this run: samples 0 13 48 79 137 164 204
+  // 245 at 20 Hz, i.e. frames 690 + 3 i.
+  EXPECT_EQ(j["change_point_frames"],
+            nlohmann::json::parse("[690, 729, 834, 927, 1101, 1182, 1302, 1425]"));
+  EXPECT_EQ(j["segments"].size(), 7U);
+  EXPECT_EQ(j["segments"][1]["start index"], 729);
+  EXPECT_EQ(j["segments"][1]["end index"], 834);
+  // Manual borders 690 734 797 ... 1427 as samples: 0 15 36 ... 246 -> 245.
+  EXPECT_EQ(j["manual_change_point_samples"][1], 15);
+  EXPECT_EQ(j["manual_change_point_samples"].back(), 245);
+  EXPECT_EQ(j["score"]["all"]["manual"], 13);
+  EXPECT_EQ(j["score"]["all"]["detected"], 8);
+  std::ifstream in(path("seg.json"));
+  EXPECT_EQ(nlohmann::json::parse(in)["change_point_frames"], j["change_point_frames"]);
+  EXPECT_NE(r.err.find("246/246"), std::string::npos);  // progress on standard error
+
+  const auto m = run("segment " + tsv + " --method minima --json");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto jm = nlohmann::json::parse(m.out);
+  EXPECT_EQ(jm["method"], "minima");
+  EXPECT_EQ(jm["change_point_frames"][0], 690);
+  EXPECT_EQ(jm["change_point_frames"].back(), 1425);
+}
+
+TEST_F(CliTest, SegmentRefusesBadInputWithExit2) {
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string tsv = root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv";
+  EXPECT_EQ(run("segment --help").status, 0);
+  const auto method = run("segment " + tsv + " --method kmeans");
+  EXPECT_EQ(method.status, 2);
+  EXPECT_NE(method.err.find("vmci or minima"), std::string::npos) << method.err;
+  const auto marker = run("segment " + tsv + " --marker Nose --json");
+  EXPECT_EQ(marker.status, 2);
+  EXPECT_TRUE(marker.out.empty());
+  EXPECT_NE(marker.err.find("no marker 'Nose'"), std::string::npos) << marker.err;
+  const std::string bad = write("bad.tsv",
+                                "FREQUENCY\t60\nMARKER_NAMES\tHand top\n"
+                                "Frame\tTime\tHand top X\tHand top Y\tHand top Z\n"
+                                "1\t0\t1\t2\t3\n2\t0.1\t1\t2\n");
+  const auto rows = run("segment " + bad + " -o " + path("out.json"));
+  EXPECT_EQ(rows.status, 2);
+  EXPECT_NE(rows.err.find("bad.tsv:5:"), std::string::npos) << rows.err;
+  EXPECT_FALSE(fs::exists(path("out.json")));
+  const auto score = run("segment " + bad + " --score");  // no manual file beside it
+  EXPECT_EQ(score.status, 2);
+  EXPECT_EQ(run("segment " + tsv + " " + tsv + " -o " + path("two.json")).status, 2);
+}
+
+TEST_F(CliTest, SegmentPlotWritesAPng) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const auto r = run("segment " + root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv" +
+                     " -q --plot " + path("seg.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream png(path("seg.png"), std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_GT(fs::file_size(path("seg.png")), 20000U);
+}
+
+TEST_F(CliTest, ClassifyLabelsSegmentsByTheNearestManualOne) {
+  const fs::path data = copyShippedRun();
+  const std::string tsv = (data / "subject1_run1.tsv").string();
+  // A manual segment labels itself at distance 0; another is labelled too.
+  write("segs.json", R"({"source": ")" + tsv +
+                         R"(", "segments": [{"start index": 820, "end index": 912},
+                                            {"start index": 700, "end index": 790}]})");
+  const auto r = run("classify --train " + data.string() + " --segments " + path("segs.json") +
+                     " -o " + path("labels.json") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["training_examples"], 6);
+  ASSERT_EQ(j["segments"].size(), 2U);
+  EXPECT_EQ(j["segments"][0]["label"], "move_obj_table");
+  EXPECT_DOUBLE_EQ(j["segments"][0]["distance_m"].get<double>(), 0.0);
+  EXPECT_EQ(j["segments"][1]["label"], "approach_forward");  // 690..797 is nearest
+  EXPECT_EQ(j["segments"][1]["nearest"]["start index"], 690);
+  std::ifstream in(path("labels.json"));
+  EXPECT_EQ(nlohmann::json::parse(in)["segments"].size(), 2U);
+
+  // What `segment -o` writes is what classify reads.
+  ASSERT_EQ(run("segment " + tsv + " -q -o " + path("auto.json")).status, 0);
+  const auto a = run("classify --train " + tsv + " --segments " + path("auto.json") + " --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["segments"].size(), 7U);
+
+  // A segment outside the recording's frames, and bad usage.
+  write("outside.json",
+        R"({"source": ")" + tsv + R"(", "segments": [{"start index": 5, "end index": 90}]})");
+  const auto o = run("classify --train " + tsv + " --segments " + path("outside.json"));
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("no frame 5"), std::string::npos) << o.err;
+  EXPECT_EQ(run("classify --train " + tsv).status, 2);
+  EXPECT_EQ(run("classify --cv " + data.string() + " --segments " + path("segs.json")).status, 2);
+  EXPECT_EQ(run("classify --help").status, 0);
+}
+
+TEST_F(CliTest, ClassifyCrossValidationTable) {
+  // The shipped run twice (two "subjects" doing the same): with one example
+  // per class to train on, the other copy is always its nearest neighbour.
+  const fs::path data = copyShippedRun("a");
+  (void)copyShippedRun("b");
+  const auto r = run("classify --cv " + data.string() + " --repetitions 10 --max-k 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["examples"], 12);
+  ASSERT_EQ(j["table"].size(), 3U);
+  EXPECT_EQ(j["table"][0]["k"], 1);
+  EXPECT_EQ(j["table"][0]["classes"], 6);  // the six whole movements of the run
+  EXPECT_EQ(j["table"][0]["tested_per_repetition"], 6);
+  EXPECT_DOUBLE_EQ(j["table"][0]["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(j["table"][1]["classes"], 0);  // two examples per class: none left at k = 2
+  EXPECT_TRUE(j["table"][1]["accuracy"].is_null());
+  EXPECT_NE(r.err.find("3/3"), std::string::npos);  // progress
 }
 
 }  // namespace

@@ -98,6 +98,10 @@ kill -INT $dump 2>/dev/null
 wait $dump
 check "candump saw SYNC frames (080) on vcan0" grep -q ' vcan0 080#' /tmp/candump.log
 check "candump saw the elbow's TPDO1 (183)" grep -q ' vcan0 183#' /tmp/candump.log
-gzip -c /tmp/candump.log >/tmp/candump.log.gz
-artefact candump.log.gz /tmp/candump.log.gz
+# The whole log is megabytes, and artefacts travel base64 over the emulated
+# serial console: its start (NMT, SDO set-up, the first cycles) and its end
+# (the dead drive) only.
+echo "candump: $(wc -l </tmp/candump.log) frames on vcan0"
+{ head -n 3000 /tmp/candump.log; echo "# ..."; tail -n 2000 /tmp/candump.log; } | gzip -c >/tmp/candump.log.gz
+artefact candump.head_tail.log.gz /tmp/candump.log.gz
 finish

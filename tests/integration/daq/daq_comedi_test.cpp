@@ -157,7 +157,10 @@ TEST_F(ComediTestDriver, SaturatedReadingFaultsItsActuatorAndTheNextWriteIsSafe)
   hal::OutputFrame out{kChannels, {}};
   out.output[3] = -10.0;  // code 0 on the D/A, read back as code 0: the A/D's rail
   ASSERT_EQ(hw.writeFromRt(out), hal::HalStatus::kOk);
-  EXPECT_EQ(hw.readFromRt(in), hal::HalStatus::kDeviceError);
+  // The read worked; the saturation is actuator 3's own status.
+  EXPECT_EQ(hw.readFromRt(in), hal::HalStatus::kOk);
+  EXPECT_EQ(in.status[3], hal::ActuatorStatus::kSaturated);
+  EXPECT_EQ(in.status[2], hal::ActuatorStatus::kOk);
   EXPECT_EQ(hw.actuatorFaults(3), kDaqFaultAdcSaturated);
   EXPECT_EQ(hw.actuatorFaults(2), kDaqFaultNone);
   out.output.fill(4.0);

@@ -565,8 +565,7 @@ bool alreadyThere(CommandKind kind, SafetyState state) noexcept {
       return state == SafetyState::kEstop;
     case CommandKind::kReset:
       return state != SafetyState::kFault && state != SafetyState::kEstop;
-    case CommandKind::kHome:
-      return false;
+    case CommandKind::kHome:  // a home while HOMING would restart it: refused
     case CommandKind::kEnable:
       // An enable while ENABLED is refused: it would not hand the stream to
       // a new owner, and the sender must learn that (disable first).

@@ -8,7 +8,13 @@
 namespace skillsynth::rt {
 namespace {
 
-constexpr double kSettleS = 0.1;  // a move's reference has arrived this long: the move is over
+constexpr double kSettleS = 0.1;     // a move's reference has arrived this long: the move is over
+constexpr double kMoveSlackS = 0.5;  // added to each move's time bound
+
+std::uint32_t moveBoundCycles(double distance_rad, double speed_rad_s, double period_s) {
+  const double s = 1.5 * distance_rad / speed_rad_s + kSettleS + kMoveSlackS;
+  return static_cast<std::uint32_t>(std::ceil(std::min(s, 3600.0) / period_s));
+}
 
 std::uint32_t bit(std::uint32_t i) noexcept {
   return std::uint32_t{1} << i;
@@ -33,6 +39,9 @@ HomingSequencer::HomingSequencer(const hal::RobotConfig& config, double period_s
         a.gains.kp_a_per_rad > 0.0 ? 1.5 * a.homing.current_limit_a / a.gains.kp_a_per_rad : 0.1;
     j.window_low_rad = a.limits.position_min_rad - a.homing.plausibility_rad;
     j.window_high_rad = a.limits.position_max_rad + a.homing.plausibility_rad;
+    j.clearance_cycles = moveBoundCycles(a.homing.clearance_rad, a.homing.speed_rad_s, period_s);
+    j.search_cycles = moveBoundCycles(a.homing.max_travel_rad, a.homing.speed_rad_s, period_s);
+    j.backoff_cycles = moveBoundCycles(a.homing.backoff_rad, a.homing.speed_rad_s, period_s);
     j.stop_cycles = std::max<std::uint32_t>(
         1, static_cast<std::uint32_t>(std::ceil(a.homing.stop_time_s / period_s - 1e-9)));
   }
@@ -103,6 +112,7 @@ void HomingSequencer::startGroup(const hal::PerJoint<HomingInput>& inputs) noexc
       search_start_rad_[i] = inputs[i].position_rad;
       condition_cycles_[i] = 0;
       settled_cycles_[i] = 0;
+      move_cycles_[i] = 0;
       const bool absolute = h.method == hal::HomingMethod::kAbsolute;
       phase_[i] =
           h.clearance_rad > 0.0 && !absolute ? HomingPhase::kClearance : HomingPhase::kSearch;
@@ -158,12 +168,14 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
         const bool arrived = moveTowards(i, target_rad_[i], in.position_rad);
         condition_cycles_[i] = stopCondition(i, in) ? condition_cycles_[i] + 1 : 0;
         settled_cycles_[i] = arrived ? settled_cycles_[i] + 1 : 0;
-        const bool blocked = condition_cycles_[i] >= joints_[i].stop_cycles;
+        const bool blocked = condition_cycles_[i] >= joints_[i].stop_cycles ||
+                             ++move_cycles_[i] > joints_[i].clearance_cycles;
         if (blocked || settled_cycles_[i] >= settle_cycles_) {
           // Free or blocked by the other stop: the search starts here.
           search_start_rad_[i] = in.position_rad;
           reference_rad_[i] = in.position_rad;
           condition_cycles_[i] = 0;
+          move_cycles_[i] = 0;
           phase_[i] = HomingPhase::kSearch;
         }
         references[i] = {reference_rad_[i], arrived ? 0.0 : -speed, 0.0};
@@ -201,11 +213,12 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
           reference_rad_[i] = h.stop_angle_rad;
           target_rad_[i] = h.stop_angle_rad - d * h.backoff_rad;
           settled_cycles_[i] = 0;
+          move_cycles_[i] = 0;
           phase_[i] = HomingPhase::kBackoff;
           references[i] = {reference_rad_[i], 0.0, 0.0};
           break;
         }
-        if (!(travel <= h.max_travel_rad)) {
+        if (!(travel <= h.max_travel_rad) || ++move_cycles_[i] > joints_[i].search_cycles) {
           phase_[i] = HomingPhase::kFailed;
           result.fault = FaultCode::kHomingNoStop;
           result.fault_joint = i;
@@ -220,6 +233,13 @@ HomingSequencer::Step HomingSequencer::step(const hal::PerJoint<HomingInput>& in
       case HomingPhase::kBackoff: {
         const bool arrived = moveTowards(i, target_rad_[i], in.position_rad);
         settled_cycles_[i] = arrived ? settled_cycles_[i] + 1 : 0;
+        if (++move_cycles_[i] > joints_[i].backoff_cycles) {
+          phase_[i] = HomingPhase::kFailed;  // it cannot leave its stop
+          result.fault = FaultCode::kHomingJammed;
+          result.fault_joint = i;
+          references[i] = {in.position_rad, 0.0, 0.0};
+          return result;
+        }
         if (settled_cycles_[i] >= settle_cycles_) {
           phase_[i] = HomingPhase::kDone;
           done_cycle_[i] = cycles_;

@@ -5,6 +5,8 @@
 // it does not; a hard-stop joint ignores a stored offset.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "controller_bench.hpp"
 
 namespace skillsynth::rt::testing {
@@ -85,6 +87,30 @@ TEST(Referencing, AHardStopJointIgnoresAStoredOffset) {
   b.cycle();
   EXPECT_EQ(b.status().referenced_mask, 0b10U);  // a0 must be homed on its stop
   EXPECT_DOUBLE_EQ(b.status().reference_offset_rad[0], 0.0);
+}
+
+// A joint that neither moves nor shows a current on its stop (no current
+// sensor, a dead amplifier) must not be pushed for ever: each homing move has
+// a time bound, 1.5 x its distance at speed_rad_s + 0.6 s.
+TEST(Referencing, AHardStopJointThatNeverShowsItsStopFaultsAfterTheSearchTimeBound) {
+  hal::RobotConfig c = benchRobot();
+  c.actuators[0].homing.method = hal::HomingMethod::kHardStop;
+  const hal::HomingConfig& h = c.actuators[0].homing;
+  ControllerBench b(c);
+  b.cycle();
+  b.command(CommandKind::kHome);
+  ASSERT_EQ(b.state(), SafetyState::kHoming);
+  const auto bound = [&](double distance_rad) {
+    return static_cast<int>(std::ceil((1.5 * distance_rad / h.speed_rad_s + 0.6) / 0.002));
+  };
+  const int total = bound(h.clearance_rad) + bound(h.max_travel_rad);
+  b.cycles(total - 20);  // the frames never move and the current reads 0 A
+  EXPECT_EQ(b.state(), SafetyState::kHoming);
+  b.cycles(40);
+  EXPECT_EQ(b.state(), SafetyState::kFault);
+  EXPECT_EQ(b.status().fault, FaultCode::kHomingNoStop);
+  EXPECT_EQ(b.status().fault_joint, 0U);
+  EXPECT_TRUE(b.outputsZero());
 }
 
 }  // namespace

@@ -19,6 +19,10 @@
 //              (reported once in Step::shift_rad: the controller adds it to
 //              its decoded angle, and so do the references here)
 //   backoff    move to stop_angle_rad - d x backoff_rad and settle: referenced
+// Each move also has a time bound, 1.5 x its distance at speed_rad_s plus
+// 0.6 s, for a joint that neither moves nor shows a current (no current
+// sensor, a dead amplifier): a clearance past it starts the search there, a
+// search past it is kHomingNoStop, a back-off past it kHomingJammed.
 // An absolute joint (homing.method absolute) does not move: its angle (the
 // decoded one plus its stored offset) must lie within the position limits
 // widened by plausibility_rad, then it is referenced, else
@@ -122,8 +126,11 @@ class HomingSequencer {
     hal::HomingConfig config;
     double window_low_rad = 0.0;  // absolute: limits widened by plausibility_rad
     double window_high_rad = 0.0;
-    double lead_rad = 0.0;          // how far the search reference may run ahead
-    std::uint32_t stop_cycles = 1;  // stop_time_s in cycles
+    double lead_rad = 0.0;               // how far the search reference may run ahead
+    std::uint32_t stop_cycles = 1;       // stop_time_s in cycles
+    std::uint32_t clearance_cycles = 1;  // the moves' time bounds
+    std::uint32_t search_cycles = 1;
+    std::uint32_t backoff_cycles = 1;
   };
 
   void startGroup(const hal::PerJoint<HomingInput>& inputs) noexcept;
@@ -151,6 +158,7 @@ class HomingSequencer {
   hal::PerJoint<double> search_start_rad_{};
   hal::PerJoint<std::uint32_t> condition_cycles_{};  // consecutive cycles the stop condition held
   hal::PerJoint<std::uint32_t> settled_cycles_{};
+  hal::PerJoint<std::uint32_t> move_cycles_{};  // cycles in the current move
   hal::PerJoint<std::uint64_t> done_cycle_{};
 };
 

@@ -31,6 +31,17 @@ void exerciseActuator(const ActuatorConfig& a) {
   const double i_max = a.limits.current_max_a;
   SKILLSYNTH_FUZZ_CHECK(!isAdcSaturated(a.adc, adcCodeFromCurrent(a.adc, 0.5 * i_max)));
   SKILLSYNTH_FUZZ_CHECK(std::isfinite(outputFromCurrent(a.output, i_max)));
+  // Homing: what the loader promises the RT sequencer (robot_config_loader.cpp).
+  const HomingConfig& h = a.homing;
+  if (h.method == HomingMethod::kHardStop) {
+    const double home_rad = h.stop_angle_rad - h.direction * h.backoff_rad;
+    SKILLSYNTH_FUZZ_CHECK(home_rad >= a.limits.position_min_rad &&
+                          home_rad <= a.limits.position_max_rad);
+    SKILLSYNTH_FUZZ_CHECK(h.current_limit_a <= a.limits.current_max_a);
+    SKILLSYNTH_FUZZ_CHECK(h.stop_current_a < h.current_limit_a);
+    SKILLSYNTH_FUZZ_CHECK(h.speed_rad_s > 0.0 && h.speed_rad_s <= a.limits.velocity_max_rad_s);
+    SKILLSYNTH_FUZZ_CHECK(h.min_travel_rad < h.max_travel_rad);
+  }
 }
 
 }  // namespace
@@ -48,6 +59,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   SKILLSYNTH_FUZZ_CHECK(config.joints.size() >= config.actuators.size());
   for (const ActuatorConfig& a : config.actuators) {
     exerciseActuator(a);
+  }
+  for (const auto& group : config.homing_sequence) {
+    SKILLSYNTH_FUZZ_CHECK(!group.empty());
+    for (const std::size_t i : group) {
+      SKILLSYNTH_FUZZ_CHECK(i < config.actuators.size() &&
+                            config.actuators[i].homing.method != HomingMethod::kNone);
+    }
   }
   return 0;
 }

@@ -12,7 +12,10 @@
 #   actuators:          the PD-controlled actuators, in the order of the hardware channels.
 #   joints:             kinematic joint names: every actuator plus the coupled joints.
 #   couplings:          a kinematic joint that follows an actuator, q_joint = ratio * q_actuator.
+#   homing_sequence:    groups of actuators homed together, one group after the other.
 #   kinematics:         owned by the host kinematics code; the HAL loader skips it.
+#   daq:                the DAQ board layout for `skillsynth-rt --hal daq` (drivers/daq);
+#                       here a file name, relative to this file. The HAL loader skips it.
 #
 # Units are SI (rad, rad/s, A, V, N m, kg m^2, s) unless the key says otherwise.
 #
@@ -41,6 +44,9 @@ safety:
   position_margin_rad: 0.05
   enable_ramp_s: 0.5
   hold_damping_a_s_per_rad: 0.0  # 0 = use kd
+  stall_fault_s: 0.1             # one cycle 50 periods late is a FAULT (bench runs are not RT)
+  lost_frame_tolerance: 2        # a 16-bit counter board answering late twice in a row, at most
+  current_filter_s: 0.01
 
 actuator_defaults:
   # NOMINAL: 128-line quadrature encoder on the motor (512 counts/rev) through a
@@ -75,6 +81,9 @@ actuator_defaults:
     position_max_rad: 1.57
     velocity_max_rad_s: 6.0   # motor no-load speed at 10 V is 12.5 rad/s at the joint
     current_max_a: 0.5        # NOMINAL: small coreless motor, continuous rating class
+    # Reference bound: below the 770 rad/s^2 that 0.5 A gives at standstill
+    # (0.8 N m/A x 0.5 A / 5.2e-4 kg m^2, see the gains below). NOMINAL.
+    acceleration_max_rad_s2: 600.0
   # PD gains, derived for the nominal plant below (same for every joint because
   # the reflected rotor inertia dominates the link inertia):
   #   N = 100, kt = ke = 8e-3 N m/A, R = 20 ohm, J_rotor = 5e-8 kg m^2
@@ -104,6 +113,27 @@ actuator_defaults:
     coulomb_nm: 0.001
     amplifier_gain_v_per_v: 1.0
     adc_noise_a: 0.0005
+  # Homing (docs/safety.md, Homing): the counters are incremental, so at power-up
+  # the controller does not know the angles and refuses to enable until every
+  # joint is homed (`skillsynth home`). Hard-stop method: at 0.5 rad/s with the
+  # PD clamped to 0.15 A (below the stuck-encoder current, 0.25 A), towards the
+  # lower (extension) stop; the stop is a measured current of at least 0.1 A
+  # while the joint moves slower than 0.05 rad/s for 40 ms. NOMINAL: the
+  # mechanical stops 0.1 rad beyond the position limits (where the bench plant
+  # puts them too); replace stop_angle_rad from the hand's drawings.
+  homing:
+    method: hard_stop
+    direction: -1
+    speed_rad_s: 0.5
+    current_limit_a: 0.15
+    stop_current_a: 0.1
+    stop_velocity_rad_s: 0.05
+    stop_time_s: 0.04
+    stop_angle_rad: -0.27     # position_min_rad - 0.1
+    backoff_rad: 0.15         # home position -0.12 rad, inside the limits
+    clearance_rad: 0.2        # first move this far off the stop side
+    max_travel_rad: 2.3       # the whole range (1.74) + both stop margins + clearance
+    min_travel_rad: 0.1       # a stop closer than this after the clearance move is a jam
 
 # Hardware channel order. NOMINAL link inertias: the joint-side inertia of the
 # links distal to each joint (without the coupled distal link, see couplings).
@@ -119,6 +149,7 @@ actuators:
     plant: {link_inertia_kg_m2: 5.0e-6}
   - name: index_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: index_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -126,6 +157,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: middle_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: middle_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -133,6 +165,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: ring_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: ring_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -140,6 +173,7 @@ actuators:
     plant: {link_inertia_kg_m2: 6.0e-6}
   - name: little_abd
     limits: {position_min_rad: -0.35, position_max_rad: 0.35}
+    homing: {direction: 1, stop_angle_rad: 0.45, max_travel_rad: 1.3}
     plant: {link_inertia_kg_m2: 3.0e-5}
   - name: little_prox
     plant: {link_inertia_kg_m2: 2.0e-5}
@@ -177,6 +211,21 @@ couplings:
   - {joint: ring_dist, actuator: ring_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
   - {joint: little_dist, actuator: little_mid, ratio: 1.0, link_inertia_kg_m2: 2.0e-6}
 
+# One finger at a time (the thumb first), so no two fingers move at once. The
+# abduction joints home towards +0.45 rad (NOMINAL: towards the thumb), index
+# first: each finger then moves towards a neighbour that has already moved
+# away to its own home position (+0.30 rad). A distal joint follows its middle
+# joint through the linkage, so the middle joint's stop references the pair.
+homing_sequence:
+  - [thumb_j1, thumb_j2, thumb_j3, thumb_j4]
+  - [index_abd, index_prox, index_mid]
+  - [middle_abd, middle_prox, middle_mid]
+  - [ring_abd, ring_prox, ring_mid]
+  - [little_abd, little_prox, little_mid]
+
+# Counter, A/D and D/A channels of every actuator on the PC's comedi boards.
+daq: gifu_hand_daq.yaml
+
 # Host kinematics (host/kinematics/kinematics_config.hpp; the HAL loader skips this key).
 # Hand frame: origin at the wrist end of the palm, x towards the fingertips, y towards
 # the thumb, z out of the back of the hand. Finger frame: origin on the abduction and
@@ -187,6 +236,29 @@ couplings:
 # joint coupled) and the table resolution, not the dimensions. Link lengths and finger
 # bases below are those of a roughly human-sized hand (Gifu Hand III is about human
 # size); joint ranges are the nominal HAL limits above. Replace from the datasheet.
+# CAN set-up when the hand is wired over CAN instead of the DAQ boards
+# (skillsynth-rt --hal can): packed frames, four joints per frame as
+# little-endian int16, so four command frames (0x210..0x213, DAC volts at
+# command_scale per LSB: 10 V / 32767) and four position feedback frames
+# (0x310..0x313, one encoder count per LSB: 2 pi / (512 * 100) rad) per cycle:
+# worst-case 0.54 of a 1 Mbit/s bus every 2 ms. Current feedback frames would
+# add four more (0.81, above max_bus_load), so on classic CAN the currents are
+# not sent (current_base_id: 0) and read as 0 A. Ids NOMINAL: the hand
+# controller's.
+can:
+  max_bus_load: 0.7
+  buses:
+    - {name: hand, interface: can0, bitrate: 1000000}
+  packed:
+    bus: hand
+    command_base_id: 0x210
+    feedback_base_id: 0x310
+    current_base_id: 0
+    command_scale: 3.0518509475997192e-4   # 10 / 32767 V per LSB
+    position_scale_rad: 1.227184630308513e-4  # 2 pi / 51200
+    current_scale_a: 1.0e-4
+    feedback_timeout_cycles: 3
+
 kinematics:
   model: gifu_hand
   finger:                          # shared by index, middle, ring, little (one IK table)

@@ -36,6 +36,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# The physics bench (hal/mujoco): libmujoco-dev 2.2.2, installed by scripts/setup.
+find_package(mujoco 2.2 REQUIRED)
 
 if(SKILLSYNTH_BUILD_TESTS)
   enable_testing()

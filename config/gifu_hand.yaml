@@ -283,3 +283,37 @@ kinematics:
       - {name: thumb_j2, d_m: 0.0, a_m: 0.045, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}
       - {name: thumb_j3, d_m: 0.0, a_m: 0.030, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}
       - {name: thumb_j4, d_m: 0.0, a_m: 0.025, alpha_rad: 0.0, range_rad: [-0.17, 1.57]}
+
+# The physics bench (host/physics, hal/mujoco; the HAL loader skips this key):
+# the MJCF model of the hand and the balls is generated from this file (link
+# lengths and finger bases from kinematics:, joint ranges and the motor model
+# from the actuators above). Facts from a feasibility trial with MuJoCo 2.2.2
+# (issue 16): finger bases flush with the palm, no initial ball overlap, joint
+# armature of about 1e-3 / 7e-4 / 3e-4 kg m^2 (proximal / middle / distal) for
+# a stable explicit 500 Hz PD, contact solref time constant about 0.004 s,
+# friction about 1.0 on the fingers and 0.3 on the balls. Everything else is
+# NOMINAL (ball sizes and masses of the study's ball set are not published:
+# plausible values for a ball of that material and size).
+physics:
+  timestep_s: 0.001              # MuJoCo step; the 2 ms control period is 2 steps
+  hand_tilt_rad: 0.26            # NOMINAL, 15 deg: palm up, fingertips down, so gravity rolls the balls towards them
+  finger_radius_m: 0.008         # NOMINAL capsule radius of the finger links
+  rest_flexion_rad: 0.5          # proximal and middle angle a bench run starts from (a cup, clear of the balls)
+  palm: {length_m: 0.095, width_m: 0.090, centre_m: [0.055, -0.002]}  # NOMINAL; centre in the hand frame (x, y)
+  armature_kg_m2: {abduction: 1.0e-3, proximal: 1.0e-3, middle: 7.0e-4, distal: 3.0e-4, thumb: 1.0e-3}  # trial
+  solref_timeconst_s: 0.004      # trial
+  hand_friction: 1.0             # trial
+  ball_friction: 0.3             # trial
+  # The study's balls (Oztop et al. used two of one kind, and swapped in a
+  # wooden, a coated metal, a larger metal and a large light Styrofoam ball).
+  # NOMINAL radii and masses.
+  balls:
+    - {name: wooden, radius_m: 0.0125, mass_kg: 0.0060}
+    - {name: coated_metal, radius_m: 0.0125, mass_kg: 0.0300, friction: 0.5}
+    - {name: large_metal, radius_m: 0.0150, mass_kg: 0.0500}
+    - {name: styrofoam, radius_m: 0.0175, mass_kg: 0.0010, friction: 0.6}
+  ball_pair: wooden              # the pair the bench starts from
+  # Initial ball centres in the palm frame (x across the fingers, index side
+  # positive; y towards the fingertips; z out of the palm; origin at the palm
+  # centre), z measured from the ball's bottom (0 = touching the palm).
+  ball_start_m: [[0.016, 0.0, 0.0005], [-0.016, 0.0, 0.0005]]

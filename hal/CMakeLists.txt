@@ -19,3 +19,6 @@ skillsynth_target(skillsynth_hal)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mock/CMakeLists.txt)
   add_subdirectory(mock)
 endif()
+
+# mujoco/: the physics bench's simulated hand and balls (skillsynth_hal_mujoco).
+add_subdirectory(mujoco)

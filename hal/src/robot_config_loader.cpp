@@ -480,7 +480,7 @@ std::vector<std::vector<std::size_t>> readHomingSequence(
 std::vector<std::string_view> rootKeys() {
   std::vector<std::string_view> keys = keysOf(kRobotScalarFields);
   keys.insert(keys.end(), {"safety", "actuator_defaults", "actuators", "joints", "couplings",
-                           "homing_sequence", "kinematics", "can", "daq"});
+                           "homing_sequence", "kinematics", "can", "daq", "physics"});
   return keys;
 }
 
@@ -517,7 +517,8 @@ RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
   robot.homing_sequence = readHomingSequence(ctx, root, robot.actuators);
   // `kinematics:` is accepted as a key and left to the host kinematics code,
   // `can:` to drivers/can (can_config_loader.hpp), `daq:` (the Comedi board
-  // layout) to drivers/daq (daq_config_loader.hpp).
+  // layout) to drivers/daq (daq_config_loader.hpp), `physics:` (the MuJoCo
+  // bench's balls and contacts) to host/physics (physics_config.hpp).
   return robot;
 }
 

@@ -1,5 +1,5 @@
 # skillsynth-rt: the RT process (see rt/app/main.cpp).
 add_executable(skillsynth-rt main.cpp)
-target_link_libraries(skillsynth-rt PRIVATE skillsynth_rt_loop skillsynth_rt_comms skillsynth_hal_mock
+target_link_libraries(skillsynth-rt PRIVATE skillsynth_rt_loop skillsynth_rt_comms skillsynth_hal_mock skillsynth_hal_mujoco
   skillsynth_can_sim skillsynth_daq_comedi CLI11::CLI11 nlohmann_json::nlohmann_json)
 skillsynth_target(skillsynth-rt)

@@ -18,6 +18,9 @@
 // out, whichever way it is (end of run, signal, exception in start-up, FAULT):
 // the RT thread's last cycle writes the safe outputs, the HAL is stopped,
 // and only then are the comms thread and DDS torn down.
+// --hal mujoco runs the physics bench: the description's actuators in the
+// MuJoCo hand with two balls of --mujoco-model (hal/mujoco; the MJCF that
+// `skillsynth physics-model` generates from the same description).
 // --hal daq runs the Gifu Hand's comedi boards (drivers/daq) laid out in the
 // description's `daq:` section: counters, A/D currents, D/A voltages.
 //
@@ -54,6 +57,7 @@
 #include "skillsynth/drivers/daq/daq_hardware.hpp"
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
+#include "skillsynth/hal/mujoco/mujoco_hardware.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/rt/comms/dds_comms.hpp"
@@ -133,8 +137,9 @@ class SafeStop {
 struct Arguments {
   std::string robot = "config/gifu_hand.yaml";
   std::string hal = "mock";
-  std::string source = "dds";  // dds | reference
-  std::uint32_t domain = 0;    // DDS domain of --source dds
+  std::string mujoco_model = "config/gifu_hand_mujoco.xml";  // --hal mujoco
+  std::string source = "dds";                                // dds | reference
+  std::uint32_t domain = 0;                                  // DDS domain of --source dds
   unsigned state_decimation = 1;
   double status_rate_hz = 10.0;
   bool duration_given = false;
@@ -277,7 +282,8 @@ int run(const Arguments& args) {
   // --source reference enables the robot by itself: on the bench mock (and
   // the simulated CAN buses) by default, on real hardware only when the
   // operator says so.
-  const bool auto_enable = args.hal == "mock" || args.can_sim || args.auto_enable;
+  const bool auto_enable =
+      args.hal == "mock" || args.hal == "mujoco" || args.can_sim || args.auto_enable;
   if (args.source == "reference" && !auto_enable) {
     std::fprintf(stderr,
                  "skillsynth-rt: --source reference on --hal %s enables the robot by itself: "
@@ -297,6 +303,8 @@ int run(const Arguments& args) {
 
   // Everything the loop touches is allocated here, before the RT thread exists.
   std::unique_ptr<hal::mock::MockHardware> mock;
+  std::unique_ptr<hal::mujoco::MujocoScene> mujoco_scene;
+  std::unique_ptr<hal::mujoco::MujocoHardware> mujoco;
   std::unique_ptr<can::CanBackend> can_backend;
   std::unique_ptr<can::sim::VirtualCanRig> can_rig;
   std::unique_ptr<daq::DaqHardware> daq_hardware;
@@ -316,6 +324,12 @@ int run(const Arguments& args) {
       mock_options.referenced_at_start = args.mock_referenced;
       mock = std::make_unique<hal::mock::MockHardware>(config, mock_options);
       hardware = mock.get();
+    } else if (args.hal == "mujoco") {
+      mujoco_scene = std::make_unique<hal::mujoco::MujocoScene>(
+          hal::mujoco::MujocoScene::fromFile(args.mujoco_model));
+      mujoco = std::make_unique<hal::mujoco::MujocoHardware>(config, *mujoco_scene,
+                                                             hal::mujoco::MujocoOptions{});
+      hardware = mujoco.get();
     } else if (args.hal == "daq") {
       // The Gifu Hand's comedi boards; opened and checked in start().
       daq_hardware = std::make_unique<daq::DaqHardware>(
@@ -342,7 +356,8 @@ int run(const Arguments& args) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "skillsynth-rt: %s: %s\n", args.robot.c_str(), e.what());
     return kExitBadInput;
-  } catch (const std::runtime_error& e) {  // a CAN interface that cannot be opened
+  } catch (
+      const std::runtime_error& e) {  // a CAN interface or a MuJoCo model that cannot be opened
     std::fprintf(stderr, "skillsynth-rt: hal %s: %s\n", args.hal.c_str(), e.what());
     return kExitFailed;
   }
@@ -356,7 +371,7 @@ int run(const Arguments& args) {
   rt::ExecutiveOptions exec_options;
   exec_options.mode = args.free_run ? rt::ClockMode::kFreeRun : rt::ClockMode::kRealTime;
   exec_options.period_ns = config.period_ns;
-  // The mock plant advances exactly one period per write, whatever the wall
+  // The mock plant (and the MuJoCo scene) advances exactly one period per write, whatever the wall
   // clock did: the controller must see the same grid, or wake-up jitter on a
   // loaded machine differentiates into false velocity-limit faults. The CAN
   // drives sample on SYNC, which goes out on the same grid. The DAQ boards
@@ -513,9 +528,13 @@ int main(int argc, char** argv) {
   app.add_option("--robot", args.robot, "robot description (YAML)")->capture_default_str();
   app.add_option("--hal", args.hal,
                  "hardware backend: mock (bench plant), can (the description's can: section) or "
-                 "daq (the Gifu Hand's comedi boards, the description's daq: section)")
+                 "daq (the Gifu Hand's comedi boards, the description's daq: section) or "
+                 "mujoco (the physics bench: the hand and two balls of --mujoco-model)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"mock", "daq", "can"}));
+      ->check(CLI::IsMember({"mock", "daq", "can", "mujoco"}));
+  app.add_option("--mujoco-model", args.mujoco_model,
+                 "--hal mujoco: the MJCF of `skillsynth physics-model` for this description")
+      ->capture_default_str();
   app.add_option("--source", args.source,
                  "setpoint source: dds (the comms thread on --domain) or reference (built-in; "
                  "implied by --reference)")

@@ -260,7 +260,7 @@ void CyclicExecutive::runCycle() noexcept {
   // compute time, so a cycle longer than a period overruns as on the clock.
   std::int64_t next_ns = deadline_ns + options_.period_ns;
   const std::int64_t done_ns = real_time ? monotonicNs() : deadline_ns + compute_ns;
-  pending_overrun_ = done_ns > next_ns;
+  pending_overrun_ = done_ns > next_ns && (real_time || options_.free_run_overruns);
   pending_late_ns_ = 0;
   if (pending_overrun_) {
     const std::int64_t missed = (done_ns - next_ns) / options_.period_ns + 1;

@@ -214,7 +214,7 @@ const BadCase kBadCases[] = {
   {"UnknownTopLevelKey", {{3, "rt_prority: 80"}},
    "test.yaml:3: rt_prority: unknown key (expected one of: name, period_ns, rt_priority, cpu, "
    "velocity_filter_hz, max_overshoot_rad, safety, actuator_defaults, actuators, joints, "
-   "couplings, homing_sequence, kinematics, can, daq)"},
+    "couplings, homing_sequence, kinematics, can, daq, physics)"},
   {"UnknownKeyInDefaults", {{12, "    count_per_rev: 512"}},
    "test.yaml:12: actuator_defaults.encoder.count_per_rev: unknown key (expected one of: "
    "counts_per_rev, gear_ratio, sign, offset_rad, counter_bits)"},

@@ -104,6 +104,24 @@ TEST(CyclicExecutive, ALateCycleIsAnOverrunAndItsMissedPeriodsAreSkipped) {
       << "the controller was told about the overrun";
 }
 
+TEST(CyclicExecutive, SimulatedTimeAloneWhenFreeRunOverrunsAreOff) {
+  // The physics bench: a slow cycle on a loaded host must not change the
+  // experiment (no overrun, no skipped simulated periods).
+  ExecutiveOptions o = Loop::freeRun();
+  o.free_run_overruns = false;
+  Loop loop(o);
+  loop.executive->runOnCallingThread(3);
+  const std::int64_t period = loop.config.period_ns;
+  const std::int64_t before_ns = loop.executive->stats().last_cycle_ns;
+  loop.hardware->injectLateCycle(2 * period + period / 2);
+  loop.executive->runOnCallingThread(2);
+  const ExecutiveStats& s = loop.executive->stats();
+  EXPECT_EQ(s.overruns, 0U);
+  EXPECT_EQ(s.skipped_periods, 0U);
+  EXPECT_EQ(s.last_cycle_ns, before_ns + 2 * period);
+  EXPECT_EQ(loop.controller->status().overruns, 0U);
+}
+
 TEST(CyclicExecutive, AFullStateRingDropsAndCountsSamples) {
   Loop loop(Loop::freeRun());
   const std::size_t capacity = decltype(loop.channels->states)::capacity();

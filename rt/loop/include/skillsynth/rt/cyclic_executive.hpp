@@ -82,6 +82,11 @@ struct ExecutiveOptions {
   std::uint32_t status_every_cycles = 10;  ///< StatusSnapshot decimation (>= 1)
   /// Free-run only: simulated time of cycle 0, ns; negative = CLOCK_MONOTONIC at loop start.
   std::int64_t free_run_start_ns = -1;
+  /// Free-run only: a cycle whose compute time exceeds a period overruns (the
+  /// default, so a bench run shows what the clock would). false: simulated
+  /// time alone counts, so a physics experiment gives the same result however
+  /// loaded the host is (the physics bench, host/physics/bench_run.hpp).
+  bool free_run_overruns = true;
   RtSetupOptions rt;            ///< the RT thread's steps (stack prefault, priority, CPU)
   bool rt_thread_setup = true;  ///< false: run the thread with default scheduling, no prefault
 };

@@ -1,0 +1,160 @@
+// The generated physics model: one source (the robot description), the
+// structure the issue asks for, and the model's sanity (balls at rest in the
+// held hand do not drift, contacts do not sink in).
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "skillsynth/hal/mujoco/mujoco_scene.hpp"
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/kinematics/kinematics_config.hpp"
+#include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/hand_mjcf.hpp"
+#include "skillsynth/host/physics/physics_config.hpp"
+
+namespace {
+
+namespace physics = skillsynth::host::physics;
+namespace mujoco = skillsynth::hal::mujoco;
+
+const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+
+std::string generated(const std::string& balls = {}) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  const auto kin = skillsynth::host::kinematics::loadRobotKinematics(kRobot);
+  const auto phys = physics::loadPhysicsConfig(kRobot);
+  return physics::generateHandMjcf(robot, kin, phys, balls);
+}
+
+TEST(PhysicsModel, CommittedModelIsTheGeneratorsOutput) {
+  // config/gifu_hand_mujoco.xml (what skillsynth-rt --hal mujoco loads) must
+  // not drift from the description it is generated from.
+  std::ifstream in(std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand_mujoco.xml");
+  std::stringstream s;
+  s << in.rdbuf();
+  // The generator names its source file in the header comment; compare the rest.
+  const std::string committed = s.str();
+  const std::string fresh = generated();
+  ASSERT_FALSE(committed.empty());
+  EXPECT_EQ(committed.substr(committed.find('\n')), fresh.substr(fresh.find('\n')))
+      << "regenerate: skillsynth physics-model -o config/gifu_hand_mujoco.xml";
+}
+
+TEST(PhysicsModel, SixteenActuatedJointsFourCoupledTwoBalls) {
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated(), "gifu");
+  const mjModel* m = scene.model();
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  int hinges = 0;
+  for (int j = 0; j < m->njnt; ++j) {
+    hinges += m->jnt_type[j] == mjJNT_HINGE ? 1 : 0;
+  }
+  EXPECT_EQ(hinges, 20);  // 16 actuated + 4 coupled distal joints
+  EXPECT_EQ(m->neq, 4);
+  for (int e = 0; e < m->neq; ++e) {
+    EXPECT_EQ(m->eq_type[e], mjEQ_JOINT);
+    EXPECT_DOUBLE_EQ(m->eq_data[static_cast<std::ptrdiff_t>(mjNEQDATA) * e + 1],
+                     1.0);  // ratio 1 (couplings:)
+  }
+  for (const auto& a : robot.actuators) {
+    const std::ptrdiff_t id = mj_name2id(m, mjOBJ_JOINT, a.name.c_str());
+    ASSERT_GE(id, 0) << a.name;
+    EXPECT_DOUBLE_EQ(m->jnt_range[2 * id], a.limits.position_min_rad) << a.name;
+    EXPECT_DOUBLE_EQ(m->jnt_range[2 * id + 1], a.limits.position_max_rad) << a.name;
+  }
+  // Armature from the trial: proximal / middle / distal.
+  EXPECT_DOUBLE_EQ(m->dof_armature[scene.dofAddress("index_prox")], 1e-3);
+  EXPECT_DOUBLE_EQ(m->dof_armature[scene.dofAddress("index_mid")], 7e-4);
+  EXPECT_DOUBLE_EQ(m->dof_armature[scene.dofAddress("index_dist")], 3e-4);
+  EXPECT_NEAR(scene.ballRadiusM(0), 0.0125, 1e-12);
+  EXPECT_NEAR(scene.ballRadiusM(1), 0.0125, 1e-12);
+}
+
+TEST(PhysicsModel, BallKindsComeFromTheConfig) {
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated("large_metal"), "gifu");
+  EXPECT_NEAR(scene.ballRadiusM(0), 0.015, 1e-12);
+  EXPECT_THROW((void)generated("glass"), std::out_of_range);
+}
+
+TEST(PhysicsModel, DistalJointFollowsMiddleJoint) {
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated(), "gifu");
+  scene.reset({mujoco::Vec3{0.016, 0.0, 0.0005}, mujoco::Vec3{-0.016, 0.0, 0.0005}});
+  mjData* d = scene.data();
+  const int mid = scene.dofAddress("middle_mid");
+  for (int i = 0; i < 500; ++i) {
+    d->qfrc_applied[mid] = 0.05;  // push the middle joint only
+    ASSERT_TRUE(scene.step());
+  }
+  const double q_mid = d->qpos[scene.qposAddress("middle_mid")];
+  const double q_dist = d->qpos[scene.qposAddress("middle_dist")];
+  EXPECT_GT(q_mid, 0.3);
+  EXPECT_NEAR(q_dist, q_mid, 0.01);
+}
+
+TEST(PhysicsModel, PalmFrameBallsStartOnThePalm) {
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated(), "gifu");
+  scene.reset({mujoco::Vec3{0.016, 0.01, 0.0}, mujoco::Vec3{-0.016, -0.01, 0.0}});
+  const mujoco::Vec3 a = scene.ballInPalm(0);
+  EXPECT_NEAR(a[0], 0.016, 1e-9);
+  EXPECT_NEAR(a[1], 0.01, 1e-9);
+  EXPECT_NEAR(a[2], 0.0125, 1e-9);  // resting on the palm surface
+}
+
+TEST(PhysicsModel, BadConfigNamesFileAndLine) {
+  const std::string path = ::testing::TempDir() + "/bad_physics.yaml";
+  std::ofstream(path) << "name: x\nphysics:\n  timestep_s: 0.001\n  hand_tilt_deg: 15\n";
+  try {
+    (void)physics::loadPhysicsConfig(path);
+    FAIL() << "expected an InputError";
+  } catch (const skillsynth::host::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_physics.yaml:4: physics.hand_tilt_deg: unknown key"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// Model sanity (issue 16): the RT controller holds the rest posture; the
+// balls roll against the fingers and must then stay put.
+TEST(PhysicsModel, BallsAtRestInTheHeldHandDoNotDrift) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  physics::ActuatorTape hold;
+  hold.rate_hz = 30.0;
+  skillsynth::hal::JointVector q{};
+  for (std::size_t i = 0; i < model.robot.actuators.size(); ++i) {
+    const std::string& n = model.robot.actuators[i].name;
+    q[i] = (n.ends_with("_prox") || n.ends_with("_mid")) && !n.starts_with("thumb") ? 0.6 : 0.0;
+  }
+  hold.samples.assign(30, q);
+  physics::RunOptions options;
+  options.settle_s = 3.0;  // the balls roll from the palm centre to the fingers
+  options.seconds = 10.0;
+  const physics::RunResult r = physics::runBench(model, hold, physics::RunConditions{}, options);
+  ASSERT_FALSE(r.diverged);
+  ASSERT_EQ(r.fault, "none");
+  ASSERT_FALSE(r.trace.empty());
+  const physics::BallSample* first = nullptr;
+  for (const auto& s : r.trace) {
+    if (s.t_s >= 0.0 && first == nullptr) {
+      first = &s;
+    }
+  }
+  ASSERT_NE(first, nullptr);
+  const physics::BallSample& last = r.trace.back();
+  EXPECT_GT(last.t_s, 9.9);
+  const auto dist = [](const mujoco::Vec3& u, const mujoco::Vec3& v) {
+    return std::hypot(u[0] - v[0], u[1] - v[1], u[2] - v[2]);
+  };
+  EXPECT_LT(dist(first->a, last.a), 1e-3);
+  EXPECT_LT(dist(first->b, last.b), 1e-3);
+  // They rest in the hand: on the palm, towards the fingers, apart.
+  EXPECT_NEAR(last.a[2], 0.0125, 1e-3);
+  EXPECT_GT(last.a[1], 0.01);
+  EXPECT_LT(r.max_penetration_m, 2e-3);
+}
+
+}  // namespace

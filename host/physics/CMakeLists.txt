@@ -1,9 +1,11 @@
 # skillsynth_host_physics: the physics bench's host side: the MJCF model from
-# the robot description and the bench runner.
+# the robot description, the swap detector, the bench runner and its suite,
+# the keyframe tape and its search.
 add_library(skillsynth_host_physics STATIC
   src/bench_run.cpp
   src/hand_mjcf.cpp
   src/physics_config.cpp
+  src/swap_detector.cpp
 )
 target_include_directories(skillsynth_host_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_physics PUBLIC skillsynth_host_common skillsynth_host_kinematics

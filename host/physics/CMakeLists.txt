@@ -4,12 +4,15 @@
 add_library(skillsynth_host_physics STATIC
   src/bench_run.cpp
   src/hand_mjcf.cpp
+  src/keyframe_tape.cpp
   src/physics_config.cpp
   src/swap_detector.cpp
+  src/swap_search.cpp
+  src/swap_suite.cpp
 )
 target_include_directories(skillsynth_host_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_physics PUBLIC skillsynth_host_common skillsynth_host_kinematics
-  skillsynth_host_traj skillsynth_hal skillsynth_hal_mujoco
+  skillsynth_host_traj skillsynth_host_learn skillsynth_hal skillsynth_hal_mujoco
   # the bench runs the RT controller at simulated time (bench_run.hpp says why)
   skillsynth_rt_loop PRIVATE yaml-cpp)
 skillsynth_target(skillsynth_host_physics)

@@ -68,4 +68,74 @@ TEST_F(PhysicsCli, SkillsynthRtNamesAMissingModel) {
   EXPECT_NE(r.err.find("none.xml"), std::string::npos) << r.err;
 }
 
+TEST_F(PhysicsCli, SwapBenchShortFormJsonAndTrace) {
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const CommandResult r =
+      run("swap-bench " + path("demo.csv") + " --speedup 2.5 --nominal --seconds 3 --trace " +
+          path("trace.csv") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("swaps"));
+  ASSERT_TRUE(j.contains("drops"));
+  ASSERT_EQ(j.at("conditions").size(), 1U);
+  const auto& c = j.at("conditions").at(0);
+  EXPECT_EQ(c.at("condition"), "speedup_2.5");
+  EXPECT_EQ(c.at("runs"), 1);
+  EXPECT_EQ(c.at("swaps"), j.at("swaps"));
+  EXPECT_GT(j.at("simulated_s").get<double>(), 1.0);
+  // The trace: t,a_x..b_z in the palm frame at 100 Hz from the tape's start.
+  std::ifstream in(path("trace.csv"));
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,a_x,a_y,a_z,b_x,b_y,b_z");
+  std::string first;
+  std::string second;
+  std::getline(in, first);
+  std::getline(in, second);
+  double t0 = 0;
+  double t1 = 0;
+  double v[6] = {};
+  ASSERT_EQ(std::sscanf(first.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t0, &v[0], &v[1], &v[2],
+                        &v[3], &v[4], &v[5]),
+            7);
+  ASSERT_EQ(std::sscanf(second.c_str(), "%lf", &t1), 1);
+  EXPECT_NEAR(t1 - t0, 0.01, 1e-6);
+  EXPECT_GE(t0, 0.0);
+  // Both balls on the hand at the start, a ball's radius (12.5 mm) above
+  // the palm or resting higher on the fingers, and not inside each other.
+  EXPECT_GT(v[2], 0.010);
+  EXPECT_GT(v[5], 0.010);
+  EXPECT_GT(std::hypot(v[0] - v[3], v[1] - v[4], v[2] - v[5]), 0.024);
+}
+
+TEST_F(PhysicsCli, SwapBenchRefusesBadInput) {
+  const CommandResult missing = run("swap-bench " + path("none.csv") + " --nominal --seconds 1");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("none.csv"), std::string::npos) << missing.err;
+  const std::string bad = write("bad.csv", "t,index_prox_deg,wrist_deg\n0,1,2\n0.0333,1,2\n");
+  const CommandResult unknown = run("swap-bench " + bad + " --nominal --seconds 1");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("wrist_deg"), std::string::npos) << unknown.err;
+  EXPECT_EQ(run("swap-bench " + bad + " --suite 99").status, 2);
+}
+
+TEST_F(PhysicsCli, SwapSearchWritesAThirtyHertzTapeThatCanBeResumed) {
+  // One CMA-ES generation (the budget rounds up to a whole population).
+  const CommandResult r =
+      run("swap-search -o " + path("tape.csv") + " --budget 2 --periods 1 --seed 3 --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;  // 1: no clean swap in one generation
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j.at("evaluations").get<long>(), 2);
+  EXPECT_EQ(j.at("found").get<bool>(), r.status == 0);
+  EXPECT_NE(r.err.find("swap-search: generation 1,"), std::string::npos) << r.err;
+  const skillsynth::host::Recording tape = skillsynth::host::readRecording(path("tape.csv"));
+  EXPECT_EQ(tape.sampleCount(), 225U);
+  EXPECT_EQ(tape.jointCount(), 16U);
+  EXPECT_NEAR(tape.t_s[1] - tape.t_s[0], 1.0 / 30.0, 1e-9);
+  const CommandResult again = run("swap-search -o " + path("again.csv") + " --from " +
+                                  path("tape.csv") + " --budget 2 --periods 1 --json");
+  ASSERT_TRUE(again.status == 0 || again.status == 1) << again.err;
+  EXPECT_EQ(run("swap-search -o " + path("x.csv") + " --from " + path("none.csv")).status, 2);
+}
+
 }  // namespace

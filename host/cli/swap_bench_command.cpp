@@ -1,0 +1,209 @@
+// `skillsynth swap-bench TAPE [--speedup A] [--seconds S] [--suite N|--nominal]
+// [--trace FILE.csv] [--json]`: the study's experiments on the physics bench
+// (host/physics/swap_suite.hpp). Without --speedup: the raw tape looped,
+// smoothed without kicks, smoothed with kicks and the speed-up sweep, each
+// over the suite; with --speedup A only condition 3 (smoothing + kicks) at A.
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "skillsynth/base/atomic_file.hpp"
+#include "skillsynth/hal/config_error.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/swap_suite.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+namespace physics = host::physics;
+
+struct SwapBenchOptions {
+  std::string tape;
+  std::string robot = "config/gifu_hand.yaml";
+  double speedup = 0.0;  // 0: the whole study
+  double seconds = 60.0;
+  int suite = 14;
+  bool nominal = false;
+  int seeds = 5;
+  std::vector<double> alphas{1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
+  std::string trace;
+  bool json = false;
+};
+
+std::string traceCsv(const std::vector<physics::BallSample>& trace) {
+  std::ostringstream out;
+  out << "t,a_x,a_y,a_z,b_x,b_y,b_z\n";
+  char line[256];
+  for (const physics::BallSample& s : trace) {
+    if (s.t_s < 0.0) {
+      continue;  // settling before the tape starts
+    }
+    std::snprintf(line, sizeof line, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t_s, s.a[0], s.a[1],
+                  s.a[2], s.b[0], s.b[1], s.b[2]);
+    out << line;
+  }
+  return out.str();
+}
+
+nlohmann::json conditionJson(const physics::ConditionScore& c) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const physics::RunScore& r : c.runs) {
+    runs.push_back({{"perturbation", r.perturbation},
+                    {"seed", r.seed},
+                    {"swaps", r.count.swaps},
+                    {"reverse_swaps", r.count.reverse_swaps},
+                    {"net_turn_rad", r.count.net_turn_rad},
+                    {"dropped", r.count.dropped},
+                    {"drop_t_s", r.count.dropped ? nlohmann::json(r.count.drop_t_s) : nullptr},
+                    {"swaps_per_minute", r.count.swaps_per_minute},
+                    {"mean_swap_period_s", r.count.mean_period_s},
+                    {"tracking_rms_rad", r.run.tracking_rms_rad},
+                    {"tracking_max_rad", r.run.tracking_max_rad},
+                    {"max_penetration_m", r.run.max_penetration_m},
+                    {"state", r.run.final_state},
+                    {"diverged", r.run.diverged},
+                    {"fault", r.run.fault}});
+  }
+  return {{"condition", c.condition},
+          {"swaps", c.swaps},
+          {"drops", c.drops},
+          {"runs", c.runs.size()},
+          {"clean_runs", c.clean_runs},
+          {"clean_fraction",
+           c.runs.empty() ? 0.0
+                          : static_cast<double>(c.clean_runs) / static_cast<double>(c.runs.size())},
+          {"perturbations", c.perturbations},
+          {"clean_perturbations", c.clean_perturbations},
+          {"swaps_per_minute", c.swaps_per_minute},
+          {"tracking_rms_rad", c.tracking_rms_rad},
+          {"tracking_max_rad", c.tracking_max_rad},
+          {"simulated_s", c.simulated_s},
+          {"wall_s", c.wall_s},
+          {"cpu_s", c.cpu_s},
+          {"per_run", runs}};
+}
+
+int run(const SwapBenchOptions& o) {
+  physics::BenchModel model;
+  host::Recording tape;
+  std::vector<physics::TapeCondition> conditions;
+  std::vector<physics::Perturbation> suite;
+  try {
+    model = physics::loadBenchModel(o.robot);
+    tape = host::readRecording(o.tape);
+    (void)physics::actuatorTape(tape, model.robot, o.tape);  // every column an actuator
+    conditions = o.speedup > 0.0
+                     ? std::vector<physics::TapeCondition>{physics::preparedCondition(o.speedup)}
+                     : physics::studyConditions(o.alphas);
+    suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
+  } catch (const hal::ConfigError& e) {
+    std::cerr << "swap-bench: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const host::InputError& e) {
+    std::cerr << "swap-bench: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swap-bench: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  physics::RunOptions run_options;
+  run_options.seconds = o.seconds;
+  const int seeds = o.nominal ? 1 : o.seeds;
+  nlohmann::json out;
+  out["tape"] = o.tape;
+  out["seconds"] = o.seconds;
+  out["seeds"] = seeds;
+  out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
+  nlohmann::json per_condition = nlohmann::json::array();
+  int swaps = 0;
+  int drops = 0;
+  double simulated = 0.0;
+  double wall = 0.0;
+  double cpu = 0.0;
+  bool trace_written = false;
+  for (const physics::TapeCondition& c : conditions) {
+    physics::ConditionScore score;
+    try {
+      const physics::ActuatorTape prepared = physics::prepareForBench(tape, o.tape, c, model.robot);
+      score = physics::scoreCondition(model, prepared, c.name, suite, seeds, run_options,
+                                      !o.trace.empty() && !trace_written);
+    } catch (const host::InputError& e) {
+      std::cerr << "swap-bench: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "swap-bench: " << c.name << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (!o.trace.empty() && !trace_written && !score.runs.empty()) {
+      base::writeFileAtomically(o.trace, traceCsv(score.runs.front().run.trace));
+      trace_written = true;
+    }
+    std::fprintf(stderr,
+                 "swap-bench: %-16s swaps %4d  drops %3d  clean %3d/%zu runs, %2d/%d "
+                 "perturbations  %.1f swaps/min  tracking rms %.2f mrad  (%.0f s simulated in "
+                 "%.1f s wall, %.1f s CPU: %.1fx real time on the CPU)\n",
+                 c.name.c_str(), score.swaps, score.drops, score.clean_runs, score.runs.size(),
+                 score.clean_perturbations, score.perturbations, score.swaps_per_minute,
+                 score.tracking_rms_rad * 1e3, score.simulated_s, score.wall_s, score.cpu_s,
+                 score.cpu_s > 0 ? score.simulated_s / score.cpu_s : 0.0);
+    swaps += score.swaps;
+    drops += score.drops;
+    simulated += score.simulated_s;
+    wall += score.wall_s;
+    cpu += score.cpu_s;
+    per_condition.push_back(conditionJson(score));
+  }
+  out["swaps"] = swaps;
+  out["drops"] = drops;
+  out["conditions"] = per_condition;
+  out["simulated_s"] = simulated;
+  out["wall_s"] = wall;
+  out["cpu_s"] = cpu;
+  out["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
+  out["cpu_real_time_factor"] = cpu > 0 ? simulated / cpu : 0.0;
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  }
+  return kExitOk;
+}
+
+const CommandRegistration kRegistration{
+    "swap-bench",
+    "run a ball-swap tape on the physics bench (MuJoCo hand, the RT controller at simulated time)",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<SwapBenchOptions>();
+      sub.add_option("tape", o->tape, "recording CSV of the swap (a 30 Hz operator-like tape)")
+          ->required();
+      sub.add_option("--robot", o->robot, "robot description with physics:")->capture_default_str();
+      sub.add_option("--speedup", o->speedup,
+                     "run only condition 3 (smoothing + kicks) at this speed-up alpha")
+          ->check(CLI::Range(0.05, 20.0));
+      sub.add_option("--seconds", o->seconds, "simulated seconds per run")
+          ->capture_default_str()
+          ->check(CLI::Range(0.5, 3600.0));
+      auto* suite = sub.add_option("--suite", o->suite, "perturbations of the randomisation suite")
+                        ->capture_default_str()
+                        ->check(CLI::Range(1, physics::kMaxSuite));
+      sub.add_flag("--nominal", o->nominal, "only the unperturbed condition (one seed)")
+          ->excludes(suite);
+      sub.add_option("--seeds", o->seeds, "seeds per perturbation")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 100));
+      sub.add_option("--alphas", o->alphas, "speed-ups of the sweep")->delimiter(',');
+      sub.add_option("--trace", o->trace,
+                     "write the first run's ball centres (palm frame, 100 Hz) as CSV "
+                     "t,a_x,a_y,a_z,b_x,b_y,b_z in m");
+      sub.add_flag("--json", o->json, "print the results as one JSON object");
+      return [o]() { return run(*o); };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

@@ -1,0 +1,86 @@
+#pragma once
+// The randomisation suite of the swap bench and the study's conditions
+// (issue 16): each condition is the tape prepared one way (host/traj
+// prepare), run over the suite's perturbations, each with several seeds, and
+// scored by the swap detector. Non-RT host code.
+
+#include <string>
+#include <vector>
+
+#include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/swap_detector.hpp"
+#include "skillsynth/host/recording.hpp"
+#include "skillsynth/host/traj/prepare.hpp"
+
+namespace skillsynth::host::physics {
+
+/// One perturbation of the nominal scene, with a name for the table.
+struct Perturbation {
+  std::string name;
+  RunConditions conditions;
+};
+
+/// The nominal condition alone.
+[[nodiscard]] std::vector<Perturbation> nominalSuite();
+/// `count` perturbations (1..kMaxSuite): initial ball positions, the study's
+/// other balls, ball size, mass and friction, hand tilt +-3 deg, PD gains
+/// +-20 %, in a fixed order, so suite N is the first N of suite N + 1.
+/// `variant` > 0 gives a second, different suite of the same kinds (shifted
+/// magnitudes and directions), for judging on conditions an optimiser never
+/// saw. Throws std::invalid_argument outside 1..kMaxSuite.
+[[nodiscard]] std::vector<Perturbation> perturbationSuite(int count, int variant = 0);
+inline constexpr int kMaxSuite = 16;
+
+/// How a condition prepares the tape.
+struct TapeCondition {
+  std::string name;  ///< "raw", "smooth_no_kicks", "smooth_kicks", "speedup_2.5", ...
+  traj::PrepareOptions prepare;
+};
+
+/// The study's conditions: raw looped, smoothed without kicks, smoothed with
+/// kicks, then the speed-up sweep at `alphas`.
+[[nodiscard]] std::vector<TapeCondition> studyConditions(const std::vector<double>& alphas);
+/// Condition 3 (smoothing + kicks) at speed-up `alpha`.
+[[nodiscard]] TapeCondition preparedCondition(double alpha);
+
+/// The tape of one condition, ready to play. Throws InputError as prepare.
+[[nodiscard]] ActuatorTape prepareForBench(const Recording& tape, const std::string& name,
+                                           const TapeCondition& condition,
+                                           const hal::RobotConfig& robot);
+
+struct RunScore {
+  std::string perturbation;
+  std::uint64_t seed = 0;
+  SwapCount count;
+  RunResult run;  ///< without its trace unless kept
+  [[nodiscard]] bool clean() const {
+    return !count.dropped && run.fault == "none" && !run.diverged;
+  }
+};
+
+struct ConditionScore {
+  std::string condition;
+  std::vector<RunScore> runs;
+  int swaps = 0;
+  int drops = 0;
+  int clean_runs = 0;
+  double swaps_per_minute = 0.0;  ///< mean over the runs
+  double tracking_rms_rad = 0.0;  ///< mean over the runs
+  double tracking_max_rad = 0.0;  ///< worst over the runs
+  /// Perturbations whose every seed was clean.
+  int clean_perturbations = 0;
+  int perturbations = 0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+};
+
+/// Runs one prepared tape over a suite x seeds. `keep_trace_of_first`
+/// keeps the first run's trace (for --trace).
+[[nodiscard]] ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
+                                            const std::string& condition_name,
+                                            const std::vector<Perturbation>& suite, int seeds,
+                                            const RunOptions& options,
+                                            bool keep_trace_of_first = false);
+
+}  // namespace skillsynth::host::physics

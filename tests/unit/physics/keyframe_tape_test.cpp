@@ -1,0 +1,89 @@
+// The keyframe tape of swap-search: a 30 Hz loop whose kicks are the ones
+// prepare finds, and whose parameters reach the tape.
+
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/traj/kicks.hpp"
+
+namespace {
+
+namespace physics = skillsynth::host::physics;
+
+const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(KeyframeTape, ThirtyHertzLoopWithEveryActuator) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  const auto rec = physics::keyframeTape(physics::initialKeyframes(), 7.5, robot, "test");
+  EXPECT_EQ(rec.sampleCount(), 225U);
+  EXPECT_EQ(rec.jointCount(), 16U);
+  EXPECT_EQ(rec.columns[5], "index_prox_deg");
+  EXPECT_NEAR(rec.t_s[1], 1.0 / 30.0, 1e-12);
+  const auto rad = skillsynth::host::valuesRad(rec);
+  // The thumb holds 0; the loop wraps without a jump on the smooth joints.
+  EXPECT_DOUBLE_EQ(rad.col(0).cwiseAbs().maxCoeff(), 0.0);
+  const Eigen::Index last = rad.rows() - 1;
+  EXPECT_LT(std::abs(rad(last, 6) - rad(0, 6)), 3.0 * kDeg);  // index_mid, no kick
+}
+
+TEST(KeyframeTape, KicksAreWhatPrepareDetects) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  Eigen::VectorXd x = physics::initialKeyframes();
+  x[physics::KeyframeLayout::kickAmplitude(2)] = 0.15;  // ring_prox
+  x[physics::KeyframeLayout::kickInstant(2)] = 0.4;     // 3.0 s into 7.5 s
+  x[physics::KeyframeLayout::kickAmplitude(0)] = 0.02;  // below the threshold: no kick
+  x[physics::KeyframeLayout::kickAmplitude(1)] = -0.12;
+  x[physics::KeyframeLayout::kickInstant(1)] = 0.8;
+  x[physics::KeyframeLayout::kickAmplitude(3)] = 0.0;
+  const auto rec = physics::keyframeTape(x, 7.5, robot, "test");
+  skillsynth::host::traj::KickDetection detection;
+  detection.threshold_rad = 4.5 * kDeg;  // prepare's default
+  detection.rate_hz = 30.0;
+  const auto kicks =
+      skillsynth::host::traj::detectKicks(skillsynth::host::valuesRad(rec), detection);
+  ASSERT_EQ(kicks.size(), 2U);
+  EXPECT_EQ(rec.columns[static_cast<std::size_t>(kicks[0].joint)], "ring_prox_deg");
+  EXPECT_EQ(kicks[0].sample, 90);  // 0.4 x 225
+  EXPECT_NEAR(kicks[0].amplitudeRad(), 0.15, 0.02);
+  EXPECT_EQ(rec.columns[static_cast<std::size_t>(kicks[1].joint)], "middle_prox_deg");
+  EXPECT_NEAR(kicks[1].amplitudeRad(), -0.12, 0.02);
+}
+
+TEST(KeyframeTape, KeyframeAnglesAndTimingReachTheTape) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  Eigen::VectorXd x = physics::initialKeyframes();
+  for (int j = 0; j < physics::kKicks; ++j) {
+    x[physics::KeyframeLayout::kickAmplitude(j)] = 0.0;
+  }
+  x[physics::KeyframeLayout::angle(2, 8)] = 1.2;  // ring_mid at keyframe 2
+  x[physics::KeyframeLayout::timing(2)] = 0.2;    // at (2 + 0.2) x 7.5 / 4 = 4.125 s
+  const auto rad = skillsynth::host::valuesRad(physics::keyframeTape(x, 7.5, robot, "test"));
+  // Spline through the keyframe: at its time (sample 123.75) the angle is the keyframe's.
+  EXPECT_NEAR(0.25 * rad(123, 12) + 0.75 * rad(124, 12), 1.2, 0.01);
+  EXPECT_THROW((void)physics::keyframeTape(Eigen::VectorXd::Zero(3), 7.5, robot, "t"),
+               std::invalid_argument);
+}
+
+TEST(KeyframeTape, ParametersTravelInTheTapeAndBack) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  Eigen::VectorXd x = physics::initialKeyframes();
+  x[7] = 0.123456789012345;
+  const auto rec = physics::keyframeTape(x, 7.5, robot, "test");
+  const std::string path = ::testing::TempDir() + "/keyframe_params.csv";
+  skillsynth::host::writeRecording(path, rec);
+  const Eigen::VectorXd back = physics::keyframeParams(skillsynth::host::readRecording(path), path);
+  ASSERT_EQ(back.size(), x.size());
+  EXPECT_EQ((back - x).cwiseAbs().maxCoeff(), 0.0);
+  skillsynth::host::Recording plain = rec;
+  plain.comments.clear();
+  EXPECT_THROW((void)physics::keyframeParams(plain, "plain.csv"), skillsynth::host::InputError);
+}
+
+}  // namespace

@@ -300,7 +300,12 @@ dds::LatencyFigures applyLatency(const std::vector<dds::State>& states, std::uin
 TEST_F(StreamOwnerTest, FloodFromASecondWriterDoesNotStarveTheOwner) {
   ASSERT_NO_FATAL_FAILURE(startController(126));
   ASSERT_NO_FATAL_FAILURE(startSecondHost());
-  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).accepted);
+  {
+    const dds::CommandResult enable = command(skillsynth_proto_COMMAND_ENABLE);
+    ASSERT_TRUE(enable.accepted) << "delivered " << enable.delivered << ", acknowledged "
+                                 << enable.acknowledged << ", reason '" << enable.reason
+                                 << "', judged in state " << int{enable.judged_in_state};
+  }
   const auto before = waitStatus([](const dds::Status&) { return true; }, kWait);
   ASSERT_TRUE(before);
   constexpr double kOwnerHz = 50.0;

@@ -108,6 +108,16 @@ TEST_F(PhysicsCli, SwapBenchShortFormJsonAndTrace) {
   EXPECT_GT(std::hypot(v[0] - v[3], v[1] - v[4], v[2] - v[5]), 0.024);
 }
 
+TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeTheBenchPlays) {
+  const std::string tape = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_seed1.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(tape);
+  EXPECT_EQ(rec.sampleCount(), 225U);  // 7.5 s at 30 Hz
+  EXPECT_EQ(rec.jointCount(), 16U);
+  const CommandResult r = run("swap-bench " + tape + " --speedup 1 --nominal --seconds 2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("conditions").size(), 1U);
+}
+
 TEST_F(PhysicsCli, SwapBenchRefusesBadInput) {
   const CommandResult missing = run("swap-bench " + path("none.csv") + " --nominal --seconds 1");
   EXPECT_EQ(missing.status, 2);

@@ -137,14 +137,15 @@ class Session {
     consumeRobotId(in, sample.robot_id);
     sample.sequence_number = in.ConsumeIntegral<std::uint64_t>();
     sample.stamp_ns = in.ConsumeIntegral<std::int64_t>();
-    sample.kind = in.ConsumeBool() ? in.ConsumeIntegralInRange<std::uint8_t>(0, 4)
+    constexpr auto kLast = static_cast<std::uint8_t>(rt::kLastCommandKind);
+    sample.kind = in.ConsumeBool() ? in.ConsumeIntegralInRange<std::uint8_t>(0, kLast)
                                    : in.ConsumeIntegral<std::uint8_t>();
     rt::Command command;
     if (!rt::wire::addressesRobot(sample.robot_id, fixture().config.name) ||
         !rt::wire::fromWire(sample, command) || command.sequence == 0) {
       return;  // the comms thread drops these
     }
-    SKILLSYNTH_FUZZ_CHECK(static_cast<unsigned>(command.kind) <= 4U);
+    SKILLSYNTH_FUZZ_CHECK(command.kind <= rt::kLastCommandKind);
     controller_.applyCommand(command);
     SKILLSYNTH_FUZZ_CHECK(controller_.status().last_command_sequence == command.sequence);
   }
@@ -197,8 +198,11 @@ class Session {
   void checkOutputs(const hal::OutputFrame& outputs, const rt::StateSample& state) {
     const hal::RobotConfig& c = fixture().config;
     SKILLSYNTH_FUZZ_CHECK(outputs.actuator_count == c.actuators.size());
-    const bool active =
-        state.state == rt::SafetyState::kEnabled || state.state == rt::SafetyState::kHold;
+    // Outputs are driven only in the states that move or hold the joints
+    // (homing moves them through the same PD); everywhere else they are 0.
+    const bool active = state.state == rt::SafetyState::kEnabled ||
+                        state.state == rt::SafetyState::kHold ||
+                        state.state == rt::SafetyState::kHoming;
     for (std::size_t i = 0; i < c.actuators.size(); ++i) {
       const double u = outputs.output[i];
       SKILLSYNTH_FUZZ_CHECK(std::isfinite(u));

@@ -41,6 +41,8 @@ enum class CommandKind : std::uint8_t {
   kReset = 4,
   kHome = 5,  ///< DISABLED -> HOMING for the joints of joint_mask
 };
+/// The highest CommandKind (what a wire value is checked against).
+inline constexpr CommandKind kLastCommandKind = CommandKind::kHome;
 
 struct Command {
   CommandKind kind = CommandKind::kDisable;

@@ -67,6 +67,11 @@ int runRecord(const RecordOptions& o) {
   // Wall bound: the stream may never start (controller stopped).
   const std::int64_t give_up_ns =
       host::dds::monotonicNs() + duration_ns + static_cast<std::int64_t>(o.wait_s * 1e9);
+  // The recorded field of each state sample, chosen once.
+  using Field = decltype(&host::dds::State::setpoint_rad);
+  const Field signal = o.signal == "measured"    ? &host::dds::State::position_rad
+                       : o.signal == "reference" ? &host::dds::State::reference_rad
+                                                 : &host::dds::State::setpoint_rad;
   std::vector<host::dds::State> batch;
   std::vector<double> row(names.size());
   bool done = false;
@@ -91,9 +96,7 @@ int runRecord(const RecordOptions& o) {
         break;
       }
       last_cycle = s.cycle;
-      const double* q = o.signal == "measured"    ? s.position_rad
-                        : o.signal == "reference" ? s.reference_rad
-                                                  : s.setpoint_rad;
+      const double* q = s.*signal;
       row.assign(q, q + names.size());
       grid.add(t, row);
     }

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "../../support/daq_plant_boards.hpp"
 #include "../../support/without_homing.hpp"
 #include "skillsynth/drivers/daq/daq_config_loader.hpp"
 #include "skillsynth/drivers/daq/daq_hardware.hpp"
@@ -34,51 +35,22 @@ hal::RobotConfig gifuRobot() {
       std::filesystem::path(src != nullptr ? src : ".") / "config" / "gifu_hand.yaml"));
 }
 
-// The plant's simulated time as the driver's sampling clock.
-class PlantClock final : public SampleClock {
- public:
-  [[nodiscard]] std::uint64_t nowNs() const noexcept override { return stamp_ns; }
-  std::uint64_t stamp_ns = 0;
-};
-
 class DaqLoopRig {
  public:
   static constexpr std::int64_t kStartNs = 1'000'000'000;
 
   DaqLoopRig()
-      : robot_(gifuRobot()),
-        config_(loadDaqConfig(robot_)),
-        boards_(fake::fakeBoardsFor(config_, robot_)),
-        plant_(std::make_unique<hal::mock::MockHardware>(robot_, hal::mock::MockOptions{})),
-        hw_(std::make_unique<DaqHardware>(robot_, config_, boards_.opener(),
-                                          DaqHardwareOptions{false, &clock_})),
-        controller_(std::make_unique<rt::Controller>(robot_, rt::ControllerOptions{})),
+      : rig_(gifuRobot()),
+        controller_(std::make_unique<rt::Controller>(rig_.robot(), rt::ControllerOptions{})),
         channels_(std::make_unique<rt::ControllerChannels>()) {
-    for (auto& b : boards_.boards) {
-      b->keepHistory(false);
-    }
-    plant_->start();
-    feedInputs();
-    // The D/A board's writes step the plant one period, as the amplifiers
-    // and motors would during the cycle.
-    boards_.board(config_.dac[0].device).onWriteList([this](fake::FakeBoard& dac) {
-      hal::OutputFrame volts;
-      volts.actuator_count = robot_.actuators.size();
-      for (std::size_t a = 0; a < volts.actuator_count; ++a) {
-        volts.output[a] = toPhysical(hw_->ranges().dac[a],
-                                     dac.output(config_.dac[a].subdevice, config_.dac[a].channel));
-      }
-      (void)plant_->writeFromRt(volts);
-      writes_ += 1;
-      feedInputs();
-    });
-    hw_->start();
+    rig_.hw().start();
     rt::ExecutiveOptions options;
     options.mode = rt::ClockMode::kFreeRun;
-    options.period_ns = robot_.period_ns;
+    options.period_ns = rig_.robot().period_ns;
     options.status_every_cycles = 1;
     options.free_run_start_ns = kStartNs;
-    executive_ = std::make_unique<rt::CyclicExecutive>(*controller_, *hw_, *channels_, options);
+    executive_ =
+        std::make_unique<rt::CyclicExecutive>(*controller_, rig_.hw(), *channels_, options);
   }
 
   void cycles(int n, const hal::JointVector& target) {
@@ -87,7 +59,7 @@ class DaqLoopRig {
         setpoint_.sequence += 1;
         setpoint_.stamp_ns = nextCycleNs();
         setpoint_.mode = rt::SetpointMode::kPosition;
-        setpoint_.joint_count = static_cast<std::uint32_t>(robot_.actuators.size());
+        setpoint_.joint_count = static_cast<std::uint32_t>(rig_.robot().actuators.size());
         setpoint_.position_rad = target;
         channels_->setpoints.write(setpoint_);
       }
@@ -102,46 +74,28 @@ class DaqLoopRig {
     ASSERT_TRUE(channels_->commands.tryPush(rt::Command{kind, ++command_sequence_}));
   }
   [[nodiscard]] std::int64_t nextCycleNs() const {
-    return executive_->stats().cycles == 0 ? kStartNs
-                                           : executive_->stats().last_cycle_ns + robot_.period_ns;
+    return executive_->stats().cycles == 0
+               ? kStartNs
+               : executive_->stats().last_cycle_ns + rig_.robot().period_ns;
   }
 
-  const hal::RobotConfig& robot() const { return robot_; }
-  const DaqConfig& config() const { return config_; }
-  fake::FakeBoard& board(std::size_t d) { return boards_.board(d); }
-  hal::mock::MockHardware& plant() { return *plant_; }
-  DaqHardware& hw() { return *hw_; }
+  const hal::RobotConfig& robot() const { return rig_.robot(); }
+  const DaqConfig& config() const { return rig_.config(); }
+  fake::FakeBoard& board(std::size_t d) { return rig_.board(d); }
+  hal::mock::MockHardware& plant() { return rig_.plant(); }
+  DaqHardware& hw() { return rig_.hw(); }
   const rt::StateSample& last() const { return last_; }
   const rt::StatusSnapshot& status() const { return controller_->status(); }
-  [[nodiscard]] std::size_t plantSteps() const { return writes_; }
+  [[nodiscard]] std::size_t plantSteps() const { return rig_.plantSteps(); }
 
  private:
-  void feedInputs() {
-    hal::SensorFrame frame;
-    (void)plant_->readFromRt(frame);
-    clock_.stamp_ns = frame.stamp_ns;
-    for (std::size_t a = 0; a < robot_.actuators.size(); ++a) {
-      const ChannelRef& c = config_.counters[a];
-      boards_.board(c.device).setInput(c.subdevice, c.channel, frame.encoder_counts[a]);
-      const ChannelRef& i = config_.adc[a];
-      boards_.board(i.device).setInput(i.subdevice, i.channel,
-                                       static_cast<std::uint32_t>(frame.adc_codes[a]));
-    }
-  }
-
-  PlantClock clock_;
-  hal::RobotConfig robot_;
-  DaqConfig config_;
-  fake::FakeBoardSet boards_;
-  std::unique_ptr<hal::mock::MockHardware> plant_;
-  std::unique_ptr<DaqHardware> hw_;
+  test::DaqPlantBoards rig_;
   std::unique_ptr<rt::Controller> controller_;
   std::unique_ptr<rt::ControllerChannels> channels_;
   std::unique_ptr<rt::CyclicExecutive> executive_;
   rt::Setpoint setpoint_{};
   rt::StateSample last_{};
   std::uint64_t command_sequence_ = 0;
-  std::size_t writes_ = 0;
 };
 
 TEST(DaqClosedLoop, StepOnEveryJointSettlesThroughTheDriver) {

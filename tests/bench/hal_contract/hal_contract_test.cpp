@@ -15,11 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "../../support/daq_plant_boards.hpp"
 #include "skillsynth/can/can_config_loader.hpp"
 #include "skillsynth/can/sim/virtual_can_rig.hpp"
-#include "skillsynth/drivers/daq/daq_config_loader.hpp"
-#include "skillsynth/drivers/daq/daq_hardware.hpp"
-#include "skillsynth/drivers/daq/fake/fake_layout.hpp"
 #include "skillsynth/hal/conversions.hpp"
 #include "skillsynth/hal/hardware_interface.hpp"
 #include "skillsynth/hal/mock/mock_hardware.hpp"
@@ -75,63 +73,17 @@ struct PackedHandBackend : CanBackend {
   PackedHandBackend() : CanBackend("gifu_hand.yaml") {}
 };
 
-// The fake boards in front of the bench plant: the D/A write steps the plant
-// one period and the counters and A/D channels then read what it did.
+// The DAQ driver on the fake boards in front of the bench plant.
 class DaqBackend {
  public:
   static constexpr const char* kName = "daq (gifu_hand, fake comedi boards)";
-  DaqBackend()
-      : robot_(loadRobotConfig(configPath("gifu_hand.yaml"))),
-        config_(drivers::daq::loadDaqConfig(robot_)),
-        boards_(drivers::daq::fake::fakeBoardsFor(config_, robot_)),
-        plant_(std::make_unique<mock::MockHardware>(robot_, mock::MockOptions{})),
-        hw_(std::make_unique<drivers::daq::DaqHardware>(
-            robot_, config_, boards_.opener(), drivers::daq::DaqHardwareOptions{false, &clock_})) {
-    for (auto& b : boards_.boards) {
-      b->keepHistory(false);
-    }
-    plant_->start();
-    feedInputs();
-    boards_.board(config_.dac[0].device).onWriteList([this](drivers::daq::fake::FakeBoard& dac) {
-      OutputFrame volts;
-      volts.actuator_count = robot_.actuators.size();
-      for (std::size_t a = 0; a < volts.actuator_count; ++a) {
-        volts.output[a] = drivers::daq::toPhysical(
-            hw_->ranges().dac[a], dac.output(config_.dac[a].subdevice, config_.dac[a].channel));
-      }
-      (void)plant_->writeFromRt(volts);
-      feedInputs();
-    });
-  }
-  HardwareInterface& hw() { return *hw_; }
-  const RobotConfig& robot() const { return robot_; }
-  double truePositionRad(std::size_t i) const { return plant_->truePositionRad(i); }
+  DaqBackend() : rig_(loadRobotConfig(configPath("gifu_hand.yaml"))) {}
+  HardwareInterface& hw() { return rig_.hw(); }
+  const RobotConfig& robot() const { return rig_.robot(); }
+  double truePositionRad(std::size_t i) const { return rig_.plant().truePositionRad(i); }
 
  private:
-  class PlantClock final : public drivers::daq::SampleClock {
-   public:
-    [[nodiscard]] std::uint64_t nowNs() const noexcept override { return stamp_ns; }
-    std::uint64_t stamp_ns = 0;
-  };
-  void feedInputs() {
-    SensorFrame frame;
-    (void)plant_->readFromRt(frame);
-    clock_.stamp_ns = frame.stamp_ns;
-    for (std::size_t a = 0; a < robot_.actuators.size(); ++a) {
-      const auto& c = config_.counters[a];
-      boards_.board(c.device).setInput(c.subdevice, c.channel, frame.encoder_counts[a]);
-      const auto& i = config_.adc[a];
-      boards_.board(i.device).setInput(i.subdevice, i.channel,
-                                       static_cast<std::uint32_t>(frame.adc_codes[a]));
-    }
-  }
-
-  RobotConfig robot_;
-  drivers::daq::DaqConfig config_;
-  drivers::daq::fake::FakeBoardSet boards_;
-  std::unique_ptr<mock::MockHardware> plant_;
-  PlantClock clock_;
-  std::unique_ptr<drivers::daq::DaqHardware> hw_;
+  test::DaqPlantBoards rig_;
 };
 
 // --- the contract ----------------------------------------------------------

@@ -28,10 +28,13 @@ TeleopMapper::TeleopMapper(const kinematics::RobotKinematics& robot, TeleopMapCo
   if (limits_.size() != names_.size() || out_.size() != names_.size()) {
     throw std::invalid_argument("TeleopMapper: joint names, limits and start differ in size");
   }
-  for (double& v : out_) {
-    if (!std::isfinite(v)) {
-      v = 0.0;
-    }
+  // The start is a measured posture: a joint resting against its stop (the
+  // simulated hand's fingers under gravity) reads a little past its range,
+  // and the controller refuses any setpoint with a joint outside it, so the
+  // joints no finger drives are sent within their limits too.
+  for (std::size_t j = 0; j < out_.size(); ++j) {
+    const double v = std::isfinite(out_[j]) ? out_[j] : 0.0;
+    out_[j] = std::clamp(v, limits_[j].min_rad, limits_[j].max_rad);
   }
   for (const FingerBinding& b : config_.fingers) {
     auto f = std::make_unique<Finger>();

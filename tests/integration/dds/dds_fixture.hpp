@@ -78,7 +78,7 @@ class DdsFixture : public ::testing::Test {
 
     std::vector<std::string> argv = {rt_binary_,
                                      "--hal",
-                                     "mock",
+                                     hal_,
                                      "--robot",
                                      robot_file,
                                      "--source",
@@ -88,7 +88,7 @@ class DdsFixture : public ::testing::Test {
                                      "--allow-non-rt",
                                      "--duration",
                                      "120"};
-    if (mock_referenced_) {
+    if (hal_ == "mock" && mock_referenced_) {
       argv.emplace_back("--mock-referenced");  // not about homing: enable at once
     }
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -231,6 +231,9 @@ class DdsFixture : public ::testing::Test {
   std::string host_security_;
   /// false: the mock starts unreferenced, as the hand does (the homing tests).
   bool mock_referenced_ = true;
+  /// The HAL backend: mock (bench plant) or mujoco (the simulated hand; add
+  /// its --mujoco-model to `extra`).
+  std::string hal_ = "mock";
   hal::RobotConfig config_;
   std::unique_ptr<dds::Domain> host_;
   std::unique_ptr<dds::Reader<dds::Status>> status_reader_;

@@ -171,6 +171,93 @@ TEST_F(TeleopFixture, AReplayedTakeWithFaultsDrivesTheMockAndRecordsAPreparableT
       << slurp(logPath("prepare"));
 }
 
+TEST_F(TeleopFixture, AReplayedTakeDrivesTheSimulatedHand) {
+  // The same loop on skillsynth-rt --hal mujoco: the PD's DAC voltage
+  // drives the motor model of the MuJoCo hand (docs/physics.md), so the
+  // measured angles lag and are bounded by the motors, unlike the mock's.
+  hal_ = "mujoco";
+  ASSERT_NO_FATAL_FAILURE(startController(
+      173,
+      {"--mujoco-model", envOr("SKILLSYNTH_SOURCE_DIR", ".") + "/config/gifu_hand_mujoco.xml"}));
+  ASSERT_NO_FATAL_FAILURE(synth(4.0));
+  const std::string tape = logPath("tape") + ".csv";
+  auto teleop = startTeleop("22373", {"--idle-exit", "1", "--record", tape});
+  ASSERT_FALSE(HasFailure());
+  ASSERT_EQ(runCli("replay", {"mocap-replay", take_, "--to", "127.0.0.1:22373", "--json"}), 0)
+      << slurp(logPath("replay"));
+  const auto rc = teleop->wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
+  EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
+  const nlohmann::json report = lastJson(logPath("teleop"));
+  ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  EXPECT_EQ(report["result"], "done");
+  EXPECT_EQ(report["counters"]["frames"], 121) << report.dump();
+  EXPECT_EQ(report["counters"]["non_finite"], 0);
+  EXPECT_EQ(report["setpoints_rejected"], 0);
+  EXPECT_GT(report["received_to_applied"]["count"].get<int>(), 100) << report.dump();
+
+  // The simulated index finger followed the operator's: its proximal joint
+  // swept most of the truth's range and tracked the controller's reference.
+  const host::Recording truth = host::readRecording(truth_);
+  Eigen::Index truth_col = -1;
+  for (std::size_t k = 0; k < truth.columns.size(); ++k) {
+    if (truth.columns[k] == "index_prox_rad") {
+      truth_col = static_cast<Eigen::Index>(k);
+    }
+  }
+  ASSERT_GE(truth_col, 0);
+  const double truth_span =
+      truth.values.col(truth_col).maxCoeff() - truth.values.col(truth_col).minCoeff();
+  const std::size_t prox = joint("index_prox");
+  double lo = 1e9;
+  double hi = -1e9;
+  double sq = 0.0;
+  std::size_t n = 0;
+  for (const auto& s : states()) {
+    ASSERT_TRUE(std::isfinite(s.position_rad[prox]));
+    if (s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED && s.setpoint_sequence != 0) {
+      lo = std::min(lo, s.position_rad[prox]);
+      hi = std::max(hi, s.position_rad[prox]);
+      const double e = s.position_rad[prox] - s.reference_rad[prox];
+      sq += e * e;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 500U);
+  const double rms_deg = std::sqrt(sq / static_cast<double>(n)) * 180.0 / M_PI;
+  std::cout << "simulated hand: index_prox swept " << hi - lo << " rad of the truth's "
+            << truth_span << ", tracking RMS " << rms_deg << " deg over " << n << " states; "
+            << report["received_to_applied"].dump() << "\n";
+  EXPECT_GT(hi - lo, 0.8 * truth_span) << "measured " << lo << ".." << hi;
+  EXPECT_LT(rms_deg, 3.0);
+  // The tape teleop sent is the operator's motion (after the ramp-in from
+  // the simulated hand's rest posture).
+  const host::Recording rec = host::readRecording(tape);
+  ASSERT_EQ(rec.sampleCount(), 121U);
+  double worst = 0.0;
+  for (const char* name : {"index_abd_rad", "index_prox_rad", "index_mid_rad"}) {
+    for (std::size_t k = 0; k < rec.columns.size(); ++k) {
+      for (std::size_t c = 0; c < truth.columns.size(); ++c) {
+        if (rec.columns[k] == name && truth.columns[c] == name) {
+          for (Eigen::Index i = 20; i < 121; ++i) {
+            worst = std::max(worst, std::abs(rec.values(i, static_cast<Eigen::Index>(k)) -
+                                             truth.values(i, static_cast<Eigen::Index>(c))));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-2);
+  // After the stream the finger goes on for at most --extrapolate (3)
+  // frames, then is held, and the simulated finger comes to rest there.
+  const double last_truth = truth.values(truth.values.rows() - 1, truth_col);
+  const dds::State last = states().back();
+  std::cout << "at rest: reference " << last.reference_rad[prox] << " measured "
+            << last.position_rad[prox] << " truth " << last_truth << "\n";
+  EXPECT_NEAR(last.reference_rad[prox], last_truth, 0.1);
+  EXPECT_NEAR(last.position_rad[prox], last.reference_rad[prox], 0.01);
+}
+
 TEST_F(TeleopFixture, AnEstopStopsTeleopWithTheReason) {
   ASSERT_NO_FATAL_FAILURE(startController(172));
   ASSERT_NO_FATAL_FAILURE(synth(4.0));

@@ -140,6 +140,28 @@ TEST(TeleopMapper, RecoversTheJointMotionBehindTheMarkers) {
   EXPECT_EQ(c.tip_occluded + c.jumps + c.unreachable + c.held + c.extrapolated, 0U);
 }
 
+TEST(TeleopMapper, AStartPastAJointStopIsSentWithinTheLimits) {
+  // A measured start with an untracked joint 0.01 rad below its stop (the
+  // simulated hand's ring finger resting on it) and a tracked one above.
+  TeleopMapConfig c;
+  c.base_ids = {1, 2, 3};
+  c.fingers = {{"index", 5}};
+  std::vector<double> start(rig().names.size(), 0.0);
+  const std::size_t ring = rig().jointIndex("ring_prox");
+  const std::size_t index = rig().jointIndex("index_prox");
+  ASSERT_LT(ring, start.size());
+  start[ring] = rig().limits[ring].min_rad - 0.01;
+  start[index] = rig().limits[index].max_rad + 0.01;
+  TeleopMapper m(rig().robot, c, rig().names, rig().limits, start);
+  const auto& q = m.onFrame(rig().take.packetOf(0), 1.0 / kRate);
+  EXPECT_DOUBLE_EQ(q[ring], rig().limits[ring].min_rad);
+  EXPECT_LE(q[index], rig().limits[index].max_rad);
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    EXPECT_GE(q[j], rig().limits[j].min_rad) << rig().names[j];
+    EXPECT_LE(q[j], rig().limits[j].max_rad) << rig().names[j];
+  }
+}
+
 TEST(TeleopMapper, AnOccludedFingertipExtrapolatesNFramesThenHolds) {
   FingerFaultPolicy policy;
   policy.extrapolate_frames = 3;

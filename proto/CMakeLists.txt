@@ -16,7 +16,7 @@ endif()
 
 set(_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/idl)
 set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/skillsynth/proto)
-set(_idls Common JointSetpoint JointState ControllerStatus ControllerCommand)
+set(_idls Common JointSetpoint JointState ControllerStatus ControllerCommand TeleopStatus)
 set(_generated)
 foreach(name ${_idls})
   set(_out ${_gen_dir}/${name}.c ${_gen_dir}/${name}.h)

@@ -3,7 +3,8 @@
 // thread keeps the controller's newest JointState and ControllerStatus, a
 // broadcaster sends every browser a snapshot 20 times a second, and while
 // one browser holds the control its sliders become a rate-limited setpoint
-// stream. Commands go through the host DDS client (`sendCommand`, as
+// stream. `skillsynth teleop`'s counters (TeleopStatus) are shown when a
+// teleop session runs. Commands go through the host DDS client (`sendCommand`, as
 // `skillsynth command`); the RT side is unchanged. Bound to 127.0.0.1 unless
 // --bind names another address, which also needs --token.
 
@@ -28,6 +29,7 @@
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
+#include "skillsynth/host/dds/teleop_status.hpp"
 #include "skillsynth/host/input_error.hpp"
 
 namespace skillsynth::cli {
@@ -70,7 +72,15 @@ class Console {
         domain_(o.domain, o.security),
         status_reader_(domain_),
         state_reader_(domain_),
-        writer_(domain_) {}
+        writer_(domain_) {
+    // Teleop's counters; a secure host whose permissions do not grant the
+    // topic shows the controller alone.
+    try {
+      teleop_reader_.emplace(domain_);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "skillsynth console: no teleop counters (" << e.what() << ")\n";
+    }
+  }
 
   std::string hello(std::uint64_t client) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -191,6 +201,7 @@ class Console {
   void runDds(const std::atomic<bool>& stop) {
     std::vector<dds::State> states;
     std::vector<dds::Status> statuses;
+    std::vector<dds::TeleopStatus> teleop;
     dds::Setpoint msg{};
     std::memcpy(msg.robot_id, o_.robot.c_str(),
                 std::min(o_.robot.size(), sizeof(msg.robot_id) - 1));
@@ -203,6 +214,10 @@ class Console {
       state_reader_.takeAll(states);
       statuses.clear();
       status_reader_.takeAll(statuses);
+      teleop.clear();
+      if (teleop_reader_) {
+        teleop_reader_->takeAll(teleop);
+      }
       const std::int64_t now = dds::monotonicNs();
       std::optional<std::vector<double>> send;
       bool send_hold = false;
@@ -216,6 +231,12 @@ class Console {
         for (const auto& s : statuses) {
           if (o_.robot.empty() || dds::robotIdOf(s.robot_id) == o_.robot) {
             latest_status_ = s;
+          }
+        }
+        for (const auto& s : teleop) {
+          const std::string id = dds::robotIdOf(s.robot_id);
+          if (o_.robot.empty() || id.empty() || id == o_.robot) {
+            latest_teleop_ = s;
           }
         }
         if (stop_stream_) {
@@ -275,6 +296,9 @@ class Console {
     if (streaming_) {
       j["slider_target"] = slider_->target();
     }
+    if (latest_teleop_) {
+      j["teleop"] = dds::teleopStatusToJson(*latest_teleop_);
+    }
     return j.dump();
   }
 
@@ -305,6 +329,7 @@ class Console {
   dds::Reader<dds::Status> status_reader_;
   dds::Reader<dds::State> state_reader_;
   dds::Writer<dds::Setpoint> writer_;
+  std::optional<dds::Reader<dds::TeleopStatus>> teleop_reader_;
   std::mutex mutex_;
   hc::ControlArbiter arbiter_;
   std::unique_ptr<hc::SliderStream> slider_;
@@ -313,6 +338,7 @@ class Console {
   std::vector<double> max_;
   std::optional<dds::State> latest_state_;
   std::optional<dds::Status> latest_status_;
+  std::optional<dds::TeleopStatus> latest_teleop_;
   bool streaming_ = false;
   bool stop_stream_ = false;
   std::uint64_t setpoints_sent_ = 0;

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -35,6 +36,7 @@
 #include "skillsynth/host/dds/state_stats.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/host/dds/stream_watch.hpp"
+#include "skillsynth/host/dds/teleop_status.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
 #include "skillsynth/host/recording.hpp"
@@ -197,6 +199,14 @@ int runTeleop(const TeleopOptions& o) {
     }
     return std::nullopt;
   };
+  // Teleop's own counters for the console (TeleopStatus); a secure host
+  // whose permissions do not grant the topic teleoperates without it.
+  std::optional<dds::Writer<dds::TeleopStatus>> status_writer;
+  try {
+    status_writer.emplace(domain);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "skillsynth teleop: no TeleopStatus for the console (" << e.what() << ")\n";
+  }
   std::optional<dds::StreamWatch> watch;
   watch.emplace(*status);
   std::cerr << "skillsynth teleop: listening on " << address << ":" << receiver.port()
@@ -255,6 +265,66 @@ int runTeleop(const TeleopOptions& o) {
       received_of.erase(received_of.begin());
     }
   };
+
+  // The live figures the console shows: the last frames' arrival, latency
+  // and IK time (kLiveFrames of each), published 5 times a second.
+  constexpr std::size_t kLiveFrames = 300;
+  std::deque<std::int64_t> arrivals_ns;
+  std::int64_t last_teleop_status_ns = 0;
+  const auto lastOf = [&](const auto& all) {
+    using V = typename std::decay_t<decltype(all)>::value_type;
+    return std::vector<V>(
+        all.end() - static_cast<std::ptrdiff_t>(std::min(all.size(), kLiveFrames)), all.end());
+  };
+  const auto publishTeleopStatus = [&](std::uint8_t phase, const char* failure_kind) {
+    if (!status_writer) {
+      return;
+    }
+    dds::TeleopStatus ts{};
+    std::memcpy(ts.robot_id, o.robot.c_str(), std::min(o.robot.size(), sizeof(ts.robot_id) - 1));
+    ts.stamp_ns = dds::monotonicNs();
+    ts.phase = phase;
+    ts.fingers = static_cast<std::uint8_t>(config.fingers.size());
+    ts.frames = counters.frames;
+    ts.bad_packets = counters.bad_packets;
+    ts.lost_frames = counters.lost_frames;
+    ts.late_frames = counters.late_frames;
+    ts.timeouts = counters.timeouts;
+    ts.base_occluded = counters.base_occluded;
+    ts.tip_occluded = counters.tip_occluded;
+    ts.jumps = counters.jumps;
+    ts.relocks = counters.relocks;
+    ts.unreachable = counters.unreachable;
+    ts.joint_limited = counters.joint_limited;
+    ts.velocity_limited = counters.velocity_limited;
+    ts.extrapolated = counters.extrapolated;
+    ts.held = counters.held;
+    ts.non_finite = counters.non_finite;
+    ts.setpoints_sent = counters.setpoints_sent;
+    while (!arrivals_ns.empty() && arrivals_ns.front() < ts.stamp_ns - 1'000'000'000) {
+      arrivals_ns.pop_front();
+    }
+    ts.frame_rate_hz = static_cast<double>(arrivals_ns.size());  // frames in the last second
+    const dds::LatencyFigures applied = dds::latencyFigures(lastOf(apply_latency_ns));
+    ts.received_to_applied = {applied.p50_us, applied.p99_us, applied.max_us};
+    std::vector<std::int64_t> ik_recent;
+    for (const double v : lastOf(ik_s)) {
+      ik_recent.push_back(static_cast<std::int64_t>(v * 1e9));
+    }
+    const dds::LatencyFigures ik = dds::latencyFigures(ik_recent);
+    ts.ik_per_frame = {ik.p50_us, ik.p99_us, ik.max_us};
+    if (failure_kind != nullptr) {
+      std::strncpy(ts.failure, failure_kind, sizeof(ts.failure) - 1);
+    }
+    try {
+      status_writer->write(ts);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "skillsynth teleop: TeleopStatus not written (" << e.what() << ")\n";
+      status_writer.reset();
+    }
+    last_teleop_status_ns = ts.stamp_ns;
+  };
+  publishTeleopStatus(skillsynth_proto_TELEOP_WAITING, nullptr);
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const std::int64_t t_start = dds::monotonicNs();
@@ -320,6 +390,7 @@ int runTeleop(const TeleopOptions& o) {
       last_frame = packet.frame;
       last_capture_us = packet.capture_us;
       last_packet_ns = received_ns;
+      arrivals_ns.push_back(received_ns);
       const std::vector<double>& q = mapper.onFrame(packet, dt_s);
       ik_s.push_back(mapper.lastIkSeconds());
       publish(q, clock.stampOf(packet.capture_us, received_ns));
@@ -331,6 +402,11 @@ int runTeleop(const TeleopOptions& o) {
               clock.stampAfter(static_cast<std::int64_t>(period_s * 1e9)));
     }
     poll(false);
+    if (t - last_teleop_status_ns > 200'000'000) {
+      publishTeleopStatus(
+          last_frame ? skillsynth_proto_TELEOP_STREAMING : skillsynth_proto_TELEOP_WAITING,
+          nullptr);
+    }
     if (t - last_progress_ns > (tty ? 200'000'000 : 1'000'000'000)) {
       last_progress_ns = t;
       std::fprintf(stderr,
@@ -375,6 +451,8 @@ int runTeleop(const TeleopOptions& o) {
   }
   const dds::LatencyFigures ik = dds::latencyFigures(ik_ns);
   const char* result = failure ? "failed" : was_interrupted ? "interrupted" : "done";
+  publishTeleopStatus(failure ? skillsynth_proto_TELEOP_FAILED : skillsynth_proto_TELEOP_DONE,
+                      failure ? failure->kind.c_str() : nullptr);
   std::fprintf(stderr,
                "%steleop: %s after %llu frames, %llu setpoints; received -> applied p50 %.0f p99 "
                "%.0f us (%zu); IK per frame p50 %.1f p99 %.1f us\n",

@@ -8,6 +8,7 @@ add_library(skillsynth_host_dds STATIC
   src/state_stats.cpp
   src/status_text.cpp
   src/stream_watch.cpp
+  src/teleop_status.cpp
 )
 target_include_directories(skillsynth_host_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_dds PUBLIC skillsynth_proto skillsynth_proto_security skillsynth_hal nlohmann_json::nlohmann_json)

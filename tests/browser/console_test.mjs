@@ -3,7 +3,9 @@
 // over loopback DDS. The page loads and shows the controller; a slider moves
 // a joint of the mock and the plots move; a second browser watches but
 // cannot steer; a click on ESTOP puts the controller in ESTOP (timed, and
-// checked with `skillsynth status`). Screenshots go to --shots.
+// checked with `skillsynth status`); `skillsynth teleop` fed by
+// `mocap-replay` with injected faults takes over the hand and the page's
+// teleop counters move with the stream. Screenshots go to --shots.
 //
 //   node tests/browser/console_test.mjs --build build/ci --source . [--shots DIR]
 //
@@ -24,6 +26,7 @@ const shots = path.resolve(args.shots || path.join(build, 'tests/browser'));
 const domain = args.domain || String(190 + (process.pid % 40));
 const port = args.port || String(18400 + (process.pid % 500));
 const ESTOP_BOUND_MS = 1000;
+const udpPort = String(Number(port) + 1000);
 
 const chromium = ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => existsSync(p));
 if (!chromium) {
@@ -133,6 +136,45 @@ try {
   const still = parseFloat(await a.textContent(`#value-${joint}`));
   check(Math.abs(still - target) < 0.02, `${joint} stayed at ${still.toFixed(3)} rad after B's attempts`);
   await b.screenshot({ path: path.join(shots, 'console_b_watching.png'), fullPage: true });
+
+  // Teleoperation: A lets go, teleop enables and streams a replayed take
+  // with faults (every 25th packet lost, the index tip occluded for 15
+  // frames, a jump of the middle tip), and the page shows its counters live.
+  r = await reply(a, () => a.click('#btn-release'));
+  check(r.ok === true, 'A releases the control');
+  const cli = path.join(build, 'host/cli/skillsynth');
+  const take = path.join(shots, 'teleop_take.tsv');
+  const calib = path.join(shots, 'teleop_calib.yaml');
+  execFileSync(cli, ['mocap-synth', '-o', take, '--calib-out', calib, '--duration', '5', '--rate', '30'], { env, cwd: source });
+  const teleop = start('teleop', [cli, 'teleop', '--calib', calib, '--labels', take, '--tip', 'thumb=Thumb',
+    '--tip', 'index=Index', '--tip', 'middle=Middle', '--listen', `127.0.0.1:${udpPort}`, '--domain', domain,
+    '--robot', 'gifu_hand', '--enable', '--idle-exit', '1', '--wait', '20']);
+  const teleopExit = new Promise((res) => teleop.on('exit', (code) => res(code)));
+  await a.waitForFunction(() => window.consoleStats.teleop && window.consoleStats.teleop.phase === 'waiting', null, { timeout: 30000 });
+  check(true, 'the page shows the teleop session waiting for the stream');
+  start('replay', [cli, 'mocap-replay', take, '--to', `127.0.0.1:${udpPort}`, '--drop-every', '25',
+    '--occlude', 'Index@52:66', '--jump', 'Middle@110:80']);
+  await a.waitForFunction(() => window.consoleStats.teleop && window.consoleStats.teleop.frames > 20, null, { timeout: 10000 });
+  const early = await a.evaluate(() => window.consoleStats.teleop);
+  await a.waitForFunction(() => window.consoleStats.teleop.frames > 80 && window.consoleStats.teleop.tip_occluded > 0, null, { timeout: 10000 });
+  const mid = await a.evaluate(() => window.consoleStats.teleop);
+  check(mid.frames > early.frames && mid.phase === 'streaming', `teleop frames move on the page: ${early.frames} -> ${mid.frames} (${mid.phase})`);
+  check(mid.frame_rate_hz > 20 && mid.frame_rate_hz < 40, `frame rate ${mid.frame_rate_hz} Hz (30 sent, every 25th lost)`);
+  check(mid.lost_frames > early.lost_frames, `lost packets move: ${early.lost_frames} -> ${mid.lost_frames}`);
+  check(mid.tip_occluded > 0 && mid.extrapolated + mid.held > 0, `occluded ${mid.tip_occluded}, extrapolated ${mid.extrapolated}, held ${mid.held}`);
+  check(mid.received_to_applied.p50_us > 0, `received -> applied p50 ${mid.received_to_applied.p50_us.toFixed(0)} us on the page`);
+  check((await a.textContent('#teleop-phase')).startsWith('streaming'), `teleop panel: ${await a.textContent('#teleop-phase')}`);
+  await a.waitForFunction(() => window.consoleStats.teleop.jumps > 0, null, { timeout: 10000 });
+  await sleep(500);
+  await a.screenshot({ path: path.join(shots, 'console_teleop.png'), fullPage: true });
+  const code = await teleopExit;
+  await a.waitForFunction(() => window.consoleStats.teleop.phase === 'done', null, { timeout: 5000 });
+  const end = await a.evaluate(() => window.consoleStats.teleop);
+  check(code === 0, `teleop exited ${code}`);
+  // 151 frames sent, every 25th dropped (6), none reaching teleop late.
+  check(end.frames === 145 && end.lost_frames === 6 && end.tip_occluded === 15 && end.jumps === 1,
+    `final counters on the page: frames ${end.frames}, lost ${end.lost_frames}, occluded ${end.tip_occluded}, jumps ${end.jumps}`);
+  results.teleop = end;
 
   // ESTOP: click -> the page shows ESTOP (its 20 Hz snapshot), and the controller is in ESTOP.
   // Timed in the page: the click event -> the first snapshot showing ESTOP.

@@ -138,6 +138,38 @@ function showCounters(status) {
   }
 }
 
+// `skillsynth teleop`'s counters: each fault with its reaction (hold the
+// finger, extrapolate at most N frames, then hold), the stream's losses,
+// the frame rate and the recent latency.
+const TELEOP_ROWS = [
+  ['frames', (t) => t.frames],
+  ['frame rate (Hz)', (t) => t.frame_rate_hz.toFixed(1)],
+  ['lost packets', (t) => t.lost_frames],
+  ['late packets', (t) => t.late_frames],
+  ['occluded', (t) => t.tip_occluded + t.base_occluded],
+  ['extrapolated', (t) => t.extrapolated],
+  ['held', (t) => t.held],
+  ['jumps', (t) => t.jumps],
+  ['unreachable', (t) => t.unreachable],
+  ['received -> applied p50/p99 (us)', (t) => `${t.received_to_applied.p50_us.toFixed(0)} / ${t.received_to_applied.p99_us.toFixed(0)}`],
+  ['IK per frame p99 (us)', (t) => t.ik_per_frame.p99_us.toFixed(0)],
+];
+function showTeleop(t) {
+  const phase = document.getElementById('teleop-phase');
+  phase.textContent = `${t.phase}${t.failure ? ' (' + t.failure + ')' : ''}, ${t.fingers} finger(s)`;
+  const table = document.getElementById('teleop');
+  if (table.rows.length !== TELEOP_ROWS.length) {
+    table.innerHTML = '';
+    TELEOP_ROWS.forEach(([name], i) => {
+      const row = el('tr');
+      row.append(el('td', {}, name), el('td', { id: `teleop-${i}` }, '-'));
+      table.append(row);
+    });
+  }
+  TELEOP_ROWS.forEach(([, value], i) => { document.getElementById(`teleop-${i}`).textContent = String(value(t)); });
+  window.consoleStats.teleop = t;
+}
+
 let drawPending = false;
 function onSnapshot(s) {
   window.consoleStats.snapshots++;
@@ -155,6 +187,7 @@ function onSnapshot(s) {
     document.getElementById('fault').textContent = s.status.fault && s.status.fault !== 'none' ? `fault: ${s.status.fault}` : '';
     showCounters(s.status);
   }
+  if (s.teleop) showTeleop(s.teleop);
   if (s.position) {
     view.history.push({ t: s.t, position: s.position, reference: s.reference, current: s.current });
     while (view.history.length > 2 && view.history[0].t < s.t - WINDOW_S - 1) view.history.shift();

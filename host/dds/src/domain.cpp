@@ -7,6 +7,7 @@
 #include "skillsynth/proto/ControllerStatus.h"
 #include "skillsynth/proto/JointSetpoint.h"
 #include "skillsynth/proto/JointState.h"
+#include "skillsynth/proto/TeleopStatus.h"
 #include "skillsynth/proto/topics.h"
 
 namespace skillsynth::host::dds {
@@ -42,6 +43,9 @@ Domain::Domain(std::uint32_t domain_id, const std::string& security_dir)
   command_topic_ =
       createTopic(pp, &skillsynth_proto_ControllerCommand_desc, SKILLSYNTH_TOPIC_COMMAND,
                   "dds_create_topic(" SKILLSYNTH_TOPIC_COMMAND ")");
+  teleop_status_topic_ =
+      createTopic(pp, &skillsynth_proto_TeleopStatus_desc, SKILLSYNTH_TOPIC_TELEOP_STATUS,
+                  "dds_create_topic(" SKILLSYNTH_TOPIC_TELEOP_STATUS ")");
 }
 
 }  // namespace skillsynth::host::dds

@@ -41,6 +41,13 @@ struct TopicTraits<CommandMsg> {
   static constexpr skillsynth_qos_kind kReaderQos = SKILLSYNTH_QOS_COMMAND;
 };
 
+template <>
+struct TopicTraits<TeleopStatus> {
+  static dds_entity_t topic(const Domain& d) { return d.teleopStatusTopic(); }
+  static constexpr skillsynth_qos_kind kWriterQos = SKILLSYNTH_QOS_STATUS;
+  static constexpr skillsynth_qos_kind kReaderQos = SKILLSYNTH_QOS_STATUS;
+};
+
 constexpr std::size_t kTakeBatch = 16;
 
 }  // namespace
@@ -152,9 +159,11 @@ template class Writer<Setpoint>;
 template class Writer<CommandMsg>;
 template class Writer<State>;
 template class Writer<Status>;
+template class Writer<TeleopStatus>;
 template class Reader<Setpoint>;
 template class Reader<CommandMsg>;
 template class Reader<State>;
 template class Reader<Status>;
+template class Reader<TeleopStatus>;
 
 }  // namespace skillsynth::host::dds

@@ -15,6 +15,8 @@ extern "C" {
 #define SKILLSYNTH_TOPIC_STATE "skillsynth_JointState"
 #define SKILLSYNTH_TOPIC_STATUS "skillsynth_ControllerStatus"
 #define SKILLSYNTH_TOPIC_COMMAND "skillsynth_ControllerCommand"
+/** Host -> host (teleop -> console); QoS SKILLSYNTH_QOS_STATUS. */
+#define SKILLSYNTH_TOPIC_TELEOP_STATUS "skillsynth_TeleopStatus"
 
 /** Setpoint deadline, ns: offered by the writer, requested by the reader. */
 #define SKILLSYNTH_SETPOINT_DEADLINE_NS ((dds_duration_t)100000000)

@@ -1,6 +1,6 @@
 #pragma once
 // Host side of the skillsynth DDS topics (proto/): one participant with the
-// four topics, and typed readers and writers using the shared QoS
+// topics, and typed readers and writers using the shared QoS
 // (proto/include/skillsynth/proto/topics.h). Non-RT; errors throw
 // std::runtime_error naming the DDS call.
 
@@ -34,6 +34,10 @@ class Domain {
   [[nodiscard]] dds_entity_t stateTopic() const { return topic(state_topic_, "state"); }
   [[nodiscard]] dds_entity_t statusTopic() const { return topic(status_topic_, "status"); }
   [[nodiscard]] dds_entity_t commandTopic() const { return topic(command_topic_, "command"); }
+  /// Host -> host: `skillsynth teleop`'s counters (TeleopStatus.idl).
+  [[nodiscard]] dds_entity_t teleopStatusTopic() const {
+    return topic(teleop_status_topic_, "teleop status");
+  }
   [[nodiscard]] std::uint32_t domainId() const noexcept { return domain_id_; }
   /// True when the participant runs with the DDS Security plugins.
   [[nodiscard]] bool secure() const noexcept { return participant_.secure(); }
@@ -47,6 +51,7 @@ class Domain {
   dds_entity_t state_topic_ = 0;
   dds_entity_t status_topic_ = 0;
   dds_entity_t command_topic_ = 0;
+  dds_entity_t teleop_status_topic_ = 0;
 };
 
 }  // namespace skillsynth::host::dds

@@ -12,6 +12,7 @@
 #include "skillsynth/proto/ControllerStatus.h"
 #include "skillsynth/proto/JointSetpoint.h"
 #include "skillsynth/proto/JointState.h"
+#include "skillsynth/proto/TeleopStatus.h"
 
 namespace skillsynth::host::dds {
 
@@ -19,6 +20,7 @@ using Setpoint = skillsynth_proto_JointSetpoint;
 using State = skillsynth_proto_JointState;
 using Status = skillsynth_proto_ControllerStatus;
 using CommandMsg = skillsynth_proto_ControllerCommand;
+using TeleopStatus = skillsynth_proto_TeleopStatus;
 
 /// A writer of `T` on its topic with the shared QoS.
 template <typename T>
@@ -60,9 +62,11 @@ extern template class Writer<Setpoint>;
 extern template class Writer<CommandMsg>;
 extern template class Writer<State>;
 extern template class Writer<Status>;
+extern template class Writer<TeleopStatus>;
 extern template class Reader<Setpoint>;
 extern template class Reader<CommandMsg>;
 extern template class Reader<State>;
 extern template class Reader<Status>;
+extern template class Reader<TeleopStatus>;
 
 }  // namespace skillsynth::host::dds

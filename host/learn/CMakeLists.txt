@@ -3,6 +3,7 @@
 # (issue 14): demonstrations from mocap, vMCI and speed-minima segmentation.
 add_library(skillsynth_host_learn STATIC
   src/capsule_model.cpp
+  src/cartesian_dmp.cpp
   src/change_point_score.cpp
   src/cma_es.cpp
   src/demonstration.cpp

@@ -91,7 +91,9 @@ Dmp imitateDmp(const std::vector<double>& t_s, const Eigen::MatrixXd& y,
   dmp.goal = y.row(n - 1).transpose();
 
   Eigen::MatrixXd yd = gradient(y, t_s);
-  yd.row(n - 1).setZero();  // the reference imitates a movement that ends at rest
+  if (!parameters.allow_final_velocity) {
+    yd.row(n - 1).setZero();  // the reference imitates a movement that ends at rest
+  }
   Eigen::MatrixXd ydd = gradient(yd, t_s);
   ydd.row(n - 1).setZero();
   const double tau = dmp.execution_time_s;

@@ -1,5 +1,5 @@
 skillsynth_add_gtest(test_host_learn LABEL unit
-  SOURCES cma_es_test.cpp dmp_test.cpp dtw_test.cpp embodiment_test.cpp mocap_reader_test.cpp
+  SOURCES cartesian_dmp_test.cpp cma_es_test.cpp dmp_test.cpp dtw_test.cpp embodiment_test.cpp mocap_reader_test.cpp
           segmentation_test.cpp classification_test.cpp
   LIBS skillsynth_host_learn)
 

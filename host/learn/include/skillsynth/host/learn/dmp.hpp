@@ -25,6 +25,9 @@ struct DmpParameters {
   int weights_per_dimension = 10;
   double overlap = 0.8;         ///< value of a Gaussian at its neighbour's centre
   double regularization = 0.0;  ///< ridge coefficient of the weight fit
+  /// Imitation only (not stored with the DMP): keep the demonstration's final
+  /// velocity instead of taking it as zero (the reference's allow_final_velocity).
+  bool allow_final_velocity = false;
 };
 
 /// Phase z(t) for a movement starting at 0 and lasting execution_time_s.
@@ -56,9 +59,9 @@ struct Dmp {
 
 /// Imitates a demonstration (steps x dimensions) sampled at times t_s
 /// (strictly increasing, at least 3 samples): velocities and accelerations by
-/// central differences (one-sided at the ends), the final velocity and
-/// acceleration taken as zero, start and goal from the first and last sample.
-/// Throws std::invalid_argument on bad sizes or times.
+/// central differences (one-sided at the ends), the final velocity (unless
+/// allow_final_velocity) and acceleration taken as zero, start and goal from the first and last
+/// sample. Throws std::invalid_argument on bad sizes or times.
 [[nodiscard]] Dmp imitateDmp(const std::vector<double>& t_s, const Eigen::MatrixXd& y,
                              const DmpParameters& parameters = {},
                              std::vector<std::string> names = {});

@@ -111,6 +111,14 @@ kinematics:
     - {name: a5, d_m: 0.4, a_m: 0.0, alpha_rad: -1.5707963267948966, range_rad: [-2.9670597284, 2.9670597284]}
     - {name: a6, d_m: 0, a_m: 0.0, alpha_rad: 1.5707963267948966, range_rad: [-2.0943951024, 2.0943951024]}
     - {name: a7, d_m: 0.126, a_m: 0.0, alpha_rad: 0.0, range_rad: [-3.0543261910, 3.0543261910]}
+  # Embodiment mapping (host/learn/embodiment_target.hpp): the IK of a path's
+  # first pose starts from the arm bent forward with the flange pointing down
+  # (A2 0.6, A4 -1.4, A6 0.9), and the tool points down turned by pi about y:
+  # with (pi, 0, 0) the flange would need A7 near pi, 0.17 rad from its limit,
+  # and every sideways move would run into it.
+  embodiment:
+    seed_rad: [0, 0.6, 0, -1.4, 0, 0.9, 0]
+    tool_rotvec_rad: [0, 3.141592653589793, 0]
   # Self-collision capsules for the embodiment mapping (host/learn/capsule_model.hpp).
   # NOMINAL: the column, upper arm (joint 2 to 4), forearm (joint 4 to 6) and
   # flange along the DH z axes, trimmed near the joints, radii approximate.

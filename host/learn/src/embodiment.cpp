@@ -108,7 +108,8 @@ EmbodimentObjectiveTerms evaluateEmbodiment(const PoseTrajectory& mapped,
   EmbodimentObjectiveTerms t;
   int reached = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const bool ok = ik.solve(mapped.poses[static_cast<std::size_t>(i)], seed, q);
+    const auto& pose = mapped.poses[static_cast<std::size_t>(i)];
+    const bool ok = i == 0 ? ik.solveFirst(pose, q) : ik.solve(pose, seed, q);
     reachable[static_cast<std::size_t>(i)] = ok ? 1 : 0;
     reached += ok ? 1 : 0;
     q_rad.row(i) = q.transpose();
@@ -158,7 +159,7 @@ EmbodimentResult embodyTrajectory(const PoseTrajectory& demo, const EmbodimentTa
   if (coding.size() == 0) {
     throw std::invalid_argument("embodiment: no free parameter");
   }
-  const TrajectoryIk ik(target, options.ik_restarts);
+  const TrajectoryIk ik(target, options.ik_restarts, options.first_pose_restarts);
   const PoseTrajectory coarse = subsample(demo, options.objective_samples);
 
   CmaEsOptions cma = options.cma;
@@ -176,10 +177,47 @@ EmbodimentResult embodyTrajectory(const PoseTrajectory& demo, const EmbodimentTa
     const PoseTrajectory mapped = applyEmbodimentMap(coarse, coding.decode(u));
     return -evaluateEmbodiment(mapped, target, ik, options.weights, q, reachable).value;
   };
-  const CmaEsResult best = minimizeCmaEs(objective, coding.encode(coding.fixed), cma, progress);
+  // A coarse look at the workspace before CMA-ES: from a start where no pose
+  // is reachable, the reachability term is flat and only the height term
+  // pulls, so the search drifts to the top corner of its box (UR5: 24 of 115
+  // segments ended with no pose reached). The grid's best start avoids that.
+  EmbodimentParameters start = coding.fixed;
+  long grid_evaluations = 0;
+  if (coding.offset && !options.initial_offset_given && options.start_grid >= 2) {
+    double best_value = -INFINITY;
+    const int g = options.start_grid;
+    // The grid places the centre of the path's bounding box (not its first
+    // pose): a 1 m approach movement starting at a grid point would leave the
+    // workspace on one side.
+    EmbodimentParameters at_origin = coding.fixed;
+    at_origin.offset_m.setZero();
+    const Eigen::MatrixXd rel = positions(applyEmbodimentMap(coarse, at_origin));
+    const Eigen::Vector3d centre =
+        0.5 * (rel.colwise().maxCoeff() + rel.colwise().minCoeff()).transpose();
+    for (int ix = 0; ix < g; ++ix) {
+      for (int iy = 0; iy < g; ++iy) {
+        for (int iz = 0; iz < g; ++iz) {
+          const auto frac = [g](int i, double lo, double hi) {
+            return lo + (hi - lo) * static_cast<double>(i) / (g - 1);
+          };
+          EmbodimentParameters p = coding.fixed;
+          p.offset_m = coding.reach_m * Eigen::Vector3d(frac(ix, 0.2, 0.5), frac(iy, -0.25, 0.25),
+                                                        frac(iz, 0.05, 0.4)) -
+                       centre;
+          const double v = -objective(coding.encode(p));
+          ++grid_evaluations;
+          if (v > best_value) {
+            best_value = v;
+            start = p;
+          }
+        }
+      }
+    }
+  }
+  const CmaEsResult best = minimizeCmaEs(objective, coding.encode(start), cma, progress);
 
   EmbodimentResult r;
-  r.evaluations = best.evaluations;
+  r.evaluations = best.evaluations + grid_evaluations;
   r.optimisation_s = secondsSince(t_start);
   r.parameters = coding.decode(best.best_x);
   r.terms = evaluateEmbodiment(applyEmbodimentMap(coarse, r.parameters), target, ik,
@@ -200,7 +238,8 @@ EmbodimentResult embodyTrajectory(const PoseTrajectory& demo, const EmbodimentTa
   Eigen::VectorXd qi(dof);
   int first_unreachable = -1;
   for (int i = 0; i < r.samples; ++i) {
-    const bool ok = ik.solve(r.mapped.poses[static_cast<std::size_t>(i)], seed, qi);
+    const auto& pose = r.mapped.poses[static_cast<std::size_t>(i)];
+    const bool ok = i == 0 ? ik.solveFirst(pose, qi) : ik.solve(pose, seed, qi);
     q_raw.row(i) = qi.transpose();
     if (ok) {
       ++r.reachable;

@@ -69,6 +69,53 @@ EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
       }
     }
   }
+  if (const YAML::Node emb = root["kinematics"]["embodiment"]) {
+    const auto numbers = [&](const YAML::Node& n, const char* field, int count) {
+      const auto line = static_cast<std::size_t>(n.Mark().line + 1);
+      if (!n.IsSequence() || static_cast<int>(n.size()) != count) {
+        throw InputError(locate(path, line,
+                                std::string("embodiment: ") + field + ": expected " +
+                                    std::to_string(count) + " numbers"));
+      }
+      Eigen::VectorXd v(count);
+      for (int i = 0; i < count; ++i) {
+        try {
+          v[i] = n[static_cast<std::size_t>(i)].as<double>();
+        } catch (const YAML::Exception&) {
+          throw InputError(
+              locate(path, line, std::string("embodiment: ") + field + ": expected numbers"));
+        }
+      }
+      return v;
+    };
+    if (!emb.IsMap()) {
+      throw InputError(locate(path, static_cast<std::size_t>(emb.Mark().line + 1),
+                              "embodiment: expected a map (seed_rad, tool_rotvec_rad)"));
+    }
+    for (const auto& kv : emb) {
+      const auto key = kv.first.as<std::string>();
+      if (key != "seed_rad" && key != "tool_rotvec_rad") {
+        throw InputError(
+            locate(path, static_cast<std::size_t>(kv.first.Mark().line + 1),
+                   "embodiment: unknown field '" + key + "' (seed_rad, tool_rotvec_rad)"));
+      }
+    }
+    if (const YAML::Node seed = emb["seed_rad"]) {
+      target.seed_rad = numbers(seed, "seed_rad", chain.dof());
+      for (int i = 0; i < chain.dof(); ++i) {
+        if (target.seed_rad[i] < chain.lower()[i] || target.seed_rad[i] > chain.upper()[i]) {
+          throw InputError(
+              locate(path, static_cast<std::size_t>(seed.Mark().line + 1),
+                     "embodiment: seed_rad: " + target.joint_names[static_cast<std::size_t>(i)] +
+                         " outside its range"));
+        }
+      }
+    }
+    if (const YAML::Node tool = emb["tool_rotvec_rad"]) {
+      target.tool_rotvec_rad = numbers(tool, "tool_rotvec_rad", 3);
+      target.tool_rotvec_given = true;
+    }
+  }
   return target;
 }
 
@@ -76,9 +123,11 @@ struct TrajectoryIk::Impl {
   const EmbodimentTarget* target = nullptr;
   std::optional<kinematics::UrKinematics> ur;
   std::optional<kinematics::ChainIkSolver> chain_ik;
+  std::optional<kinematics::ChainIkSolver> first_ik;  ///< more restarts, for the first pose
 };
 
-TrajectoryIk::TrajectoryIk(const EmbodimentTarget& target, int max_restarts)
+TrajectoryIk::TrajectoryIk(const EmbodimentTarget& target, int max_restarts,
+                           int first_pose_restarts)
     : impl_(std::make_unique<Impl>()) {
   impl_->target = &target;
   if (target.kinematics.model == kinematics::KinematicsModel::kUr) {
@@ -90,6 +139,8 @@ TrajectoryIk::TrajectoryIk(const EmbodimentTarget& target, int max_restarts)
     o.position_tolerance_m = 1e-4;  // 0.1 mm: far below the demonstration's noise
     o.orientation_tolerance_rad = 1e-3;
     impl_->chain_ik.emplace(target.kinematics.chain, o);
+    o.max_restarts = std::max(max_restarts, first_pose_restarts);
+    impl_->first_ik.emplace(target.kinematics.chain, o);
   }
 }
 
@@ -97,6 +148,9 @@ TrajectoryIk::~TrajectoryIk() = default;
 
 Eigen::VectorXd TrajectoryIk::defaultSeed() const {
   const auto& chain = impl_->target->kinematics.chain;
+  if (impl_->target->seed_rad.size() == chain.dof()) {
+    return impl_->target->seed_rad;
+  }
   Eigen::VectorXd seed(chain.dof());
   if (impl_->ur) {
     // Elbow up, wrist pointing down: the usual UR working posture.
@@ -127,6 +181,17 @@ bool TrajectoryIk::solve(const kinematics::Pose& target, const Eigen::VectorXd& 
   }
   const kinematics::JointVector s = seed;
   const auto r = impl_->chain_ik->solve(target, s);
+  q = r.q;
+  return r.success;
+}
+
+bool TrajectoryIk::solveFirst(const kinematics::Pose& target, Eigen::VectorXd& q) const {
+  const Eigen::VectorXd seed = defaultSeed();
+  if (impl_->ur) {
+    return solve(target, seed, q);  // the closed form has every branch already
+  }
+  const kinematics::JointVector s = seed;
+  const auto r = impl_->first_ik->solve(target, s);
   q = r.q;
   return r.success;
 }

@@ -45,9 +45,15 @@ struct EmbodimentOptions {
   bool initial_offset_given = false;
   /// The objective sees at most this many samples (uniformly subsampled).
   int objective_samples = 50;
-  int smoothing_window = 5;  ///< mean filter, samples (odd; 1 = off)
-  int ik_restarts = 2;       ///< numerical IK restarts per pose
-  CmaEsOptions cma;          ///< seed, budget; sigma0 and bounds are set from the target
+  int smoothing_window = 5;      ///< mean filter, samples (odd; 1 = off)
+  int ik_restarts = 2;           ///< numerical IK restarts per pose
+  int first_pose_restarts = 16;  ///< restarts for the first pose (no neighbour to start from)
+  /// CMA-ES starts from the best of a start_grid^3 grid of offsets that put
+  /// the centre of the path's bounding box at x 0.2 .. 0.5, y -0.25 .. 0.25,
+  /// z 0.05 .. 0.4 of the reach, unless the offset is given or fixed; below
+  /// 2: from the default offset.
+  int start_grid = 3;
+  CmaEsOptions cma;  ///< seed, budget; sigma0 and bounds are set from the target
 };
 
 struct EmbodimentObjectiveTerms {

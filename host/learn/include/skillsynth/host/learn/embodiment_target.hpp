@@ -25,6 +25,17 @@ struct EmbodimentTarget {
   Eigen::VectorXd acceleration_max_rad_s2;
   /// Sum of the DH link lengths |a| + |d| (m): a bound on the reach.
   double reach_m = 0.0;
+  /// Optional `kinematics: embodiment:` section of the description:
+  /// `seed_rad` (one per joint) starts the IK of a trajectory's first pose in
+  /// place of the neutral seed; `tool_rotvec_rad` is the fixed tool
+  /// orientation (rotation vector, robot base frame) that `embody` and
+  /// `learn` give every pose unless told otherwise. Both matter for a chain
+  /// solved numerically: the iiwa 7's seed (arm bent forward, flange down)
+  /// and tool (pi about y) keep A7 mid-range, where (pi, 0, 0) would put it
+  /// 0.17 rad from its limit.
+  Eigen::VectorXd seed_rad;
+  bool tool_rotvec_given = false;
+  Eigen::Vector3d tool_rotvec_rad{3.141592653589793, 0.0, 0.0};
 
   [[nodiscard]] int dof() const { return kinematics.chain.dof(); }
   [[nodiscard]] const std::string& name() const { return kinematics.name; }
@@ -39,16 +50,27 @@ struct EmbodimentTarget {
 /// solution within limits) or Levenberg-Marquardt with a few restarts.
 class TrajectoryIk {
  public:
-  TrajectoryIk(const EmbodimentTarget& target, int max_restarts);
+  /// `max_restarts`: random restarts of the numerical IK per pose after the
+  /// seeded attempt; `first_pose_restarts`: those of the first pose of a
+  /// trajectory (solveFirst), which starts from the neutral seed rather than
+  /// from a neighbouring solution.
+  TrajectoryIk(const EmbodimentTarget& target, int max_restarts, int first_pose_restarts = 0);
   ~TrajectoryIk();
   TrajectoryIk(const TrajectoryIk&) = delete;
   TrajectoryIk& operator=(const TrajectoryIk&) = delete;
 
-  /// A neutral seed for the first pose (UR: elbow up, wrist down; chain: 0 or mid-range).
+  /// A neutral seed for the first pose: the description's `embodiment:
+  /// seed_rad` when given, else UR: elbow up, wrist down; chain: 0 or mid-range.
   [[nodiscard]] Eigen::VectorXd defaultSeed() const;
   /// Solves pose `target` from `seed`; `q` gets the solution (best effort when
   /// unreachable); returns true when reached within tolerance.
   bool solve(const kinematics::Pose& target, const Eigen::VectorXd& seed, Eigen::VectorXd& q) const;
+  /// The first pose of a trajectory: from the neutral seed, then (chain) with
+  /// the larger number of restarts. A pose the neutral seed misses is often
+  /// reachable from elsewhere; without this, a candidate whose first pose is
+  /// missed seeds every later pose from the neutral posture too and the whole
+  /// candidate may score as unreachable (iiwa 7, docs/learning.md).
+  bool solveFirst(const kinematics::Pose& target, Eigen::VectorXd& q) const;
 
  private:
   struct Impl;

@@ -15,6 +15,7 @@
 #include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"
+#include "skillsynth/host/learn/embodiment_plot.hpp"
 #include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -31,8 +32,9 @@ struct EmbodyCliOptions {
   std::string output;
   std::string frames;
   std::string orientation = "fixed";
-  std::string tool_rotvec = "3.141592653589793,0,0";
+  std::string tool_rotvec;  ///< empty: the description's, else pointing down (pi, 0, 0)
   std::string free = "offset";
+  std::string plot;
   int window = 5;
   int max_evaluations = 0;
   unsigned seed = 1;
@@ -101,9 +103,13 @@ int run(const EmbodyCliOptions& o) {
   if (o.orientation == "fixed" || !has_orientation) {
     // The tool keeps one orientation (default: pointing down, rotation vector
     // (pi, 0, 0)).
-    const kin::Target tool = kin::parseTarget("0,0,0," + o.tool_rotvec, "--tool-rotvec");
+    const Eigen::Matrix3d tool =
+        o.tool_rotvec.empty()
+            ? kin::rotationFromVector(target.tool_rotvec_rad)
+            : Eigen::Matrix3d(
+                  kin::parseTarget("0,0,0," + o.tool_rotvec, "--tool-rotvec").pose.linear());
     for (auto& p : demo.poses) {
-      p.linear() = tool.pose.linear();
+      p.linear() = tool;
     }
   }
   learn::EmbodimentOptions eo;
@@ -126,6 +132,17 @@ int run(const EmbodyCliOptions& o) {
     rec.t_s = r.mapped.t_s;
     rec.values = r.q_rad;
     host::writeRecording(o.output, rec);
+  }
+  if (!o.plot.empty()) {
+    // Failed mappings are drawn too: the figure shows where they go wrong.
+    try {
+      learn::plotEmbodiment(r, target,
+                            "skillsynth embody " + o.segment + " on " + target.name() +
+                                (r.ok() ? ": all checks passed" : ": FAILED " + r.failures.front()),
+                            o.plot);
+    } catch (const std::runtime_error& e) {
+      throw InputError(std::string("--plot: ") + e.what());
+    }
   }
   if (o.json) {
     nlohmann::json j;
@@ -151,6 +168,7 @@ int run(const EmbodyCliOptions& o) {
     j["evaluations"] = r.evaluations;
     j["optimisation_s"] = r.optimisation_s;
     j["total_s"] = r.total_s;
+    j["plot"] = o.plot.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.plot);
     std::cout << j.dump() << "\n";
   } else {
     char line[256];
@@ -174,6 +192,9 @@ int run(const EmbodyCliOptions& o) {
     }
     std::cout << (write ? "  wrote " + o.output : "  nothing written (--write-failed writes it)")
               << "\n";
+    if (!o.plot.empty()) {
+      std::cout << "  plot " << o.plot << "\n";
+    }
   }
   return r.ok() ? kExitOk : kExitFailed;
 }
@@ -195,7 +216,9 @@ const CommandRegistration kRegistration{
                      "fixed (the tool keeps --tool-rotvec) or demo (the "
                      "segment's orientation)")
           ->check(CLI::IsMember({"fixed", "demo"}));
-      sub.add_option("--tool-rotvec", o->tool_rotvec, "fixed tool orientation rx,ry,rz (rad)");
+      sub.add_option("--tool-rotvec", o->tool_rotvec,
+                     "fixed tool orientation rx,ry,rz (rad; default: the description's "
+                     "kinematics.embodiment.tool_rotvec_rad, else 3.14159,0,0: pointing down)");
       sub.add_option("--free", o->free,
                      "free map parameters: offset, rotation, scale, "
                      "comma-separated (default offset)");
@@ -203,6 +226,9 @@ const CommandRegistration kRegistration{
           ->check(CLI::Range(1, 101));
       sub.add_option("--max-evaluations", o->max_evaluations, "CMA-ES budget (0: 100 (k + 1))");
       sub.add_option("--seed", o->seed, "CMA-ES seed");
+      sub.add_option("--plot", o->plot,
+                     "PNG: the paths and the arm in the robot's workspace, and the joints "
+                     "(gnuplot; drawn for a failed mapping too)");
       sub.add_flag("--write-failed", o->write_failed,
                    "write the joint trajectory even when a check fails (it "
                    "says so in a comment)");

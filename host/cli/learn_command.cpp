@@ -23,6 +23,7 @@
 #include "skillsynth/host/learn/dmp.hpp"
 #include "skillsynth/host/learn/dtw.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"
+#include "skillsynth/host/learn/embodiment_plot.hpp"
 #include "skillsynth/host/learn/manual_segmentation.hpp"
 #include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/recording.hpp"
@@ -40,6 +41,8 @@ struct LearnCliOptions {
   std::string config_dir = "config";
   std::string output;
   int max_segments = 0;
+  unsigned seed = 1;
+  bool plot = false;
   bool json = false;
 };
 
@@ -118,11 +121,15 @@ int run(const LearnCliOptions& o) {
     int total = 0;
     std::map<std::string, int> reasons;
     double dtw_sum = 0.0;
+    double dtw_mapping_sum = 0.0;
     int dtw_count = 0;
     double seconds = 0.0;
+    std::vector<double> mapping_ms;
+    std::vector<learn::WorkspacePath> paths;  ///< for --plot
   };
   std::vector<RobotStats> stats(targets.size());
   nlohmann::json per_segment = nlohmann::json::array();
+  int transferred_to_all = 0;
   std::size_t done = 0;
   const std::size_t total = segments.size() * targets.size();
   std::cerr << "skillsynth learn: " << segments.size() << " segments from " << recordings.size()
@@ -134,24 +141,43 @@ int run(const LearnCliOptions& o) {
     } catch (const InputError& e) {
       throw InputError(seg.run + " segment " + std::to_string(seg.index) + ": " + e.what());
     }
-    for (auto& p : demo.poses) {
-      p.linear() = skillsynth::host::kinematics::rotationFromVector(Eigen::Vector3d(M_PI, 0, 0));
-    }
+    bool on_all = true;
     for (std::size_t r = 0; r < targets.size(); ++r) {
       const auto& target = targets[r];
+      // The tool keeps one orientation: the description's (embodiment:
+      // tool_rotvec_rad), else pointing down, rotation vector (pi, 0, 0).
+      const Eigen::Matrix3d tool_rotation =
+          skillsynth::host::kinematics::rotationFromVector(target.tool_rotvec_rad);
+      for (auto& p : demo.poses) {
+        p.linear() = tool_rotation;
+      }
       auto& st = stats[r];
       ++st.total;
       nlohmann::json entry = {
           {"run", seg.run}, {"segment", seg.index}, {"label", seg.label}, {"robot", target.name()}};
       if (demo.size() < 4) {
+        on_all = false;
         entry["ok"] = false;
         entry["failures"] = {"too short: fewer than 4 samples"};
         ++st.reasons["too short"];
       } else {
-        const auto res = learn::embodyTrajectory(demo, target);
+        learn::EmbodimentOptions eo;
+        eo.cma.seed = o.seed;
+        const auto res = learn::embodyTrajectory(demo, target, eo);
         st.seconds += res.total_s;
+        st.mapping_ms.push_back(1000.0 * res.total_s);
+        on_all = on_all && res.ok();
         entry["ok"] = res.ok();
         entry["failures"] = res.failures;
+        entry["mapping_ms"] = 1000.0 * res.total_s;
+        entry["offset_m"] = {res.parameters.offset_m.x(), res.parameters.offset_m.y(),
+                             res.parameters.offset_m.z()};
+        if (o.plot) {
+          learn::WorkspacePath wp;
+          wp.transferred = res.ok();
+          wp.path_m = res.ok() ? res.achieved_m : learn::positions(res.mapped);
+          st.paths.push_back(std::move(wp));
+        }
         if (res.ok()) {
           ++st.transferred;
           // DMP of the joint trajectory, rolled out at the demonstration's
@@ -167,10 +193,18 @@ int run(const LearnCliOptions& o) {
             const skillsynth::host::kinematics::JointVector q = roll.y.row(i).transpose();
             tool.row(i) = target.kinematics.chain.forward(q).translation().transpose();
           }
-          const double avg =
-              learn::dynamicTimeWarping(tool, learn::positions(res.mapped)).average_distance;
+          // Against the demonstration as the map places it in the robot's
+          // frame (before smoothing): what the robot would execute (the DMP)
+          // and what the mapping gave (the smoothed joint trajectory's tool).
+          const Eigen::MatrixXd placed =
+              learn::positions(learn::applyEmbodimentMap(demo, res.parameters));
+          const double avg = learn::dynamicTimeWarping(tool, placed).average_distance;
+          const double avg_mapping =
+              learn::dynamicTimeWarping(res.achieved_m, placed).average_distance;
           entry["average_dtw_m"] = avg;
+          entry["average_dtw_mapping_m"] = avg_mapping;
           st.dtw_sum += avg;
+          st.dtw_mapping_sum += avg_mapping;
           ++st.dtw_count;
           const std::string base = seg.run + "_" + std::to_string(seg.index) + "_" + target.name();
           host::Recording rec;
@@ -194,11 +228,40 @@ int run(const LearnCliOptions& o) {
       per_segment.push_back(entry);
       progressBar(++done, total);
     }
+    transferred_to_all += on_all ? 1 : 0;
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) {
+      return 0.0;
+    }
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  };
+  std::vector<std::string> plots;
+  if (o.plot) {
+    for (std::size_t r = 0; r < targets.size(); ++r) {
+      const auto& st = stats[r];
+      const std::string png =
+          (fs::path(o.output) / (targets[r].name() + "_workspace.png")).string();
+      char title[240];
+      std::snprintf(title, sizeof title, "skillsynth learn: %s, %d of %d segments transferred (%s)",
+                    targets[r].name().c_str(), st.transferred, st.total, o.dir.c_str());
+      try {
+        learn::plotWorkspace(targets[r], st.paths, title, png);
+      } catch (const std::runtime_error& e) {
+        throw InputError(std::string("--plot: ") + e.what());
+      }
+      plots.push_back(png);
+    }
   }
   nlohmann::json report;
   report["directory"] = o.dir;
   report["segmentation"] = "manual";
   report["segments"] = segments.size();
+  report["cma_seed"] = o.seed;
+  report["transferred_to_all_robots"] = transferred_to_all;
+  report["plots"] = plots;
   report["robots"] = nlohmann::json::object();
   bool all = true;
   for (std::size_t r = 0; r < targets.size(); ++r) {
@@ -210,7 +273,17 @@ int run(const LearnCliOptions& o) {
         {"failure_reasons", st.reasons},
         {"mean_average_dtw_m",
          st.dtw_count > 0 ? nlohmann::json(st.dtw_sum / st.dtw_count) : nlohmann::json(nullptr)},
-        {"mapping_s_total", st.seconds}};
+        {"mean_average_dtw_mapping_m", st.dtw_count > 0
+                                           ? nlohmann::json(st.dtw_mapping_sum / st.dtw_count)
+                                           : nlohmann::json(nullptr)},
+        {"mapping_s_total", st.seconds},
+        {"mapping_ms_median", median(st.mapping_ms)},
+        {"mapping_ms_mean", st.mapping_ms.empty()
+                                ? 0.0
+                                : 1000.0 * st.seconds / static_cast<double>(st.mapping_ms.size())},
+        {"mapping_ms_max",
+         st.mapping_ms.empty() ? 0.0
+                               : *std::max_element(st.mapping_ms.begin(), st.mapping_ms.end())}};
   }
   report["per_segment"] = per_segment;
   base::writeFileAtomically((fs::path(o.output) / "report.json").string(), report.dump(2) + "\n");
@@ -220,14 +293,17 @@ int run(const LearnCliOptions& o) {
     std::cout << brief.dump() << "\n";
   } else {
     std::cout << "learn: " << segments.size() << " segments, report in "
-              << (fs::path(o.output) / "report.json").string() << "\n";
+              << (fs::path(o.output) / "report.json").string() << "; transferred to all "
+              << targets.size() << " robots: " << transferred_to_all << "\n";
     for (std::size_t r = 0; r < targets.size(); ++r) {
       const auto& st = stats[r];
       char line[200];
       std::snprintf(line, sizeof line,
-                    "  %-8s transferred %d / %d, mean average DTW %.1f mm, %.1f s\n",
+                    "  %-8s transferred %d / %d, mean average DTW %.2f mm, mapping %.1f ms median "
+                    "(%.1f s in all)\n",
                     targets[r].name().c_str(), st.transferred, st.total,
-                    st.dtw_count > 0 ? 1000.0 * st.dtw_sum / st.dtw_count : 0.0, st.seconds);
+                    st.dtw_count > 0 ? 1000.0 * st.dtw_sum / st.dtw_count : 0.0,
+                    median(st.mapping_ms), st.seconds);
       std::cout << line;
       for (const auto& [reason, count] : st.reasons) {
         std::cout << "    " << reason << ": " << count << "\n";
@@ -249,6 +325,10 @@ const CommandRegistration kRegistration{
       sub.add_option("-o,--output", o->output, "output folder (joints, DMPs, report.json)")
           ->required();
       sub.add_option("--max-segments", o->max_segments, "use only the first N segments (0: all)");
+      sub.add_option("--seed", o->seed, "CMA-ES seed of every mapping (default 1)");
+      sub.add_flag("--plot", o->plot,
+                   "draw OUT/<robot>_workspace.png: every segment's path in the robot's workspace "
+                   "(gnuplot)");
       sub.add_flag("--json", o->json,
                    "print one JSON object (the report without per-segment rows)");
       return [o]() -> int { return run(*o); };

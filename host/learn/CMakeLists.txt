@@ -12,6 +12,7 @@ add_library(skillsynth_host_learn STATIC
   src/dtw.cpp
   src/embodiment.cpp
   src/embodiment_map.cpp
+  src/embodiment_plot.cpp
   src/embodiment_target.cpp
   src/manual_segmentation.cpp
   src/marker_frame.cpp

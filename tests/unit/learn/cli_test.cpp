@@ -132,11 +132,18 @@ TEST_F(CliTest, EmbodyACsvSegmentOnUr5AndRefuseAnUnreachableOne) {
            std::to_string(0.1 * std::sin(M_PI * a)) + ",0\n";
   }
   const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
-  const auto r = run("embody " + write("seg.csv", seg) + " --robot " + root +
-                     "/config/ur5.yaml -o " + path("joints.csv") + " --json");
+  const auto r =
+      run("embody " + write("seg.csv", seg) + " --robot " + root + "/config/ur5.yaml -o " +
+          path("joints.csv") + " --json --plot " + path("embody.png"));
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["ok"].get<bool>());
+  {
+    std::ifstream png(path("embody.png"), std::ios::binary);
+    char magic[4] = {};
+    png.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  }
   EXPECT_EQ(j["reachable"], 31);
   EXPECT_EQ(j["samples"], 31);
   std::ifstream in(path("joints.csv"));
@@ -172,21 +179,33 @@ TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
   std::ofstream(data / "run1_manually_segmented.json")
       << R"([{"start index": 690, "end index": 797, "label": "approach_forward"}])";
   const auto r = run("learn " + data.string() + " --robots ur5,ur10 --config-dir " + root +
-                     "/config -o " + path("out") + " --json");
+                     "/config -o " + path("out") + " --json --plot");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["segments"], 1);
   // Exit 0 only when every segment reached every robot.
   EXPECT_EQ(r.status, j["robots"]["ur5"]["transferred"] == 1 ? 0 : 1);
-  // With the default CMA-ES seed the UR5 mapping of this segment ends with
-  // unreachable poses (docs/learning.md, known gaps): the report counts it.
+  // The UR5 follows this segment only with its elbow a little faster than
+  // 3.14 rad/s (docs/learning.md): the report counts the reason.
   EXPECT_EQ(j["robots"]["ur5"]["total"], 1);
   EXPECT_EQ(j["robots"]["ur5"]["transferred"].get<int>() +
-                j["robots"]["ur5"]["failure_reasons"].value("unreachable", 0),
+                j["robots"]["ur5"]["failure_reasons"].value("velocity", 0),
             1);
   EXPECT_EQ(j["robots"]["ur10"]["transferred"], 1);
-  // The DMP's tool path stays within a centimetre (average DTW) of the mapped hand path.
+  // The DMP's tool path, and the mapping's, stay within a centimetre
+  // (average DTW) of the demonstration placed in the robot's frame.
   EXPECT_LT(j["robots"]["ur10"]["mean_average_dtw_m"].get<double>(), 0.01);
+  EXPECT_LT(j["robots"]["ur10"]["mean_average_dtw_mapping_m"].get<double>(), 0.01);
+  EXPECT_GT(j["robots"]["ur10"]["mapping_ms_median"].get<double>(), 0.0);
+  EXPECT_EQ(j["transferred_to_all_robots"].get<int>(),
+            j["robots"]["ur5"]["transferred"].get<int>());
+  for (const char* robot : {"ur5", "ur10"}) {
+    const auto png = path(std::string("out/") + robot + "_workspace.png");
+    std::ifstream in(png, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+  }
   EXPECT_TRUE(fs::exists(path("out/report.json")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_joints.csv")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_dmp.json")));

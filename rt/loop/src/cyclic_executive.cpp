@@ -1,5 +1,6 @@
 #include "skillsynth/rt/cyclic_executive.hpp"
 
+#include <pthread.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -96,6 +97,7 @@ void CyclicExecutive::stop() noexcept {
 }
 
 void CyclicExecutive::threadMain() noexcept {
+  (void)::pthread_setname_np(::pthread_self(), "ss-rt-loop");  // what ps -L and top show
   RtSetupReport report;
   try {
     if (options_.rt_thread_setup) {

@@ -42,6 +42,8 @@ std::string_view toString(RtStep step) noexcept {
       return "sched_fifo";
     case RtStep::kCpuAffinity:
       return "cpu_affinity";
+    case RtStep::kOtherThreadsOffRtCpu:
+      return "other_threads_off_rt_cpu";
   }
   return "unknown";
 }
@@ -177,6 +179,32 @@ RtStepResult setCpuAffinity(int cpu) {
   return done(RtStep::kCpuAffinity, "pinned to CPU " + std::to_string(cpu));
 }
 
+RtStepResult keepOffCpu(int cpu) {
+  constexpr RtStep kStep = RtStep::kOtherThreadsOffRtCpu;
+  if (cpu < 0) {
+    return RtStepResult{kStep, true, true, 0, "no RT CPU configured"};
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (const int error = ::pthread_getaffinity_np(::pthread_self(), sizeof set, &set); error != 0) {
+    return refused(kStep, error, "pthread_getaffinity_np");
+  }
+  if (cpu >= CPU_SETSIZE || !CPU_ISSET(static_cast<unsigned>(cpu), &set)) {
+    return RtStepResult{kStep, true, true, 0,
+                        "CPU " + std::to_string(cpu) + " not in the process's mask already"};
+  }
+  CPU_CLR(static_cast<unsigned>(cpu), &set);
+  if (CPU_COUNT(&set) == 0) {
+    return RtStepResult{kStep, true, true, 0,
+                        "no CPU but " + std::to_string(cpu) + " allowed: threads share it"};
+  }
+  if (const int error = ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set); error != 0) {
+    return refused(kStep, error, "pthread_setaffinity_np(all but cpu " + std::to_string(cpu) + ")");
+  }
+  return done(kStep, "other threads kept off CPU " + std::to_string(cpu) + " (" +
+                         std::to_string(CPU_COUNT(&set)) + " CPUs left to them)");
+}
+
 RtSetupReport setUpProcess(const RtSetupOptions& options, CpuDmaLatencyHold& dma_hold) {
   RtSetupReport report;
   report.steps.push_back(checkRtKernel());
@@ -190,6 +218,12 @@ RtSetupReport setUpProcess(const RtSetupOptions& options, CpuDmaLatencyHold& dma
     report.steps.push_back(dma_hold.acquire());
   } else {
     report.steps.push_back(RtStepResult{RtStep::kCpuDmaLatency, true, true, 0, "not requested"});
+  }
+  if (options.other_threads_off_rt_cpu) {
+    report.steps.push_back(keepOffCpu(options.cpu));
+  } else {
+    report.steps.push_back(
+        RtStepResult{RtStep::kOtherThreadsOffRtCpu, true, true, 0, "not requested"});
   }
   return report;
 }

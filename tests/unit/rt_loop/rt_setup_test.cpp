@@ -77,6 +77,54 @@ TEST(RtSetup, AffinitySkippedWithoutCpuAndPinsWithOne) {
   EXPECT_EQ(cpu, target);
 }
 
+TEST(RtSetup, KeepOffCpuMovesTheThreadAndWhatItCreatesOffThatCpu) {
+  EXPECT_TRUE(keepOffCpu(-1).skipped);
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  int last = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &allowed)) {
+      last = c;
+    }
+  }
+  ASSERT_GE(last, 0);
+  RtStepResult r;
+  RtStepResult again;
+  RtStepResult rt_pin;
+  cpu_set_t child_mask;
+  CPU_ZERO(&child_mask);
+  int rt_cpu = -1;
+  std::thread t([&] {
+    r = keepOffCpu(last);
+    again = keepOffCpu(last);  // already out of the mask: nothing to do
+    // A thread created now starts with the narrowed mask (the comms and
+    // Cyclone threads), and the RT thread may still pin itself onto `last`.
+    std::thread child([&] { (void)sched_getaffinity(0, sizeof child_mask, &child_mask); });
+    child.join();
+    std::thread rt([&] {
+      rt_pin = setCpuAffinity(last);
+      rt_cpu = sched_getcpu();
+    });
+    rt.join();
+  });
+  t.join();
+  ASSERT_TRUE(r.ok) << r.detail;
+  if (CPU_COUNT(&allowed) == 1) {
+    EXPECT_TRUE(r.skipped) << r.detail;  // nowhere else to go: they share it
+    EXPECT_TRUE(CPU_ISSET(last, &child_mask));
+    return;
+  }
+  EXPECT_FALSE(r.skipped) << r.detail;
+  EXPECT_EQ(r.detail, "other threads kept off CPU " + std::to_string(last) + " (" +
+                          std::to_string(CPU_COUNT(&allowed) - 1) + " CPUs left to them)");
+  EXPECT_TRUE(again.skipped);
+  EXPECT_FALSE(CPU_ISSET(last, &child_mask));
+  EXPECT_EQ(CPU_COUNT(&child_mask), CPU_COUNT(&allowed) - 1);
+  ASSERT_TRUE(rt_pin.ok) << rt_pin.detail;
+  EXPECT_EQ(rt_cpu, last);
+}
+
 TEST(RtSetup, KernelCheckNamesWhatItFound) {
   const RtStepResult r = checkRtKernel();
   EXPECT_EQ(r.step, RtStep::kRtKernel);

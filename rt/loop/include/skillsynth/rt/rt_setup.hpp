@@ -20,6 +20,11 @@ enum class RtStep : std::uint8_t {
   kStackPrefault = 4,  ///< touch the RT thread's stack (in the thread)
   kSchedFifo = 5,      ///< SCHED_FIFO at the configured priority (in the thread)
   kCpuAffinity = 6,    ///< pin the RT thread to the configured CPU (in the thread)
+  /// Move the calling (main) thread off the RT CPU before any other thread
+  /// exists: every thread it creates later (comms, Cyclone DDS's receive,
+  /// timed-event and GC threads, the HAL's, the reference's) inherits that
+  /// mask, so none of them competes with the RT thread for its CPU.
+  kOtherThreadsOffRtCpu = 7,
 };
 
 [[nodiscard]] std::string_view toString(RtStep step) noexcept;
@@ -39,6 +44,8 @@ struct RtSetupOptions {
   std::size_t stack_prefault_bytes = std::size_t{256} * 1024;  ///< stack touched in the RT thread
   bool lock_memory = true;
   bool hold_cpu_dma_latency = true;
+  /// Keep every other thread of the process off `cpu` (kOtherThreadsOffRtCpu).
+  bool other_threads_off_rt_cpu = true;
 };
 
 /// The outcome of every step taken, in order.
@@ -93,9 +100,16 @@ class CpuDmaLatencyHold {
 /// Pins the calling thread to `cpu`; a skipped (ok) result when cpu < 0.
 [[nodiscard]] RtStepResult setCpuAffinity(int cpu);
 
-/// The process-wide steps, in order: RT kernel check, mlockall, mallopt and
-/// /dev/cpu_dma_latency (held by `dma_hold`). Call on the main thread before
-/// the RT thread is created.
+/// Removes `cpu` from the calling thread's affinity mask, so the threads it
+/// creates afterwards start on the other CPUs (Linux threads inherit their
+/// creator's mask). Skipped (ok) when cpu < 0, when `cpu` is not in the mask
+/// (an isolcpus box or a systemd CPUAffinity= already keeps it out) or when
+/// no other CPU would remain.
+[[nodiscard]] RtStepResult keepOffCpu(int cpu);
+
+/// The process-wide steps, in order: RT kernel check, mlockall, mallopt,
+/// /dev/cpu_dma_latency (held by `dma_hold`) and the calling thread moved off
+/// the RT CPU. Call on the main thread before any other thread is created.
 [[nodiscard]] RtSetupReport setUpProcess(const RtSetupOptions& options,
                                          CpuDmaLatencyHold& dma_hold);
 

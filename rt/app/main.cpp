@@ -38,6 +38,7 @@
 #include <time.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -178,6 +179,12 @@ struct Arguments {
   std::string service_user;      // --service-user: whose limits --check-box checks
   std::string security_dir;      // --security: this controller's make-pki folder
   bool allow_insecure = false;   // --allow-insecure: plain DDS beyond loopback
+  // Ablation switches (docs/latency.md): each undoes one RT set-up step.
+  bool share_rt_cpu = false;               // --share-rt-cpu: other threads may run on the RT CPU
+  bool no_memory_lock = false;             // --no-memory-lock: no mlockall, no stack prefault
+  bool no_cpu_dma_latency = false;         // --no-cpu-dma-latency: C-states left to the kernel
+  std::string setpoint_take = "listener";  // --setpoint-take: comms | listener | thread
+  int setpoint_priority = -1;              // --setpoint-priority: -1 = rt priority - 10
 };
 
 // --check-config: the description and, when it has one, its CAN set-up with
@@ -404,6 +411,12 @@ int run(const Arguments& args) {
       comms_options.state_decimation = args.state_decimation;
       comms_options.status_rate_hz = args.status_rate_hz;
       comms_options.security_dir = args.security_dir;
+      comms_options.setpoint_take = args.setpoint_take == "comms" ? rt::SetpointTake::kCommsThread
+                                    : args.setpoint_take == "thread" ? rt::SetpointTake::kThread
+                                                                     : rt::SetpointTake::kListener;
+      comms_options.setpoint_priority = args.setpoint_priority >= 0
+                                            ? args.setpoint_priority
+                                            : std::max(1, config.rt_priority - 10);
       comms = std::make_unique<rt::DdsComms>(*channels, config, comms_options);
     }
   } catch (const std::invalid_argument& e) {
@@ -434,6 +447,12 @@ int run(const Arguments& args) {
   exec_options.status_every_cycles = args.status_every;
   exec_options.rt.priority = config.rt_priority;
   exec_options.rt.cpu = config.cpu;
+  exec_options.rt.other_threads_off_rt_cpu = !args.share_rt_cpu;
+  exec_options.rt.hold_cpu_dma_latency = !args.no_cpu_dma_latency;
+  if (args.no_memory_lock) {
+    exec_options.rt.lock_memory = false;
+    exec_options.rt.stack_prefault_bytes = 0;
+  }
   const auto duration_ns = static_cast<std::int64_t>(args.duration_s * 1e9);
   if (args.free_run) {
     exec_options.max_cycles =
@@ -447,6 +466,9 @@ int run(const Arguments& args) {
   }
 
   // Process-wide RT set-up, then the thread's own steps inside the thread.
+  // Before any thread exists (the HAL's start, the RT thread, the comms
+  // thread and Cyclone's threads all come later): they inherit the main
+  // thread's mask, which this takes the RT CPU out of.
   rt::CpuDmaLatencyHold dma_hold;
   rt::RtSetupReport setup = rt::setUpProcess(exec_options.rt, dma_hold);
   if (!setup.allOk()) {
@@ -675,6 +697,23 @@ int main(int argc, char** argv) {
   app.add_option("--can-iface", args.can_interfaces,
                  "--hal can: SocketCAN interface per configured bus, in order (default: the "
                  "description's)");
+  app.add_option("--setpoint-take", args.setpoint_take,
+                 "--source dds: which thread takes setpoints from DDS: listener (Cyclone's "
+                 "receive thread, as it delivers), thread (a waitset on a SCHED_FIFO thread of its "
+                 "own, --setpoint-priority) or comms (the comms thread's waitset); docs/latency.md")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"listener", "thread", "comms"}));
+  app.add_option("--setpoint-priority", args.setpoint_priority,
+                 "--setpoint-take thread: its SCHED_FIFO priority, 0 SCHED_OTHER (default: the RT "
+                 "priority - 10; it runs off the RT CPU)")
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--share-rt-cpu", args.share_rt_cpu,
+               "ablation: let the comms, DDS, HAL and reference threads run on the RT thread's "
+               "CPU too (by default every thread but the RT one is kept off --cpu)");
+  app.add_flag("--no-memory-lock", args.no_memory_lock,
+               "ablation: no mlockall and no stack prefault (page faults on the RT thread)");
+  app.add_flag("--no-cpu-dma-latency", args.no_cpu_dma_latency,
+               "ablation: do not hold /dev/cpu_dma_latency at 0 (deep C-states allowed)");
   app.add_option("--status-every", args.status_every, "status snapshot every N cycles")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

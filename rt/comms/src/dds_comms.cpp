@@ -138,6 +138,7 @@ struct DdsComms::Impl {
 
   void createEntities();
   void run() noexcept;
+  void runSetpointThread() noexcept;
   void takeSetpoints() noexcept;
   void takeCommands() noexcept;
   void drainStates() noexcept;
@@ -186,9 +187,15 @@ struct DdsComms::Impl {
   CounterChange last_counters{};
   std::uint64_t last_command_sequence_received = 0;
   std::int64_t last_command_received_ns = 0;
-  std::array<std::uint64_t, kReceivedHistory> received_sequence{};
-  std::array<std::int64_t, kReceivedHistory> received_ns{};
-  std::size_t received_next = 0;
+  // Written by the setpoint-taking thread, read by the comms thread
+  // (receivedNs): a sequence, its stamp, the sequence again (seqlock-like,
+  // so a slot overwritten while read is skipped, never mismatched).
+  std::array<std::atomic<std::uint64_t>, kReceivedHistory> received_sequence{};
+  std::array<std::atomic<std::int64_t>, kReceivedHistory> received_ns{};
+  std::size_t received_next = 0;  // the taking thread's
+  std::thread setpoint_thread;    // SetpointTake::kThread
+  Entity setpoint_waitset;
+  Entity setpoint_guard;
   std::uint64_t state_counter = 0;
   StatusSnapshot snapshot{};
   Significant last_significant{};
@@ -234,8 +241,20 @@ void DdsComms::Impl::createEntities() {
 
   {
     const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_SETPOINT_READER));
-    setpoint_reader = Entity(dds_create_reader(pp, setpoint_topic, qos.get(), nullptr),
+    dds_listener_t* listener = nullptr;
+    if (options.setpoint_take == SetpointTake::kListener) {
+      // Called on Cyclone's delivery thread for each sample that passed the
+      // topic filter; takeSetpoints is bounded and allocation-free.
+      listener = dds_create_listener(this);
+      dds_lset_data_available(listener, [](dds_entity_t, void* arg) {
+        static_cast<DdsComms::Impl*>(arg)->takeSetpoints();
+      });
+    }
+    setpoint_reader = Entity(dds_create_reader(pp, setpoint_topic, qos.get(), listener),
                              "dds_create_reader(setpoint)");
+    if (listener != nullptr) {
+      dds_delete_listener(listener);  // the reader keeps its own copy
+    }
   }
   {
     const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_COMMAND));
@@ -258,8 +277,18 @@ void DdsComms::Impl::createEntities() {
       dds_create_readcondition(setpoint_reader.get(), DDS_ANY_STATE), "dds_create_readcondition");
   const dds_entity_t command_cond = proto::checkDds(
       dds_create_readcondition(command_reader.get(), DDS_ANY_STATE), "dds_create_readcondition");
-  proto::checkDds(dds_waitset_attach(waitset.get(), setpoint_cond, setpoint_cond),
-                  "dds_waitset_attach");
+  if (options.setpoint_take == SetpointTake::kThread) {
+    setpoint_waitset = Entity(dds_create_waitset(pp), "dds_create_waitset(setpoint)");
+    setpoint_guard = Entity(dds_create_guardcondition(pp), "dds_create_guardcondition(setpoint)");
+    proto::checkDds(dds_waitset_attach(setpoint_waitset.get(), setpoint_cond, setpoint_cond),
+                    "dds_waitset_attach(setpoint)");
+    proto::checkDds(
+        dds_waitset_attach(setpoint_waitset.get(), setpoint_guard.get(), setpoint_guard.get()),
+        "dds_waitset_attach(setpoint guard)");
+  } else if (options.setpoint_take == SetpointTake::kCommsThread) {
+    proto::checkDds(dds_waitset_attach(waitset.get(), setpoint_cond, setpoint_cond),
+                    "dds_waitset_attach");
+  }
   proto::checkDds(dds_waitset_attach(waitset.get(), command_cond, command_cond),
                   "dds_waitset_attach");
   proto::checkDds(dds_waitset_attach(waitset.get(), guard.get(), guard.get()),
@@ -280,10 +309,30 @@ void DdsComms::Impl::run() noexcept {
                            static_cast<dds_duration_t>(options.poll_period_ns));
     // Take unconditionally: cheap when empty, and no trigger can be missed.
     followLoop();
-    takeSetpoints();
+    if (options.setpoint_take == SetpointTake::kCommsThread) {
+      takeSetpoints();
+    }
     takeCommands();
     drainStates();
     maybePublishStatus(monotonicNs());
+  }
+}
+
+void DdsComms::Impl::runSetpointThread() noexcept {
+  // Above every SCHED_OTHER thread on its CPUs (the builds and jobs of a
+  // shared box), so a setpoint is taken as soon as it arrives; the RT CPU is
+  // not among them (the main thread's mask), so it never delays the loop.
+  if (options.setpoint_priority > 0) {
+    sched_param param{};
+    param.sched_priority = options.setpoint_priority;
+    (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  }
+  (void)pthread_setname_np(pthread_self(), "ss-dds-setpoint");
+  while (!stop_requested.load(std::memory_order_acquire)) {
+    std::array<dds_attach_t, 2> triggered{};
+    (void)dds_waitset_wait(setpoint_waitset.get(), triggered.data(), triggered.size(),
+                           DDS_INFINITY);
+    takeSetpoints();
   }
 }
 
@@ -345,8 +394,9 @@ void DdsComms::Impl::takeSetpoints() noexcept {
         continue;
       }
       channels.setpoints.write(setpoint);
-      received_sequence[received_next] = setpoint.sequence;
-      received_ns[received_next] = now_ns;
+      received_sequence[received_next].store(0, std::memory_order_relaxed);
+      received_ns[received_next].store(now_ns, std::memory_order_release);
+      received_sequence[received_next].store(setpoint.sequence, std::memory_order_release);
       received_next = (received_next + 1) % kReceivedHistory;
     }
     if (static_cast<std::size_t>(n) < kTakeBatch) {
@@ -445,8 +495,11 @@ std::int64_t DdsComms::Impl::receivedNs(std::uint64_t sequence) const noexcept {
     return 0;
   }
   for (std::size_t i = 0; i < kReceivedHistory; ++i) {
-    if (received_sequence[i] == sequence) {
-      return received_ns[i];
+    if (received_sequence[i].load(std::memory_order_acquire) == sequence) {
+      const std::int64_t ns = received_ns[i].load(std::memory_order_acquire);
+      if (received_sequence[i].load(std::memory_order_acquire) == sequence) {
+        return ns;
+      }
     }
   }
   return 0;
@@ -633,6 +686,9 @@ void DdsComms::start() {
   impl_->createEntities();
   impl_->stop_requested.store(false, std::memory_order_release);
   impl_->thread = std::thread([impl = impl_.get()] { impl->run(); });
+  if (impl_->options.setpoint_take == SetpointTake::kThread) {
+    impl_->setpoint_thread = std::thread([impl = impl_.get()] { impl->runSetpointThread(); });
+  }
 }
 
 void DdsComms::stop() noexcept {
@@ -644,6 +700,15 @@ void DdsComms::stop() noexcept {
     (void)dds_set_guardcondition(impl_->guard.get(), true);
     impl_->thread.join();
   }
+  if (impl_->setpoint_thread.joinable()) {
+    impl_->stop_requested.store(true, std::memory_order_release);
+    (void)dds_set_guardcondition(impl_->setpoint_guard.get(), true);
+    impl_->setpoint_thread.join();
+  }
+  // The reader first: its deletion waits for a listener call in progress.
+  impl_->setpoint_reader.reset();
+  impl_->setpoint_guard.reset();
+  impl_->setpoint_waitset.reset();
   // Children first (a participant's deletion would delete them anyway, but
   // then their handles would dangle in the Entity objects).
   impl_->guard.reset();

@@ -113,7 +113,11 @@ bool IngressGate::admitCommand(const skillsynth_proto_ControllerCommand& sample,
 
 bool IngressGate::takeSetpoint(const Setpoint& setpoint, std::uint64_t writer) noexcept {
   WriterSlot* slot = writers_.slotFor(writer, WriterTopic::kSetpoint);
-  const std::uint64_t owner = owner_.load(std::memory_order_relaxed);
+  // owner_ first: an owner of 0 stored by openStream makes its reopened_ visible.
+  const std::uint64_t owner = owner_.load(std::memory_order_acquire);
+  if (reopened_.exchange(false, std::memory_order_acq_rel)) {
+    last_sequence_ = 0;
+  }
   if (owner != 0 && owner != writer) {
     reject(slot, StreamRejection::kNotOwner, SetpointVerdict::kOk);
     return false;
@@ -134,8 +138,8 @@ bool IngressGate::takeSetpoint(const Setpoint& setpoint, std::uint64_t writer) n
 }
 
 void IngressGate::openStream() noexcept {
+  reopened_.store(true, std::memory_order_release);
   owner_.store(0, std::memory_order_release);
-  last_sequence_ = 0;
 }
 
 }  // namespace skillsynth::rt::comms

@@ -80,12 +80,15 @@ class IngressGate {
   [[nodiscard]] bool admitCommand(const skillsynth_proto_ControllerCommand& sample,
                                   std::uint64_t writer, std::int64_t now_ns) noexcept;
 
-  /// Comms thread: the final decision on a setpoint that passed the filter,
-  /// from `writer`. True: forward it to the loop (and `writer` owns the
-  /// stream if nobody did).
+  /// The setpoint-taking thread (the comms thread, Cyclone's delivery thread
+  /// in a listener, or the setpoint thread): the final decision on a
+  /// setpoint that passed the filter, from `writer`. True: forward it to the
+  /// loop (and `writer` owns the stream if nobody did). One thread only.
   [[nodiscard]] bool takeSetpoint(const Setpoint& setpoint, std::uint64_t writer) noexcept;
 
-  /// Comms thread: an accepted enable; the next accepted stream owns.
+  /// Any one thread (the comms thread, which sees the loop's enables): an
+  /// accepted enable; the next accepted stream owns, from any sequence. The
+  /// sequence is forgotten by the taking thread at its next take.
   void openStream() noexcept;
 
   /// Publication handle of the owner; 0: open to the next stream.
@@ -114,7 +117,8 @@ class IngressGate {
   std::atomic<std::uint64_t> commands_rate_limited_{0};
   std::atomic<std::uint64_t> owner_{0};
   std::atomic<std::uint32_t> owner_changes_{0};
-  std::uint64_t last_sequence_ = 0;  // comms thread only
+  std::atomic<bool> reopened_{false};  // openStream -> the taking thread
+  std::uint64_t last_sequence_ = 0;    // the taking thread only
 };
 
 }  // namespace skillsynth::rt::comms

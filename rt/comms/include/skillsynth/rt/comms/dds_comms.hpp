@@ -1,7 +1,8 @@
 #pragma once
 // The DDS comms thread of skillsynth-rt: the non-RT party of a
 // ControllerChannels that speaks Cyclone DDS (proto/). It waits on a waitset
-// for setpoints and commands, admits only the stream owner's setpoints, within
+// for commands (and for setpoints, unless a listener or a thread of their own
+// takes them: SetpointTake), admits only the stream owner's setpoints, within
 // a per-writer rate, validated (rt::validateSetpoint), into the setpoint
 // mailbox (DDS topic filters reject the rest before they are stored), judges
 // each command (robot id, lifespan) and forwards it to the command
@@ -21,6 +22,18 @@
 
 namespace skillsynth::rt {
 
+/// Which thread takes the setpoints from DDS (docs/latency.md measures each
+/// against ddsperf).
+enum class SetpointTake : std::uint8_t {
+  /// The comms thread's waitset, with commands, state and status.
+  kCommsThread = 0,
+  /// A data-available listener: Cyclone's delivery thread (the receive thread
+  /// on loopback) takes the sample as it arrives, no further thread wake-up.
+  kListener = 1,
+  /// A waitset on a thread of its own, SCHED_FIFO at `setpoint_priority`.
+  kThread = 2,
+};
+
 struct DdsCommsOptions {
   std::uint32_t domain_id = 0;              ///< DDS domain (CYCLONEDDS_URI selects interfaces)
   unsigned state_decimation = 1;            ///< publish every N-th state sample (>= 1)
@@ -37,6 +50,11 @@ struct DdsCommsOptions {
   /// proto::SecurityConfigError when its files fail the check or the
   /// plugins refuse them.
   std::string security_dir;
+  SetpointTake setpoint_take = SetpointTake::kListener;
+  /// kThread: SCHED_FIFO priority of the setpoint thread (0: SCHED_OTHER).
+  /// It runs off the RT CPU (it inherits the main thread's mask), so it never
+  /// delays the loop; a refused priority leaves it SCHED_OTHER.
+  int setpoint_priority = 0;
 };
 
 /// Counters of the comms thread (also published in ControllerStatus). Any

@@ -1,0 +1,123 @@
+#include "ingress_gate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+namespace skillsynth::rt::comms {
+namespace {
+
+SetpointLimits twoJoints() {
+  SetpointLimits l;
+  l.joint_count = 2;
+  for (std::size_t j = 0; j < 2; ++j) {
+    l.position_min_rad[j] = -1.0;
+    l.position_max_rad[j] = 1.0;
+    l.velocity_max_rad_s[j] = 5.0;
+    l.current_max_a[j] = 2.0;
+  }
+  return l;
+}
+
+Setpoint setpoint(std::uint64_t sequence) {
+  Setpoint s;
+  s.sequence = sequence;
+  s.stamp_ns = 1'000;
+  s.joint_count = 2;
+  return s;
+}
+
+constexpr std::uint64_t kWriterA = 11;
+constexpr std::uint64_t kWriterB = 22;
+
+TEST(IngressGate, FirstStreamOwnsAndItsSequenceMustRise) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(100), kWriterA));
+  EXPECT_EQ(gate.owner(), kWriterA);
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(200), kWriterB));  // not the owner
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(100), kWriterA));  // stale
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(101), kWriterA));
+  EXPECT_EQ(gate.setpoints().accepted.load(), 2U);
+  EXPECT_EQ(gate.setpoints().not_owner.load(), 1U);
+  EXPECT_EQ(gate.setpoints().sequence.load(), 1U);
+  EXPECT_EQ(gate.ownerChanges(), 1U);
+}
+
+TEST(IngressGate, AnOpenedStreamGoesToTheNextWriterFromAnySequence) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  ASSERT_TRUE(gate.takeSetpoint(setpoint(5'000), kWriterA));
+  gate.openStream();  // an accepted enable, seen by the comms thread
+  EXPECT_EQ(gate.owner(), 0U);
+  // A host whose sequences start lower (a reboot) takes over: the taking
+  // thread forgot the last sequence at its next take.
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(3), kWriterB));
+  EXPECT_EQ(gate.owner(), kWriterB);
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(5'001), kWriterA));
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(4), kWriterB));
+  EXPECT_EQ(gate.ownerChanges(), 2U);
+}
+
+// The setpoints are taken on one thread (a listener on Cyclone's receive
+// thread, or the setpoint thread) while the comms thread opens the stream on
+// each enable. Handshake: after each open, the taking thread's next take
+// starts from any sequence (run under the tsan preset too).
+TEST(IngressGate, AnOpenFromTheCommsThreadReachesTheTakingThread) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  constexpr int kOpens = 500;
+  std::atomic<int> opens{0};
+  std::atomic<int> acks{0};
+  std::thread comms([&] {
+    for (int i = 1; i <= kOpens; ++i) {
+      gate.openStream();
+      opens.store(i, std::memory_order_release);
+      while (acks.load(std::memory_order_acquire) != i) {
+        std::this_thread::yield();
+      }
+    }
+  });
+  int refused = 0;
+  for (int i = 1; i <= kOpens; ++i) {
+    while (opens.load(std::memory_order_acquire) != i) {
+      std::this_thread::yield();
+    }
+    const auto writer = static_cast<std::uint64_t>(i);
+    refused += gate.takeSetpoint(setpoint(1), writer) ? 0 : 1;
+    refused += gate.takeSetpoint(setpoint(2), writer) ? 0 : 1;
+    refused += gate.takeSetpoint(setpoint(2), writer) ? 1 : 0;  // stale: must be refused
+    acks.store(i, std::memory_order_release);
+  }
+  comms.join();
+  EXPECT_EQ(refused, 0);
+  EXPECT_EQ(gate.setpoints().accepted.load(), 2U * kOpens);
+  EXPECT_EQ(gate.setpoints().sequence.load(), static_cast<std::uint64_t>(kOpens));
+  EXPECT_EQ(gate.ownerChanges(), static_cast<std::uint32_t>(kOpens));
+}
+
+// Without a handshake: opens race the takes; every take is counted once,
+// accepted or rejected, and no take is lost (the tsan preset checks the rest).
+TEST(IngressGate, OpensRacingTakesCountEveryTakeOnce) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  std::atomic<bool> stop{false};
+  std::thread comms([&] {
+    while (!stop.load(std::memory_order_acquire)) {
+      gate.openStream();
+      std::this_thread::yield();
+    }
+  });
+  constexpr std::uint64_t kTakes = 20'000;
+  std::uint64_t accepted = 0;
+  for (std::uint64_t k = 1; k <= kTakes; ++k) {
+    accepted += gate.takeSetpoint(setpoint(k), kWriterA + (k % 2)) ? 1U : 0U;
+  }
+  stop.store(true, std::memory_order_release);
+  comms.join();
+  const SetpointCounters& c = gate.setpoints();
+  EXPECT_EQ(c.accepted.load(), accepted);
+  EXPECT_EQ(c.accepted.load() + c.rejected.load(), kTakes);
+  EXPECT_GT(accepted, 0U);
+}
+
+}  // namespace
+}  // namespace skillsynth::rt::comms

@@ -109,6 +109,10 @@ int main(int argc, char** argv) {
   }
 
   std::atomic<bool> stop{false};
+  // How long dds_write takes on this host (serialise, key hash, send on
+  // loopback): part of both our figure and ddsperf's one-way.
+  std::vector<std::int64_t> write_ns;
+  write_ns.reserve(o.count * 4);
   std::thread publisher([&] {
     dds::Setpoint sp{};
     sp.mode = skillsynth_proto_SETPOINT_MODE_POSITION;
@@ -123,6 +127,9 @@ int main(int argc, char** argv) {
       sp.sequence_number = ++seq;
       sp.stamp_ns = dds::monotonicNs();
       writer.write(sp);
+      if (write_ns.size() < write_ns.capacity()) {
+        write_ns.push_back(dds::monotonicNs() - sp.stamp_ns);
+      }
       next += period_ns;
       std::this_thread::sleep_until(
           std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
@@ -155,6 +162,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "\n");
   const auto apply = stats.applyLatency();
   const auto transport = stats.transportLatency();
+  const auto write = dds::latencyFigures(write_ns);
   const auto final_status = dds::waitForStatus(status_reader, "", std::chrono::seconds(2));
   if (o.json) {
     nlohmann::json j{{"domain", o.domain},
@@ -162,6 +170,7 @@ int main(int argc, char** argv) {
                      {"period_s", static_cast<double>(status->period_ns) * 1e-9},
                      {"apply", dds::toJson(apply)},
                      {"transport", dds::toJson(transport)},
+                     {"host_write", dds::toJson(write)},
                      {"state_samples", stats.samples()},
                      {"state_cycle_gaps", stats.cycleGaps()}};
     if (final_status) {
@@ -170,13 +179,13 @@ int main(int argc, char** argv) {
     }
     std::cout << j.dump() << "\n";
   }
-  std::fprintf(
-      stderr,
-      "setpoint path over %zu applied setpoints (%.0f Hz stream, %.1f ms cycle):\n"
-      "  host publish -> RT apply        p50 %8.1f us  p99 %8.1f us  max %8.1f us\n"
-      "  host publish -> comms receive   p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%zu)\n",
-      apply.count, o.rate_hz, static_cast<double>(status->period_ns) * 1e-6, apply.p50_us,
-      apply.p99_us, apply.max_us, transport.p50_us, transport.p99_us, transport.max_us,
-      transport.count);
+  std::fprintf(stderr,
+               "setpoint path over %zu applied setpoints (%.0f Hz stream, %.1f ms cycle):\n"
+               "  host publish -> RT apply        p50 %8.1f us  p99 %8.1f us  max %8.1f us\n"
+               "  host publish -> comms receive   p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%zu)\n"
+               "  host dds_write alone            p50 %8.1f us  p99 %8.1f us  max %8.1f us\n",
+               apply.count, o.rate_hz, static_cast<double>(status->period_ns) * 1e-6, apply.p50_us,
+               apply.p99_us, apply.max_us, transport.p50_us, transport.p99_us, transport.max_us,
+               transport.count, write.p50_us, write.p99_us, write.max_us);
   return apply.count >= o.count ? 0 : 1;
 }

@@ -402,23 +402,29 @@ dds::LatencyFigures ownerLatency(const std::vector<dds::State>& states, std::int
 // latency (measured and printed; the figures go in docs/security.md, not in
 // an assert).
 TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) {
-  // The RT thread on the last CPU, as deployed: skillsynth-rt then keeps the
-  // comms thread and Cyclone's receive threads (where the flood is
-  // decrypted and filtered) off it, and the hosts (this process's threads
-  // and the flooding peers, which inherit this thread's mask) stay off it as
-  // other machines would, so the flood's cost cannot delay the loop.
-  cpu_set_t mask;
-  CPU_ZERO(&mask);
-  ASSERT_EQ(::sched_getaffinity(0, sizeof mask, &mask), 0);
-  int rt_cpu = -1;
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    rt_cpu = CPU_ISSET(c, &mask) ? c : rt_cpu;
+  // SKILLSYNTH_FLOOD_RT_CPU=1: the RT thread on the last CPU, as deployed
+  // (skillsynth-rt then keeps the comms thread and Cyclone's receive
+  // threads, where the flood is decrypted and filtered, off it) and the hosts
+  // (this process's threads and the flooding peers, which inherit this
+  // thread's mask) off it as other machines would be: docs/latency.md
+  // measures the flood both ways. Not the default: in one full ctest run on
+  // the shared 2-vCPU VM a 100 ms freeze ended it in a stall FAULT.
+  std::vector<std::string> extra;
+  if (envOr("SKILLSYNTH_FLOOD_RT_CPU", "") == "1") {
+    cpu_set_t mask;
+    CPU_ZERO(&mask);
+    ASSERT_EQ(::sched_getaffinity(0, sizeof mask, &mask), 0);
+    int rt_cpu = -1;
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      rt_cpu = CPU_ISSET(c, &mask) ? c : rt_cpu;
+    }
+    if (CPU_COUNT(&mask) > 1) {
+      CPU_CLR(rt_cpu, &mask);
+      ASSERT_EQ(::sched_setaffinity(0, sizeof mask, &mask), 0);
+    }
+    extra = {"--cpu", std::to_string(rt_cpu)};
   }
-  if (CPU_COUNT(&mask) > 1) {
-    CPU_CLR(rt_cpu, &mask);
-    ASSERT_EQ(::sched_setaffinity(0, sizeof mask, &mask), 0);
-  }
-  ASSERT_NO_FATAL_FAILURE(startSecureController(207, {"--cpu", std::to_string(rt_cpu)}));
+  ASSERT_NO_FATAL_FAILURE(startSecureController(207, extra));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).accepted);
   const dds::Status before = latest();
   startStreaming(50.0);

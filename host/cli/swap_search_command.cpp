@@ -29,7 +29,11 @@ struct SwapSearchCliOptions {
   long budget = 600;
   double period_s = 7.5;
   double periods = 2.0;
-  int suite = 0;  // 0: nominal only
+  int suite = 14;  // the pool of perturbations; 0: nominal only
+  int per_eval = 4;
+  int validate_every = 4;
+  double validate_periods = 4.0;
+  int population = 0;
   std::string from;
   double sigma0 = 0.15;
   bool json = false;
@@ -43,10 +47,7 @@ int run(const SwapSearchCliOptions& o) {
     if (!o.from.empty()) {
       options.x0 = physics::keyframeParams(host::readRecording(o.from), o.from);
     }
-    if (o.suite > 0) {
-      options.suite = physics::perturbationSuite(o.suite);
-      options.suite.insert(options.suite.begin(), physics::nominalSuite().front());
-    }
+    options.suite = o.suite > 0 ? physics::perturbationSuite(o.suite) : physics::nominalSuite();
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-search: " << e.what() << "\n";
     return kExitBadInput;
@@ -62,38 +63,62 @@ int run(const SwapSearchCliOptions& o) {
   options.period_s = o.period_s;
   options.periods = o.periods;
   options.sigma0 = o.sigma0;
+  options.per_evaluation = o.suite > 0 ? o.per_eval : 1;
+  options.validate_every = o.validate_every;
+  options.validate_periods = o.validate_periods;
+  options.population = o.population;
   const physics::SwapSearchResult r =
       physics::searchSwapTape(model, options, [](const physics::SwapSearchProgress& p) {
+        if (p.generation == 0) {
+          std::fprintf(stderr, "swap-search: start");
+        } else {
+          std::string conditions;
+          for (const std::string& c : p.conditions) {
+            conditions += (conditions.empty() ? "" : ",") + c;
+          }
+          std::fprintf(stderr,
+                       "swap-search: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
+                       "sigma %.3g on %s",
+                       p.generation, p.evaluations, p.budget, p.generation_best_f,
+                       p.generation_mean_f, p.sigma, conditions.c_str());
+        }
+        if (p.validated) {
+          std::fprintf(stderr, "; validated: %d/%d clean, %d swaps", p.validation.clean_runs,
+                       p.validation.runs, p.validation.swaps);
+        }
         std::fprintf(stderr,
-                     "swap-search: generation %d, %ld evaluations, best f %.3f (%d swaps%s), "
-                     "sigma %.3g\n",
-                     p.cma.iteration, p.cma.evaluations, p.cma.best_f, p.best_swaps,
-                     p.best_dropped ? ", drops" : ", no drop", p.cma.sigma);
+                     "; best %d/%d clean, %d swaps (fewest %d); %.0f s wall, %.0f s "
+                     "simulated\n",
+                     p.best.clean_runs, p.best.runs, p.best.swaps, p.best.min_swaps, p.wall_s,
+                     p.simulated_s);
       });
   host::writeRecording(o.output, r.tape);
-  const bool found = r.best_swaps > 0 && !r.best_dropped;
+  const bool found = r.best.clean_runs > 0 && r.best.min_swaps > 0;
   if (o.json) {
     std::cout << nlohmann::json{{"output", o.output},
                                 {"seed", o.seed},
                                 {"budget", o.budget},
                                 {"evaluations", r.evaluations},
-                                {"best_f", r.best_f},
-                                {"swaps", r.best_swaps},
-                                {"dropped", r.best_dropped},
+                                {"generations", r.generations},
+                                {"suite", o.suite},
+                                {"per_evaluation", options.per_evaluation},
                                 {"evaluated_s", o.period_s * o.periods},
+                                {"validated_s", o.period_s * o.validate_periods},
+                                {"validation_runs", r.best.runs},
+                                {"clean_runs", r.best.clean_runs},
+                                {"swaps", r.best.swaps},
+                                {"min_swaps", r.best.min_swaps},
                                 {"found", found},
-                                {"stop", r.stop_reason},
                                 {"wall_s", r.wall_s},
                                 {"simulated_s", r.simulated_s}}
                      .dump(2)
               << "\n";
   }
   std::fprintf(stderr,
-               "swap-search: wrote %s: %d swaps in %.1f s %s, %ld evaluations, %.0f s "
-               "(%.0f s simulated)\n",
-               o.output.c_str(), r.best_swaps, o.period_s * o.periods,
-               r.best_dropped ? "with a drop" : "without a drop", r.evaluations, r.wall_s,
-               r.simulated_s);
+               "swap-search: wrote %s: %d/%d runs clean over %.1f s (nominal + suite %d), %d "
+               "swaps in them (fewest %d), %ld evaluations, %.0f s (%.0f s simulated)\n",
+               o.output.c_str(), r.best.clean_runs, r.best.runs, o.period_s * o.validate_periods,
+               o.suite, r.best.swaps, r.best.min_swaps, r.evaluations, r.wall_s, r.simulated_s);
   return found ? kExitOk : kExitFailed;
 }
 
@@ -107,19 +132,37 @@ const CommandRegistration kRegistration{
           ->required();
       sub.add_option("--robot", o->robot, "robot description with physics:")->capture_default_str();
       sub.add_option("--seed", o->seed, "CMA-ES seed")->capture_default_str();
-      sub.add_option("--budget", o->budget, "evaluations (each plays the tape on the bench)")
+      sub.add_option("--budget", o->budget,
+                     "candidates evaluated, whole generations (each plays --per-eval runs); "
+                     "below the population only the start is played on the suite")
           ->capture_default_str()
-          ->check(CLI::Range(2L, 1000000L));
+          ->check(CLI::Range(0L, 1000000L));
       sub.add_option("--period", o->period_s, "tape period, s (one swap at the study's pace)")
           ->capture_default_str()
           ->check(CLI::Range(1.0, 60.0));
-      sub.add_option("--periods", o->periods, "periods played per evaluation")
+      sub.add_option("--periods", o->periods, "periods played per run while searching")
           ->capture_default_str()
-          ->check(CLI::Range(1.0, 20.0));
+          ->check(CLI::Range(0.1, 20.0));
       sub.add_option("--suite", o->suite,
-                     "also judge each candidate on the first N perturbations (worst counts)")
+                     "judge candidates on the first N perturbations (0: the nominal condition "
+                     "only)")
           ->capture_default_str()
           ->check(CLI::Range(0, physics::kMaxSuite));
+      sub.add_option("--per-eval", o->per_eval,
+                     "conditions per evaluation: the nominal one and the next of the suite in "
+                     "turn, each with a new seed (the mean counts)")
+          ->capture_default_str()
+          ->check(CLI::Range(1, physics::kMaxSuite + 1));
+      sub.add_option("--validate-every", o->validate_every,
+                     "generations between playing the CMA-ES mean on the whole suite")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 1000));
+      sub.add_option("--validate-periods", o->validate_periods, "periods a validation run plays")
+          ->capture_default_str()
+          ->check(CLI::Range(0.1, 100.0));
+      sub.add_option("--population", o->population, "CMA-ES population (0: its default)")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 1000));
       sub.add_option("--from", o->from,
                      "start from the parameters of an earlier swap-search tape (its comments)");
       sub.add_option("--sigma", o->sigma0, "CMA-ES initial step, rad")

@@ -1,18 +1,32 @@
 #include "skillsynth/host/physics/swap_search.hpp"
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 
 namespace skillsynth::host::physics {
 
+ActuatorTape keyframeCandidateTape(const BenchModel& model, const Eigen::VectorXd& x,
+                                   double period_s) {
+  const Recording rec = keyframeTape(x, period_s, model.robot, "swap-search candidate");
+  try {
+    return prepareForBench(rec, "swap-search candidate", studyConditions({}).front(), model.robot);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
 SwapScore scoreSwapRun(const SwapCount& count, double run_s) {
   SwapScore s;
   s.count = count;
-  const double turn = std::abs(count.net_turn_rad) / std::numbers::pi;
-  s.f = -static_cast<double>(count.swaps) - 0.5 * turn;
+  // Progress towards the next swap in the main direction, in half-turns.
+  const double dir = count.direction != 0 ? count.direction : (count.net_turn_rad >= 0 ? 1 : -1);
+  const double turn = dir * count.net_turn_rad / std::numbers::pi;
+  const double partial = std::clamp(turn - count.swaps, 0.0, 1.0);
+  s.f = -static_cast<double>(count.swaps) - 0.5 * partial + 0.5 * count.reverse_swaps;
   if (count.dropped) {
     const double cut = run_s > 0.0 ? std::clamp(1.0 - count.drop_t_s / run_s, 0.0, 1.0) : 1.0;
     s.f += 2.0 + cut + 0.5 * static_cast<double>(count.swaps);  // swaps before a drop count half
@@ -22,70 +36,42 @@ SwapScore scoreSwapRun(const SwapCount& count, double run_s) {
 
 SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions& options,
                                 const std::function<void(const SwapSearchProgress&)>& progress) {
-  SwapSearchResult result;
-  RunOptions run;
-  run.seconds = options.period_s * options.periods;
-  int best_swaps = 0;
-  bool best_dropped = true;
-  double best_f = std::numeric_limits<double>::infinity();
-  double simulated = 0.0;
-  const auto objective = [&](const Eigen::VectorXd& x) {
-    const Recording rec = keyframeTape(x, options.period_s, model.robot, "swap-search candidate");
-    // Judged as the bench plays it in condition 1 (the raw tape looped, after
-    // prepare's crop and loop blend), so the search and the bench agree.
-    ActuatorTape tape;
-    try {
-      tape =
-          prepareForBench(rec, "swap-search candidate", studyConditions({}).front(), model.robot);
-    } catch (const std::exception&) {
-      return 10.0;  // a candidate prepare refuses (idle throughout) is worse than any drop
-    }
-    double worst = -std::numeric_limits<double>::infinity();
-    int swaps = std::numeric_limits<int>::max();
-    bool dropped = false;
-    for (const Perturbation& p : options.suite) {
-      const RunResult r = runBench(model, tape, p.conditions, run);
-      simulated += r.simulated_s;
-      const SwapCount c = countSwaps(r.trace, 0.0);
-      const SwapScore s = scoreSwapRun(c, run.seconds);
-      worst = std::max(worst, s.f);
-      swaps = std::min(swaps, c.swaps);
-      dropped = dropped || c.dropped || r.fault != "none" || r.diverged;
-    }
-    if (worst < best_f) {
-      best_f = worst;
-      best_swaps = swaps;
-      best_dropped = dropped;
-    }
-    return worst;
+  SuiteSearchOptions o;
+  o.seed = options.seed;
+  o.budget = options.budget;
+  o.sigma0 = options.sigma0;
+  o.population = options.population;
+  keyframeBounds(model.robot, o.lower, o.upper);
+  o.x0 = options.x0.size() > 0 ? options.x0 : initialKeyframes();
+  if (o.x0.size() != o.lower.size()) {
+    throw std::invalid_argument("swap-search: the start has " + std::to_string(o.x0.size()) +
+                                " parameters, a keyframe tape " + std::to_string(o.lower.size()));
+  }
+  o.suite = options.suite;
+  o.per_evaluation = options.per_evaluation;
+  o.validate_every = options.validate_every;
+  o.run_s = options.period_s * options.periods;
+  o.validate_s = options.period_s * options.validate_periods;
+  SuiteSearchProblem problem;
+  problem.tape = [&](const Eigen::VectorXd& x) {
+    return keyframeCandidateTape(model, x, options.period_s);
   };
-  learn::CmaEsOptions cma;
-  cma.sigma0 = options.sigma0;
-  cma.seed = options.seed;
-  cma.max_evaluations = options.budget;
-  keyframeBounds(model.robot, cma.lower, cma.upper);
-  const Eigen::VectorXd start = options.x0.size() > 0 ? options.x0 : initialKeyframes();
-  Eigen::VectorXd x0 = start.cwiseMax(cma.lower).cwiseMin(cma.upper);
-  const auto wall0 = std::chrono::steady_clock::now();
-  const learn::CmaEsResult r =
-      learn::minimizeCmaEs(objective, x0, cma, [&](const learn::CmaProgress& p) {
-        if (progress) {
-          progress(SwapSearchProgress{p, best_swaps, best_dropped});
-        }
-        return true;
-      });
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s) {
+    return scoreSwapRun(c, run_s).f + (r.fault != "none" || r.diverged ? 3.0 : 0.0);
+  };
+  const SuiteSearchResult r = searchOverSuite(model, o, problem, progress);
+  SwapSearchResult result;
   result.best_x = r.best_x;
-  result.best_f = r.best_f;
-  result.best_swaps = best_swaps;
-  result.best_dropped = best_dropped;
+  result.best = r.best;
   result.evaluations = r.evaluations;
-  result.simulated_s = simulated;
-  result.stop_reason = learn::cmaStopName(r.reason);
-  result.tape =
-      keyframeTape(r.best_x, options.period_s, model.robot,
-                   "found by skillsynth swap-search --seed " + std::to_string(options.seed) +
-                       " --budget " + std::to_string(options.budget));
+  result.generations = r.generations;
+  result.wall_s = r.wall_s;
+  result.simulated_s = r.simulated_s;
+  result.tape = keyframeTape(
+      r.best_x, options.period_s, model.robot,
+      "found by skillsynth swap-search --seed " + std::to_string(options.seed) + " --budget " +
+          std::to_string(options.budget) + " --suite " + std::to_string(options.suite.size()) +
+          " --per-eval " + std::to_string(options.per_evaluation));
   return result;
 }
 

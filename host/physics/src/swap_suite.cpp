@@ -1,6 +1,7 @@
 #include "skillsynth/host/physics/swap_suite.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -126,6 +127,18 @@ ActuatorTape prepareForBench(const Recording& tape, const std::string& name,
   return actuatorTape(prepared.output, robot, name + " (" + condition.name + ")");
 }
 
+RunConditions seededConditions(const Perturbation& p, int seed) {
+  RunConditions c = p.conditions;
+  c.seed = static_cast<std::uint64_t>(seed);
+  // Seeds also move the balls' start by up to 1 mm, so repeated runs of one
+  // perturbation are different runs of a chaotic system.
+  const double dx = 0.001 * std::sin(1.7 * seed);
+  const double dy = 0.001 * std::cos(2.3 * seed);
+  c.ball_start_offset_m[0][0] += dx;
+  c.ball_start_offset_m[1][1] += dy;
+  return c;
+}
+
 ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
                               const std::string& condition_name,
                               const std::vector<Perturbation>& suite, int seeds,
@@ -138,14 +151,7 @@ ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
   for (const Perturbation& p : suite) {
     bool all_clean = true;
     for (int s = 1; s <= seeds; ++s) {
-      RunConditions c = p.conditions;
-      c.seed = static_cast<std::uint64_t>(s);
-      // Seeds also move the balls' start by up to 1 mm, so repeated runs of
-      // one perturbation are different runs of a chaotic system.
-      const double dx = 0.001 * std::sin(1.7 * s);
-      const double dy = 0.001 * std::cos(2.3 * s);
-      c.ball_start_offset_m[0][0] += dx;
-      c.ball_start_offset_m[1][1] += dy;
+      const RunConditions c = seededConditions(p, s);
       RunScore r;
       r.perturbation = p.name;
       r.seed = c.seed;

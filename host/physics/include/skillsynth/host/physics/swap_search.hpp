@@ -1,9 +1,13 @@
 #pragma once
 // `swap-search`: the keyframe tape's parameters (keyframe_tape.hpp) searched
-// with the project's CMA-ES (host/learn/cma_es.hpp) for consistent swaps
-// without drops at the study's slow pace. Each evaluation plays the looped
-// raw tape on the physics bench (bench_run.hpp) and scores it with the swap
-// detector. Non-RT host code.
+// with the project's CMA-ES (host/learn/cma_es.hpp, its ask/tell interface)
+// for consistent swaps without drops at the study's slow pace, judged over a
+// randomisation suite rather than the nominal condition alone (a tape tuned
+// on one condition of a chaotic system drops a ball under a 1 mm change).
+//
+// The loop is suite_search.hpp's: a few conditions per generation for a
+// short window of `periods` tape periods, the mean validated on the whole
+// suite for `validate_periods`. Non-RT host code; one thread.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -11,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "skillsynth/host/learn/cma_es.hpp"
 #include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/suite_search.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 
 namespace skillsynth::host::physics {
@@ -21,43 +25,50 @@ struct SwapSearchOptions {
   double period_s = 7.5;   ///< the tape's loop (one swap in the study's pace)
   double periods = 2.0;    ///< tape periods played per evaluation
   std::uint64_t seed = 1;  ///< CMA-ES's
-  long budget = 600;       ///< evaluations
+  long budget = 600;       ///< evaluations (one evaluation plays per_evaluation runs)
   double sigma0 = 0.15;
+  int population = 0;  ///< 0: CMA-ES's default for the dimension
   /// Start from these parameters (a tape's, keyframeParams); empty: the
   /// hand-made tray gait of initialKeyframes().
   Eigen::VectorXd x0;
-  /// Perturbations each candidate is played on (nominal by default); the
-  /// score is the worst of them, so a candidate must work on all.
-  std::vector<Perturbation> suite = nominalSuite();
+  /// The pool of perturbations the conditions are taken from (the nominal
+  /// condition is always one of them).
+  std::vector<Perturbation> suite = perturbationSuite(14);
+  int per_evaluation = 4;  ///< conditions per evaluation, the nominal one included
+  int validate_every = 4;  ///< generations between validations of the mean
+  double validate_periods = 4.0;
 };
 
-/// Score of one evaluation (smaller is better): minus the swaps and the net
-/// turn reached in half-turns; a drop adds 2 plus the share of the run it
-/// cut short, so surviving longer always scores better.
+/// Score of one run (smaller is better): minus the swaps and the turn towards
+/// the next one, in half-turns; half-turns the other way cost; a drop adds 2
+/// plus the share of the run it cut short, so surviving longer always scores
+/// better, and swaps before a drop count half.
 struct SwapScore {
   double f = 0.0;
   SwapCount count;
 };
 [[nodiscard]] SwapScore scoreSwapRun(const SwapCount& count, double run_s);
 
-struct SwapSearchProgress {
-  learn::CmaProgress cma;
-  int best_swaps = 0;
-  bool best_dropped = true;
-};
+using SwapSearchProgress = SuiteSearchProgress;
 
 struct SwapSearchResult {
   Eigen::VectorXd best_x;
-  double best_f = 0.0;
-  int best_swaps = 0;  ///< of the best candidate, worst over the suite
-  bool best_dropped = true;
+  SuiteValidation best;  ///< nominal + suite, validate_periods long
   long evaluations = 0;
+  int generations = 0;
   double wall_s = 0.0;
   double simulated_s = 0.0;
-  std::string stop_reason;
-  Recording tape;  ///< the best candidate's tape
+  Recording tape;  ///< the best validated candidate's tape
 };
 
+/// A keyframe point's tape as the bench plays condition 1 (the raw tape
+/// looped, after prepare's crop and loop blend); empty when prepare refuses
+/// it (idle throughout).
+[[nodiscard]] ActuatorTape keyframeCandidateTape(const BenchModel& model, const Eigen::VectorXd& x,
+                                                 double period_s);
+
+/// Throws std::invalid_argument as searchOverSuite, or for an x0 that is no
+/// keyframe point.
 [[nodiscard]] SwapSearchResult searchSwapTape(
     const BenchModel& model, const SwapSearchOptions& options,
     const std::function<void(const SwapSearchProgress&)>& progress = {});

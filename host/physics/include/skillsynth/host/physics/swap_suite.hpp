@@ -31,6 +31,11 @@ struct Perturbation {
 [[nodiscard]] std::vector<Perturbation> perturbationSuite(int count, int variant = 0);
 inline constexpr int kMaxSuite = 16;
 
+/// The conditions of `p` with seed `seed` (>= 1): the A/D noise, and the
+/// balls' start moved by up to 1 mm, so repeated runs of one perturbation are
+/// different runs of a chaotic system (the bench and the searches agree).
+[[nodiscard]] RunConditions seededConditions(const Perturbation& p, int seed);
+
 /// How a condition prepares the tape.
 struct TapeCondition {
   std::string name;  ///< "raw", "smooth_no_kicks", "smooth_kicks", "speedup_2.5", ...

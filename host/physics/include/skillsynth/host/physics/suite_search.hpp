@@ -1,0 +1,104 @@
+#pragma once
+// A CMA-ES search judged over a randomisation suite, budgeted for a shared
+// CPU; swap-search (the keyframe tape) and swap-improve (the prepared tape's
+// free parameters) are this loop with their own tape and run score. It uses
+// the project's one CMA-ES (host/learn/cma_es.hpp) through its ask/tell
+// interface, so it can play a generation's candidates on the same
+// conditions and validate the distribution's mean.
+//
+//   - each generation plays every candidate on the same few conditions: the
+//     nominal one and `per_evaluation - 1` taken in turn from the suite, each
+//     with the generation's seed (A/D noise and a start jitter), for a short
+//     window; a candidate's f is the mean of its runs' scores, so a
+//     generation's ranking is fair and the suite is covered over generations;
+//   - every `validate_every` generations (and after the last) the mean,
+//     clamped to the box, is played on the nominal condition and the whole
+//     suite for a longer window; the best validated point is the result (the
+//     best single draw of a noisy objective is mostly luck).
+// Non-RT host code; one thread (the caller pins it).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/swap_suite.hpp"
+
+namespace skillsynth::host::physics {
+
+struct SuiteSearchOptions {
+  std::uint64_t seed = 1;  ///< CMA-ES's
+  long budget = 400;       ///< candidates evaluated (each plays per_evaluation runs)
+  double sigma0 = 0.15;
+  int population = 0;  ///< 0: CMA-ES's default for the dimension
+  Eigen::VectorXd x0;
+  Eigen::VectorXd lower;  ///< box of x (same size as x0)
+  Eigen::VectorXd upper;
+  std::vector<Perturbation> suite;  ///< the pool; the nominal condition is added
+  int per_evaluation = 4;           ///< runs per candidate, the nominal one included
+  int validate_every = 4;           ///< generations
+  double run_s = 15.0;              ///< simulated tape time per run while searching
+  double validate_s = 30.0;         ///< per validation run
+};
+
+/// A tape played on the nominal condition and a suite.
+struct SuiteValidation {
+  int runs = 0;
+  int clean_runs = 0;             ///< no drop, no fault, no divergence
+  int swaps = 0;                  ///< over the clean runs
+  int min_swaps = 0;              ///< fewest in a clean run (0 without one)
+  double swaps_per_minute = 0.0;  ///< mean over the clean runs
+  double mean_period_s = 0.0;     ///< mean over the clean runs with two swaps or more
+  /// Larger is better: every clean run outweighs any pace, then swaps per minute.
+  [[nodiscard]] double merit() const { return 1000.0 * clean_runs + swaps_per_minute; }
+};
+
+/// How a point becomes a tape (empty: a point the tape's making refuses,
+/// scored worse than any drop) and how one run scores (smaller is better).
+struct SuiteSearchProblem {
+  std::function<ActuatorTape(const Eigen::VectorXd& x)> tape;
+  std::function<double(const SwapCount& count, const RunResult& run, double run_s)> run_score;
+};
+
+/// Once for the start (generation 0, validated) and then once per generation.
+struct SuiteSearchProgress {
+  int generation = 0;
+  long evaluations = 0;
+  long budget = 0;
+  double generation_best_f = 0.0;
+  double generation_mean_f = 0.0;
+  double sigma = 0.0;
+  std::vector<std::string> conditions;  ///< of this generation
+  bool validated = false;               ///< the mean was validated this generation
+  SuiteValidation validation;           ///< the mean's, when validated
+  SuiteValidation best;                 ///< the best validated so far
+  Eigen::VectorXd mean;                 ///< the distribution's mean, clamped to the box
+  double wall_s = 0.0;
+  double simulated_s = 0.0;
+};
+
+struct SuiteSearchResult {
+  Eigen::VectorXd best_x;  ///< the best validated point (x0 if none beat it)
+  SuiteValidation best;
+  long evaluations = 0;
+  int generations = 0;
+  double wall_s = 0.0;
+  double simulated_s = 0.0;
+};
+
+/// Plays `tape` on the nominal condition and `suite`, `seeds` seeds each
+/// (seededConditions), for `seconds`. An empty tape scores no clean run.
+/// Adds the simulated time to *simulated_s when given.
+[[nodiscard]] SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tape,
+                                              const std::vector<Perturbation>& suite, int seeds,
+                                              double seconds, double* simulated_s = nullptr);
+
+/// Throws std::invalid_argument for per_evaluation or validate_every < 1,
+/// an empty suite, or x0 and the box of different sizes.
+[[nodiscard]] SuiteSearchResult searchOverSuite(
+    const BenchModel& model, const SuiteSearchOptions& options, const SuiteSearchProblem& problem,
+    const std::function<void(const SuiteSearchProgress&)>& progress = {});
+
+}  // namespace skillsynth::host::physics

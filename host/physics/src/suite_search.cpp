@@ -1,0 +1,176 @@
+#include "skillsynth/host/physics/suite_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <stdexcept>
+
+#include "skillsynth/host/learn/cma_es.hpp"
+
+namespace skillsynth::host::physics {
+
+SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tape,
+                                const std::vector<Perturbation>& suite, int seeds, double seconds,
+                                double* simulated_s) {
+  SuiteValidation v;
+  std::vector<Perturbation> all = nominalSuite();
+  for (const Perturbation& p : suite) {
+    if (p.name != "nominal") {  // a nominal-only pool: play it once
+      all.push_back(p);
+    }
+  }
+  v.runs = static_cast<int>(all.size()) * seeds;
+  if (tape.samples.empty()) {
+    return v;
+  }
+  RunOptions run;
+  run.seconds = seconds;
+  v.min_swaps = std::numeric_limits<int>::max();
+  double spm = 0.0;
+  double period = 0.0;
+  int periods = 0;
+  for (const Perturbation& p : all) {
+    for (int s = 1; s <= seeds; ++s) {
+      const RunResult r = runBench(model, tape, seededConditions(p, s), run);
+      if (simulated_s != nullptr) {
+        *simulated_s += r.simulated_s;
+      }
+      const SwapCount c = countSwaps(r.trace, 0.0);
+      if (c.dropped || r.fault != "none" || r.diverged) {
+        continue;
+      }
+      ++v.clean_runs;
+      v.swaps += c.swaps;
+      v.min_swaps = std::min(v.min_swaps, c.swaps);
+      spm += c.swaps_per_minute;
+      if (c.mean_period_s > 0.0) {
+        period += c.mean_period_s;
+        ++periods;
+      }
+    }
+  }
+  if (v.clean_runs == 0) {
+    v.min_swaps = 0;
+  } else {
+    v.swaps_per_minute = spm / v.clean_runs;
+  }
+  v.mean_period_s = periods > 0 ? period / periods : 0.0;
+  return v;
+}
+
+SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOptions& options,
+                                  const SuiteSearchProblem& problem,
+                                  const std::function<void(const SuiteSearchProgress&)>& progress) {
+  if (options.per_evaluation < 1 || options.validate_every < 1 || options.suite.empty()) {
+    throw std::invalid_argument(
+        "suite search: per_evaluation and validate_every must be >= 1 and the suite non-empty");
+  }
+  if (options.x0.size() == 0 || options.lower.size() != options.x0.size() ||
+      options.upper.size() != options.x0.size()) {
+    throw std::invalid_argument("suite search: x0 has " + std::to_string(options.x0.size()) +
+                                " parameters, the box " + std::to_string(options.lower.size()));
+  }
+  const Eigen::VectorXd& lower = options.lower;
+  const Eigen::VectorXd& upper = options.upper;
+  const Eigen::VectorXd width = (upper - lower).cwiseMax(1e-12);
+  const Eigen::VectorXd x0 = options.x0.cwiseMax(lower).cwiseMin(upper);
+  const int lambda = options.population > 0
+                         ? options.population
+                         : learn::defaultCmaPopulation(static_cast<int>(x0.size()));
+  learn::CmaEs es(x0, options.sigma0, lambda, options.seed);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  SuiteSearchResult result;
+  double simulated = 0.0;
+  result.best_x = x0;
+  result.best =
+      validateOnSuite(model, problem.tape(x0), options.suite, 1, options.validate_s, &simulated);
+  if (progress) {
+    SuiteSearchProgress p0;  // generation 0: the start, validated
+    p0.budget = options.budget;
+    p0.sigma = options.sigma0;
+    p0.validated = true;
+    p0.validation = result.best;
+    p0.best = result.best;
+    p0.mean = x0;
+    p0.wall_s = elapsed();
+    p0.simulated_s = simulated;
+    progress(p0);
+  }
+  RunOptions run;
+  run.seconds = options.run_s;
+  const auto pool = static_cast<int>(options.suite.size());
+  int next_in_pool = 0;
+  int generation = 0;
+  Eigen::VectorXd f(lambda);
+  while (result.evaluations + lambda <= options.budget) {
+    ++generation;
+    SuiteSearchProgress p;
+    std::vector<RunConditions> conditions{seededConditions(nominalSuite().front(), generation)};
+    p.conditions.push_back("nominal");
+    for (int k = 1; k < std::min(options.per_evaluation, pool + 1); ++k) {
+      const Perturbation& pert = options.suite[static_cast<std::size_t>(next_in_pool)];
+      next_in_pool = (next_in_pool + 1) % pool;
+      conditions.push_back(seededConditions(pert, generation));
+      p.conditions.push_back(pert.name);
+    }
+    const Eigen::MatrixXd& candidates = es.ask();
+    double best_f = std::numeric_limits<double>::infinity();
+    double sum_f = 0.0;
+    for (int k = 0; k < lambda; ++k) {
+      // Hansen's tutorial B.3, as minimizeCmaEs does: evaluate the projection
+      // onto the box, penalise the distance, tell the unrepaired draw.
+      const Eigen::VectorXd repaired = candidates.col(k).cwiseMax(lower).cwiseMin(upper);
+      const double penalty =
+          1e4 * (candidates.col(k) - repaired).cwiseQuotient(width).squaredNorm();
+      const ActuatorTape tape = problem.tape(repaired);
+      double value = 10.0;  // refused: worse than any drop
+      if (!tape.samples.empty()) {
+        value = 0.0;
+        for (const RunConditions& c : conditions) {
+          const RunResult r = runBench(model, tape, c, run);
+          simulated += r.simulated_s;
+          value += problem.run_score(countSwaps(r.trace, 0.0), r, run.seconds);
+        }
+        value /= static_cast<double>(conditions.size());
+      }
+      best_f = std::min(best_f, value);
+      sum_f += value;
+      f[k] = value + penalty;
+    }
+    es.tell(f);
+    result.evaluations += lambda;
+    p.generation = generation;
+    p.evaluations = result.evaluations;
+    p.budget = options.budget;
+    p.generation_best_f = best_f;
+    p.generation_mean_f = sum_f / lambda;
+    p.sigma = es.sigma();
+    p.mean = es.mean().cwiseMax(lower).cwiseMin(upper);
+    const bool last = result.evaluations + lambda > options.budget;
+    if (generation % options.validate_every == 0 || last) {
+      p.validated = true;
+      p.validation = validateOnSuite(model, problem.tape(p.mean), options.suite, 1,
+                                     options.validate_s, &simulated);
+      if (p.validation.merit() > result.best.merit()) {
+        result.best = p.validation;
+        result.best_x = p.mean;
+      }
+    }
+    p.best = result.best;
+    p.wall_s = elapsed();
+    p.simulated_s = simulated;
+    if (progress) {
+      progress(p);
+    }
+  }
+  result.generations = generation;
+  result.wall_s = elapsed();
+  result.simulated_s = simulated;
+  return result;
+}
+
+}  // namespace skillsynth::host::physics

@@ -17,6 +17,7 @@
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/swap_plot.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -35,6 +36,8 @@ struct SwapBenchOptions {
   int seeds = 5;
   std::vector<double> alphas{1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
   std::string trace;
+  std::string plot;
+  double timestep_s = 0.0;  // 0: the description's
   bool json = false;
 };
 
@@ -97,7 +100,7 @@ int run(const SwapBenchOptions& o) {
   std::vector<physics::TapeCondition> conditions;
   std::vector<physics::Perturbation> suite;
   try {
-    model = physics::loadBenchModel(o.robot);
+    model = physics::loadBenchModel(o.robot, o.timestep_s);
     tape = host::readRecording(o.tape);
     (void)physics::actuatorTape(tape, model.robot, o.tape);  // every column an actuator
     conditions = o.speedup > 0.0
@@ -169,6 +172,30 @@ int run(const SwapBenchOptions& o) {
   out["cpu_s"] = cpu;
   out["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
   out["cpu_real_time_factor"] = cpu > 0 ? simulated / cpu : 0.0;
+  out["timestep_s"] = model.physics.timestep_s;
+  if (!o.plot.empty()) {
+    std::vector<physics::SpeedupPoint> points;
+    for (const nlohmann::json& c : per_condition) {
+      const std::string name = c.at("condition");
+      if (name.rfind("speedup_", 0) != 0) {
+        continue;
+      }
+      const double runs = c.at("runs").get<double>();
+      points.push_back({std::stod(name.substr(8)), c.at("swaps_per_minute").get<double>(),
+                        runs > 0 ? c.at("clean_runs").get<double>() / runs : 0.0});
+    }
+    try {
+      physics::plotSpeedup(points, "swap-bench " + o.tape + ": swaps per minute against alpha",
+                           o.plot);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "swap-bench: --plot: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "swap-bench: --plot: " << e.what() << "\n";
+      return kExitFailed;
+    }
+    out["plot"] = o.plot;
+  }
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   }
@@ -201,6 +228,13 @@ const CommandRegistration kRegistration{
       sub.add_option("--trace", o->trace,
                      "write the first run's ball centres (palm frame, 100 Hz) as CSV "
                      "t,a_x,a_y,a_z,b_x,b_y,b_z in m");
+      sub.add_option("--plot", o->plot,
+                     "draw swaps per minute (and clean runs) against the speed-up to this PNG "
+                     "(gnuplot)");
+      sub.add_option("--timestep", o->timestep_s,
+                     "MuJoCo step, s, instead of the description's (must divide the 2 ms "
+                     "period: the step check)")
+          ->check(CLI::Range(1e-5, 0.002));
       sub.add_flag("--json", o->json, "print the results as one JSON object");
       return [o]() { return run(*o); };
     }};

@@ -7,7 +7,10 @@ add_library(skillsynth_host_physics STATIC
   src/keyframe_tape.cpp
   src/physics_config.cpp
   src/swap_detector.cpp
+  src/swap_improve.cpp
   src/swap_search.cpp
+  src/suite_search.cpp
+  src/swap_plot.cpp
   src/swap_suite.cpp
 )
 target_include_directories(skillsynth_host_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -140,10 +140,18 @@ const std::string& BenchModel::mjcfOf(const std::string& kind) const {
   throw std::out_of_range("no ball kind '" + wanted + "' in " + physics.source_file);
 }
 
-BenchModel loadBenchModel(const std::string& robot_path) {
+BenchModel loadBenchModel(const std::string& robot_path, double timestep_s) {
   BenchModel m;
   m.robot = hal::loadRobotConfig(robot_path);
   m.physics = loadPhysicsConfig(robot_path);
+  if (timestep_s > 0.0) {
+    const double steps = static_cast<double>(m.robot.period_ns) * 1e-9 / timestep_s;
+    if (std::abs(steps - std::round(steps)) > 1e-6) {
+      throw std::invalid_argument("timestep " + std::to_string(timestep_s) +
+                                  " s does not divide the control period of " + robot_path);
+    }
+    m.physics.timestep_s = timestep_s;
+  }
   const kinematics::RobotKinematics kin = kinematics::loadRobotKinematics(robot_path);
   for (const BallKind& b : m.physics.balls) {
     m.ball_kinds.push_back(b.name);

@@ -130,22 +130,82 @@ TEST_F(PhysicsCli, SwapBenchRefusesBadInput) {
 }
 
 TEST_F(PhysicsCli, SwapSearchWritesAThirtyHertzTapeThatCanBeResumed) {
-  // One CMA-ES generation (the budget rounds up to a whole population).
+  // One CMA-ES generation of four, each candidate on one condition of the
+  // suite of two, then the mean on all three (a few simulated seconds each).
   const CommandResult r =
-      run("swap-search -o " + path("tape.csv") + " --budget 2 --periods 1 --seed 3 --json");
+      run("swap-search -o " + path("tape.csv") +
+          " --budget 4 --population 4 --suite 2 --per-eval 1 --periods 0.2 --validate-periods "
+          "0.2 --seed 3 --json");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;  // 1: no clean swap in one generation
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_GE(j.at("evaluations").get<long>(), 2);
+  EXPECT_EQ(j.at("evaluations").get<long>(), 4);
+  EXPECT_EQ(j.at("generations").get<int>(), 1);
+  EXPECT_EQ(j.at("validation_runs").get<int>(), 3);
   EXPECT_EQ(j.at("found").get<bool>(), r.status == 0);
-  EXPECT_NE(r.err.find("swap-search: generation 1,"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("swap-search: start; validated:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("swap-search: generation 1, 4/4 evaluations"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("on nominal; validated:"), std::string::npos) << r.err;
   const skillsynth::host::Recording tape = skillsynth::host::readRecording(path("tape.csv"));
   EXPECT_EQ(tape.sampleCount(), 225U);
   EXPECT_EQ(tape.jointCount(), 16U);
   EXPECT_NEAR(tape.t_s[1] - tape.t_s[0], 1.0 / 30.0, 1e-9);
-  const CommandResult again = run("swap-search -o " + path("again.csv") + " --from " +
-                                  path("tape.csv") + " --budget 2 --periods 1 --json");
+  // Budget 0: the start (the tape's parameters) is only played.
+  const CommandResult again =
+      run("swap-search -o " + path("again.csv") + " --from " + path("tape.csv") +
+          " --budget 0 --suite 0 --periods 0.2 "
+          "--validate-periods 0.2 --json");
   ASSERT_TRUE(again.status == 0 || again.status == 1) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out).at("validation_runs").get<int>(), 1);
   EXPECT_EQ(run("swap-search -o " + path("x.csv") + " --from " + path("none.csv")).status, 2);
+  EXPECT_EQ(run("swap-search -o " + path("x.csv") + " --per-eval 0").status, 2);
+}
+
+TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+  const CommandResult r = run("swap-improve " + tape + " -o " + path("improved.csv") +
+                              " --budget 2 --population 2 --suite 1 --per-eval 1 --seconds 1 "
+                              "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 1 "
+                              "--alpha 2 --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;  // 1: a drop on the held-out suite
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("evaluations").get<long>(), 2);
+  EXPECT_GE(j.at("alpha").get<double>(), 1.0);
+  EXPECT_NEAR(j.at("tape_period_s").get<double>(), 7.5 / j.at("alpha").get<double>(), 1e-9);
+  EXPECT_EQ(j.at("holdout").at("runs").get<int>(), 2);  // nominal + the other suite's one
+  EXPECT_EQ(j.at("training").at("runs").get<int>(), 2);
+  EXPECT_EQ(j.at("holdout_clean").get<bool>(), r.status == 0);
+  EXPECT_EQ(j.at("kicks").size(), 4U);
+  EXPECT_NE(r.err.find("swap-improve: start alpha 2.00"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("swap-improve: generation 1, 2/2 evaluations"), std::string::npos) << r.err;
+  const skillsynth::host::Recording out = skillsynth::host::readRecording(path("improved.csv"));
+  EXPECT_EQ(out.jointCount(), 16U);
+  EXPECT_GT(out.sampleCount(), 10U);
+  // Bad input: a tape without keyframe parameters, named; a start above the box.
+  const CommandResult bad = run("swap-improve " + path("none.csv") + " -o " + path("x.csv"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("none.csv"), std::string::npos) << bad.err;
+  EXPECT_EQ(
+      run("swap-improve " + tape + " -o " + path("x.csv") + " --alpha 5 --max-alpha 3").status, 2);
+  EXPECT_EQ(run("swap-improve --help").status, 0);
+}
+
+TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+  const CommandResult r = run("swap-bench " + tape + " --speedup 2 --nominal --seconds 1 --plot " +
+                              path("speedup.png") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("plot"), path("speedup.png"));
+  std::ifstream png(path("speedup.png"), std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  // A step that does not divide the 2 ms period is bad input.
+  EXPECT_EQ(run("swap-bench " + tape + " --nominal --seconds 1 --timestep 0.0003").status, 2);
 }
 
 }  // namespace

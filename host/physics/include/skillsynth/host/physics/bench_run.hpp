@@ -37,8 +37,11 @@ struct BenchModel {
 };
 
 /// Loads the description (HAL config, kinematics, physics) and generates the
-/// models. Throws hal::ConfigError or InputError naming the file and line.
-[[nodiscard]] BenchModel loadBenchModel(const std::string& robot_path);
+/// models; `timestep_s` > 0 replaces physics.timestep_s (the step check: the
+/// 2 ms control period must stay whole steps). Throws hal::ConfigError or
+/// InputError naming the file and line, std::invalid_argument for a step
+/// that does not divide the period.
+[[nodiscard]] BenchModel loadBenchModel(const std::string& robot_path, double timestep_s = 0.0);
 
 /// A tape in actuator order, rad: what the player streams.
 struct ActuatorTape {

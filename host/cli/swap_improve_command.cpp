@@ -1,0 +1,218 @@
+// `skillsynth swap-improve TAPE -o improved.csv`: the robot improves its own
+// skill (issue 16): CMA-ES over the prepared tape's free parameters (speed-up,
+// kick amplitudes and instants, smoothing) for swaps per minute with no drop
+// over the randomisation suite, then judged on a second suite it never saw
+// (host/physics/swap_improve.hpp).
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "command_registry.hpp"
+#include "skillsynth/hal/config_error.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/swap_improve.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+namespace physics = host::physics;
+
+struct SwapImproveCliOptions {
+  std::string tape;
+  std::string output;
+  std::string robot = "config/gifu_hand.yaml";
+  std::uint64_t seed = 1;
+  long budget = 160;
+  double start_alpha = 1.0;
+  double max_alpha = 12.0;
+  double period_s = 7.5;
+  int suite = 14;
+  int per_eval = 3;
+  int validate_every = 3;
+  double seconds = 15.0;
+  double validate_seconds = 30.0;
+  int holdout_seeds = 2;
+  double holdout_seconds = 60.0;
+  double sigma0 = 0.15;
+  int population = 0;
+  bool json = false;
+};
+
+nlohmann::json validationJson(const physics::SuiteValidation& v) {
+  return {{"runs", v.runs},
+          {"clean_runs", v.clean_runs},
+          {"swaps", v.swaps},
+          {"min_swaps", v.min_swaps},
+          {"swaps_per_minute", v.swaps_per_minute},
+          {"swap_period_s", v.swaps_per_minute > 0 ? 60.0 / v.swaps_per_minute : 0.0},
+          {"mean_swap_period_s", v.mean_period_s}};
+}
+
+int run(const SwapImproveCliOptions& o) {
+  physics::BenchModel model;
+  Eigen::VectorXd keyframes;
+  physics::SwapImproveOptions options;
+  try {
+    model = physics::loadBenchModel(o.robot);
+    keyframes = physics::keyframeParams(host::readRecording(o.tape), o.tape);
+    options.search.suite = physics::perturbationSuite(o.suite);
+    options.holdout = physics::perturbationSuite(o.suite, 1);
+    options.search.x0 = physics::improveStart(keyframes, o.start_alpha);
+    physics::improveBounds(o.max_alpha, options.search.lower, options.search.upper);
+  } catch (const hal::ConfigError& e) {
+    std::cerr << "swap-improve: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const host::InputError& e) {
+    std::cerr << "swap-improve: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swap-improve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (o.start_alpha > o.max_alpha) {
+    std::cerr << "swap-improve: --alpha " << o.start_alpha << " is above --max-alpha "
+              << o.max_alpha << "\n";
+    return kExitBadInput;
+  }
+  options.period_s = o.period_s;
+  options.max_alpha = o.max_alpha;
+  options.holdout_seeds = o.holdout_seeds;
+  options.holdout_s = o.holdout_seconds;
+  options.search.seed = o.seed;
+  options.search.budget = o.budget;
+  options.search.sigma0 = o.sigma0;
+  options.search.population = o.population;
+  options.search.per_evaluation = o.per_eval;
+  options.search.validate_every = o.validate_every;
+  options.search.run_s = o.seconds;
+  options.search.validate_s = o.validate_seconds;
+  const physics::SwapImproveResult r =
+      physics::improveSkill(model, keyframes, options, [](const physics::SuiteSearchProgress& p) {
+        const physics::ImproveParams m = physics::decodeImprove(p.mean);
+        if (p.generation == 0) {
+          std::fprintf(stderr, "swap-improve: start alpha %.2f", m.alpha);
+        } else {
+          std::fprintf(stderr,
+                       "swap-improve: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
+                       "mean alpha %.2f",
+                       p.generation, p.evaluations, p.budget, p.generation_best_f,
+                       p.generation_mean_f, m.alpha);
+        }
+        if (p.validated) {
+          std::fprintf(stderr, "; validated %d/%d clean, %.1f swaps/min", p.validation.clean_runs,
+                       p.validation.runs, p.validation.swaps_per_minute);
+        }
+        std::fprintf(stderr, "; best %d/%d clean, %.1f swaps/min; %.0f s wall, %.0f s simulated\n",
+                     p.best.clean_runs, p.best.runs, p.best.swaps_per_minute, p.wall_s,
+                     p.simulated_s);
+      });
+  host::writeRecording(o.output, r.prepared);
+  const bool clean = r.holdout.runs > 0 && r.holdout.clean_runs == r.holdout.runs;
+  nlohmann::json kicks = nlohmann::json::array();
+  for (int j = 0; j < physics::kKicks; ++j) {
+    kicks.push_back(
+        {{"amplitude_rad", r.best.kick_amplitude_rad[j]}, {"instant", r.best.kick_instant[j]}});
+  }
+  if (o.json) {
+    std::cout << nlohmann::json{{"tape", o.tape},
+                                {"output", o.output},
+                                {"seed", o.seed},
+                                {"budget", o.budget},
+                                {"evaluations", r.search.evaluations},
+                                {"generations", r.search.generations},
+                                {"alpha", r.best.alpha},
+                                {"tape_period_s", o.period_s / r.best.alpha},
+                                {"sigma2_s2", r.best.sigma2_s2},
+                                {"kernels_per_s", r.best.kernels_per_s},
+                                {"kicks", kicks},
+                                {"training", validationJson(r.search.best)},
+                                {"training_s", o.validate_seconds},
+                                {"holdout_start", validationJson(r.start)},
+                                {"holdout", validationJson(r.holdout)},
+                                {"holdout_s", o.holdout_seconds},
+                                {"holdout_seeds", o.holdout_seeds},
+                                {"holdout_clean", clean},
+                                {"search_wall_s", r.search.wall_s},
+                                {"search_simulated_s", r.search.simulated_s},
+                                {"holdout_wall_s", r.holdout_wall_s},
+                                {"holdout_simulated_s", r.holdout_simulated_s}}
+                     .dump(2)
+              << "\n";
+  }
+  std::fprintf(stderr,
+               "swap-improve: wrote %s: alpha %.2f (tape period %.2f s); held-out suite %d/%d runs "
+               "clean, %.1f swaps/min (%.2f s per swap; the start: %d/%d clean, %.1f swaps/min); "
+               "%ld evaluations, %.0f s search + %.0f s held-out\n",
+               o.output.c_str(), r.best.alpha, o.period_s / r.best.alpha, r.holdout.clean_runs,
+               r.holdout.runs, r.holdout.swaps_per_minute,
+               r.holdout.swaps_per_minute > 0 ? 60.0 / r.holdout.swaps_per_minute : 0.0,
+               r.start.clean_runs, r.start.runs, r.start.swaps_per_minute, r.search.evaluations,
+               r.search.wall_s, r.holdout_wall_s);
+  return clean ? kExitOk : kExitFailed;
+}
+
+const CommandRegistration kRegistration{
+    "swap-improve",
+    "improve a swap tape on the physics bench: CMA-ES over speed-up, kicks and smoothing for "
+    "swaps/min without drops, judged on a held-out suite",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<SwapImproveCliOptions>();
+      sub.add_option("tape", o->tape, "a swap-search tape (its keyframe parameters are kept)")
+          ->required();
+      sub.add_option("-o,--output", o->output, "the improved tape as played (prepared CSV)")
+          ->required();
+      sub.add_option("--robot", o->robot, "robot description with physics:")->capture_default_str();
+      sub.add_option("--seed", o->seed, "CMA-ES seed")->capture_default_str();
+      sub.add_option("--budget", o->budget, "candidates evaluated (whole generations)")
+          ->capture_default_str()
+          ->check(CLI::Range(0L, 1000000L));
+      sub.add_option("--alpha", o->start_alpha, "speed-up to start from")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 20.0));
+      sub.add_option("--max-alpha", o->max_alpha, "largest speed-up searched")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 20.0));
+      sub.add_option("--period", o->period_s, "the tape's period before the speed-up, s")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 60.0));
+      sub.add_option("--suite", o->suite,
+                     "perturbations trained on (the held-out suite has as many, other values)")
+          ->capture_default_str()
+          ->check(CLI::Range(1, physics::kMaxSuite));
+      sub.add_option("--per-eval", o->per_eval, "runs per candidate, the nominal one included")
+          ->capture_default_str()
+          ->check(CLI::Range(1, physics::kMaxSuite + 1));
+      sub.add_option("--validate-every", o->validate_every,
+                     "generations between playing the mean on the whole training suite")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 1000));
+      sub.add_option("--seconds", o->seconds, "simulated seconds per run while searching")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 600.0));
+      sub.add_option("--validate-seconds", o->validate_seconds, "per validation run")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 600.0));
+      sub.add_option("--holdout-seeds", o->holdout_seeds, "seeds per held-out perturbation")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 100));
+      sub.add_option("--holdout-seconds", o->holdout_seconds, "per held-out run")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 3600.0));
+      sub.add_option("--sigma", o->sigma0, "CMA-ES initial step")
+          ->capture_default_str()
+          ->check(CLI::Range(1e-4, 1.0));
+      sub.add_option("--population", o->population, "CMA-ES population (0: its default)")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 1000));
+      sub.add_flag("--json", o->json, "print the result as one JSON object");
+      return [o]() { return run(*o); };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

@@ -1,0 +1,152 @@
+#include "skillsynth/host/physics/swap_improve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/traj/prepare_recording.hpp"
+
+namespace skillsynth::host::physics {
+
+Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha) {
+  if (keyframes.size() != KeyframeLayout::dimension()) {
+    throw std::invalid_argument("swap-improve: " + std::to_string(keyframes.size()) +
+                                " keyframe parameters, a keyframe tape has " +
+                                std::to_string(KeyframeLayout::dimension()));
+  }
+  Eigen::VectorXd x(ImproveLayout::kDimension);
+  x[ImproveLayout::kAlpha] = std::log2(alpha);
+  for (int j = 0; j < kKicks; ++j) {
+    x[ImproveLayout::kKickAmplitude + j] = keyframes[KeyframeLayout::kickAmplitude(j)];
+    x[ImproveLayout::kKickInstant + j] = keyframes[KeyframeLayout::kickInstant(j)];
+  }
+  const traj::PrepareOptions defaults;
+  x[ImproveLayout::kSigma2] = defaults.sigma2_s2;
+  x[ImproveLayout::kKernels] = defaults.kernels_per_s;
+  return x;
+}
+
+ImproveParams decodeImprove(const Eigen::VectorXd& x) {
+  if (x.size() != ImproveLayout::kDimension) {
+    throw std::invalid_argument("swap-improve: expected " +
+                                std::to_string(ImproveLayout::kDimension) + " parameters");
+  }
+  ImproveParams p;
+  p.alpha = std::exp2(x[ImproveLayout::kAlpha]);
+  p.kick_amplitude_rad = x.segment(ImproveLayout::kKickAmplitude, kKicks);
+  p.kick_instant = x.segment(ImproveLayout::kKickInstant, kKicks);
+  p.sigma2_s2 = x[ImproveLayout::kSigma2];
+  p.kernels_per_s = x[ImproveLayout::kKernels];
+  return p;
+}
+
+void improveBounds(double max_alpha, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+  lower.resize(ImproveLayout::kDimension);
+  upper.resize(ImproveLayout::kDimension);
+  lower[ImproveLayout::kAlpha] = 0.0;
+  upper[ImproveLayout::kAlpha] = std::log2(std::max(1.0, max_alpha));
+  for (int j = 0; j < kKicks; ++j) {
+    lower[ImproveLayout::kKickAmplitude + j] = -kMaxKickRad;
+    upper[ImproveLayout::kKickAmplitude + j] = kMaxKickRad;
+    lower[ImproveLayout::kKickInstant + j] = 0.0;
+    upper[ImproveLayout::kKickInstant + j] = 0.999;
+  }
+  lower[ImproveLayout::kSigma2] = 0.02;
+  upper[ImproveLayout::kSigma2] = 0.5;
+  lower[ImproveLayout::kKernels] = 4.0;
+  upper[ImproveLayout::kKernels] = 16.0;
+}
+
+Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x,
+                               double period_s, const hal::RobotConfig& robot) {
+  const ImproveParams p = decodeImprove(x);
+  Eigen::VectorXd k = keyframes;
+  for (int j = 0; j < kKicks; ++j) {
+    k[KeyframeLayout::kickAmplitude(j)] = p.kick_amplitude_rad[j];
+    k[KeyframeLayout::kickInstant(j)] = p.kick_instant[j];
+  }
+  return keyframeTape(k, period_s, robot, "improved by skillsynth swap-improve");
+}
+
+traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
+  const ImproveParams p = decodeImprove(x);
+  traj::PrepareOptions o;
+  o.loop = true;
+  o.speedup = p.alpha;
+  o.sigma2_s2 = p.sigma2_s2;
+  o.kernels_per_s = p.kernels_per_s;
+  return o;
+}
+
+ActuatorTape improvedTape(const BenchModel& model, const Eigen::VectorXd& keyframes,
+                          const Eigen::VectorXd& x, double period_s) {
+  try {
+    const Recording rec = improvedKeyframeTape(keyframes, x, period_s, model.robot);
+    return prepareForBench(rec, "swap-improve candidate",
+                           TapeCondition{"improved", improvedPrepareOptions(x)}, model.robot);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+double improveRunScore(const SwapCount& count, const RunResult& run, double run_s) {
+  double f = -count.swaps_per_minute / 10.0;
+  if (count.dropped) {
+    const double cut = run_s > 0.0 ? std::clamp(1.0 - count.drop_t_s / run_s, 0.0, 1.0) : 1.0;
+    f = 10.0 + 5.0 * cut;  // pace before a drop is worth nothing
+  }
+  if (run.fault != "none" || run.diverged) {
+    f = 15.0;
+  }
+  return f;
+}
+
+SwapImproveResult improveSkill(const BenchModel& model, const Eigen::VectorXd& keyframes,
+                               const SwapImproveOptions& options,
+                               const std::function<void(const SuiteSearchProgress&)>& progress) {
+  SuiteSearchOptions o = options.search;
+  if (o.x0.size() == 0) {
+    o.x0 = improveStart(keyframes, 1.0);
+  }
+  if (o.lower.size() == 0) {
+    improveBounds(options.max_alpha, o.lower, o.upper);
+  }
+  SuiteSearchProblem problem;
+  problem.tape = [&](const Eigen::VectorXd& x) {
+    return improvedTape(model, keyframes, x, options.period_s);
+  };
+  problem.run_score = improveRunScore;
+  SwapImproveResult result;
+  result.search = searchOverSuite(model, o, problem, progress);
+  result.best = decodeImprove(result.search.best_x);
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (!options.holdout.empty()) {
+    result.start = validateOnSuite(model, problem.tape(o.x0.cwiseMax(o.lower).cwiseMin(o.upper)),
+                                   options.holdout, options.holdout_seeds, options.holdout_s,
+                                   &result.holdout_simulated_s);
+    result.holdout =
+        validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
+                        options.holdout_seeds, options.holdout_s, &result.holdout_simulated_s);
+  }
+  result.holdout_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const Recording rec =
+      improvedKeyframeTape(keyframes, result.search.best_x, options.period_s, model.robot);
+  result.prepared = traj::prepareRecording(rec, "swap-improve result",
+                                           improvedPrepareOptions(result.search.best_x), false)
+                        .output;
+  std::ostringstream note;
+  note.precision(6);
+  note << "swap-improve: alpha " << result.best.alpha << ", sigma2 " << result.best.sigma2_s2
+       << " s^2, " << result.best.kernels_per_s << " kernels/s, kicks (rad @ period share)";
+  for (int j = 0; j < kKicks; ++j) {
+    note << " " << result.best.kick_amplitude_rad[j] << "@" << result.best.kick_instant[j];
+  }
+  result.prepared.comments.push_back(note.str());
+  return result;
+}
+
+}  // namespace skillsynth::host::physics

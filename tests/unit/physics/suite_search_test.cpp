@@ -1,0 +1,195 @@
+// The suite search's pieces that need no long run: the run scores rank what
+// the searches must prefer, the improve parameters reach the tape and the
+// prepare options, the speed-up figure's files, and a search in miniature
+// (a real bench run per candidate, a few simulated seconds).
+
+#include "skillsynth/host/physics/suite_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/swap_improve.hpp"
+#include "skillsynth/host/physics/swap_plot.hpp"
+#include "skillsynth/host/physics/swap_search.hpp"
+#include "skillsynth/host/traj/kicks.hpp"
+
+namespace {
+
+namespace physics = skillsynth::host::physics;
+namespace fs = std::filesystem;
+
+const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+
+physics::SwapCount counted(int swaps, double turn_half_turns, int reverse = 0) {
+  physics::SwapCount c;
+  c.swaps = swaps;
+  c.reverse_swaps = reverse;
+  c.direction = swaps > 0 ? 1 : 0;
+  c.net_turn_rad = turn_half_turns * std::numbers::pi;
+  return c;
+}
+
+TEST(SwapSearchScore, MoreSwapsAndProgressScoreBetterAndADropWorseThanAny) {
+  const double none = physics::scoreSwapRun(counted(0, 0.0), 15.0).f;
+  const double halfway = physics::scoreSwapRun(counted(0, 0.5), 15.0).f;
+  const double one = physics::scoreSwapRun(counted(1, 1.1), 15.0).f;
+  const double two = physics::scoreSwapRun(counted(2, 2.1), 15.0).f;
+  EXPECT_DOUBLE_EQ(none, 0.0);
+  EXPECT_DOUBLE_EQ(halfway, -0.25);
+  EXPECT_LT(two, one);
+  EXPECT_LT(one, halfway);
+  // Swinging a full turn back costs: the reverse half-turns are no swaps.
+  EXPECT_GT(physics::scoreSwapRun(counted(1, 1.1, 2), 15.0).f, one);
+  physics::SwapCount drop = counted(2, 2.0);
+  drop.dropped = true;
+  drop.drop_t_s = 14.0;
+  physics::SwapCount early = drop;
+  early.drop_t_s = 1.0;
+  EXPECT_GT(physics::scoreSwapRun(drop, 15.0).f, none);  // two swaps and a drop: worse than holding
+  EXPECT_GT(physics::scoreSwapRun(early, 15.0).f, physics::scoreSwapRun(drop, 15.0).f);
+}
+
+TEST(SwapImproveScore, PaceCountsOnlyWithoutADrop) {
+  physics::RunResult ok;
+  ok.fault = "none";
+  physics::SwapCount fast = counted(20, 20.0);
+  fast.swaps_per_minute = 40.0;
+  physics::SwapCount slow = counted(8, 8.0);
+  slow.swaps_per_minute = 8.0;
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(fast, ok, 30.0), -4.0);
+  EXPECT_LT(physics::improveRunScore(fast, ok, 30.0), physics::improveRunScore(slow, ok, 30.0));
+  physics::SwapCount dropped = fast;
+  dropped.dropped = true;
+  dropped.drop_t_s = 29.0;
+  EXPECT_GT(physics::improveRunScore(dropped, ok, 30.0),
+            physics::improveRunScore(counted(0, 0), ok, 30.0));
+  physics::RunResult fault = ok;
+  fault.fault = "tracking";
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(slow, fault, 30.0), 15.0);
+}
+
+TEST(SwapImprove, ParametersReachTheTapeAndThePrepareOptions) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const Eigen::VectorXd keyframes = physics::initialKeyframes();
+  Eigen::VectorXd x = physics::improveStart(keyframes, 2.0);
+  EXPECT_DOUBLE_EQ(physics::decodeImprove(x).alpha, 2.0);
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+  physics::improveBounds(8.0, lower, upper);
+  EXPECT_TRUE((x.array() >= lower.array()).all() && (x.array() <= upper.array()).all());
+  EXPECT_DOUBLE_EQ(std::exp2(upper[physics::ImproveLayout::kAlpha]), 8.0);
+  x[physics::ImproveLayout::kKickAmplitude + 2] = 0.15;  // ring_prox
+  x[physics::ImproveLayout::kKickInstant + 2] = 0.4;
+  x[physics::ImproveLayout::kSigma2] = 0.05;
+  x[physics::ImproveLayout::kKernels] = 12.0;
+  const auto options = physics::improvedPrepareOptions(x);
+  EXPECT_DOUBLE_EQ(options.speedup, 2.0);
+  EXPECT_DOUBLE_EQ(options.sigma2_s2, 0.05);
+  EXPECT_DOUBLE_EQ(options.kernels_per_s, 12.0);
+  EXPECT_TRUE(options.loop && options.kicks && options.smooth);
+  const auto rec = physics::improvedKeyframeTape(keyframes, x, 7.5, model.robot);
+  skillsynth::host::traj::KickDetection detection;
+  detection.threshold_rad = 4.5 * std::numbers::pi / 180.0;
+  detection.rate_hz = 30.0;
+  bool ring_at_90 = false;
+  for (const auto& k :
+       skillsynth::host::traj::detectKicks(skillsynth::host::valuesRad(rec), detection)) {
+    ring_at_90 = ring_at_90 || (rec.columns[static_cast<std::size_t>(k.joint)] == "ring_prox_deg" &&
+                                k.sample == 90);
+  }
+  EXPECT_TRUE(ring_at_90);
+  // Sped up twice: the played loop is half as long.
+  const physics::ActuatorTape played = physics::improvedTape(model, keyframes, x, 7.5);
+  ASSERT_FALSE(played.samples.empty());
+  EXPECT_NEAR(played.periodS(), 7.5 / 2.0, 0.1);
+}
+
+TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {
+  const fs::path dir = fs::temp_directory_path() / ("swap_plot_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string script = physics::writeSpeedupPlotFiles(
+      {{1.0, 8.0, 1.0}, {2.5, 20.0, 13.0 / 14.0}}, "title 'x'", dir.string(), "/tmp/out.png");
+  std::ifstream in(dir / "speedup.dat");
+  std::stringstream data;
+  data << in.rdbuf();
+  EXPECT_NE(data.str().find("1 8 1\n"), std::string::npos) << data.str();
+  EXPECT_NE(data.str().find("2.5 20 0.928571"), std::string::npos) << data.str();
+  EXPECT_NE(script.find("set output '/tmp/out.png'"), std::string::npos);
+  EXPECT_NE(script.find("'title ''x'''"), std::string::npos) << script;
+  EXPECT_NE(script.find("axes x1y2"), std::string::npos);
+  fs::remove_all(dir);
+  EXPECT_THROW(physics::plotSpeedup({}, "t", (dir / "x.png").string()), std::invalid_argument);
+}
+
+// A search in miniature: two candidates per generation, one short run each,
+// on a suite of two; every point is played for real.
+TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  physics::SuiteSearchOptions o;
+  o.budget = 4;
+  o.population = 2;
+  o.per_evaluation = 2;
+  o.validate_every = 1;
+  o.run_s = 1.0;
+  o.validate_s = 1.0;
+  o.sigma0 = 0.05;
+  o.suite = physics::perturbationSuite(2);
+  physics::keyframeBounds(model.robot, o.lower, o.upper);
+  o.x0 = physics::initialKeyframes();
+  physics::SuiteSearchProblem problem;
+  int tapes = 0;
+  problem.tape = [&](const Eigen::VectorXd& x) {
+    ++tapes;
+    return physics::keyframeCandidateTape(model, x, 7.5);
+  };
+  std::vector<std::vector<std::string>> seen;
+  int runs = 0;
+  problem.run_score = [&](const physics::SwapCount& c, const physics::RunResult&, double s) {
+    ++runs;
+    return physics::scoreSwapRun(c, s).f;
+  };
+  std::vector<int> generations;
+  const physics::SuiteSearchResult r =
+      physics::searchOverSuite(model, o, problem, [&](const physics::SuiteSearchProgress& p) {
+        generations.push_back(p.generation);
+        seen.push_back(p.conditions);
+        EXPECT_TRUE(p.validated);
+        EXPECT_EQ(p.validation.runs, 3);  // nominal + the suite of two
+        EXPECT_GE(p.best.merit(), p.validation.merit());
+      });
+  EXPECT_EQ(generations, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(r.evaluations, 4);
+  EXPECT_EQ(runs, 4 * 2);  // per candidate: nominal + one of the suite in turn
+  ASSERT_EQ(seen.size(), 3U);
+  EXPECT_EQ(seen[1], (std::vector<std::string>{"nominal", "balls_shifted_x"}));
+  EXPECT_EQ(seen[2], (std::vector<std::string>{"nominal", "balls_staggered_y"}));
+  EXPECT_EQ(tapes, 1 + 4 + 2);  // the start, the candidates, the mean twice
+  EXPECT_EQ(r.best.runs, 3);
+  EXPECT_GT(r.simulated_s, 0.0);
+  o.per_evaluation = 0;
+  EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
+}
+
+TEST(SuiteSearch, ValidationCountsCleanRunsOverNominalAndSuiteTimesSeeds) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  double simulated = 0.0;
+  const physics::SuiteValidation v = physics::validateOnSuite(
+      model, physics::keyframeCandidateTape(model, physics::initialKeyframes(), 7.5),
+      physics::perturbationSuite(1), 2, 0.5, &simulated);
+  EXPECT_EQ(v.runs, 4);
+  EXPECT_GE(v.clean_runs, 0);
+  EXPECT_NEAR(simulated, 4 * (1.5 + 0.5), 0.05);  // settling + the tape, per run
+  const physics::SuiteValidation refused =
+      physics::validateOnSuite(model, {}, physics::perturbationSuite(1), 1, 0.5);
+  EXPECT_EQ(refused.runs, 2);
+  EXPECT_EQ(refused.clean_runs, 0);
+  EXPECT_DOUBLE_EQ(refused.merit(), 0.0);
+}
+
+}  // namespace

@@ -4,6 +4,7 @@
 // smoothed without kicks, smoothed with kicks and the speed-up sweep, each
 // over the suite; with --speedup A only condition 3 (smoothing + kicks) at A.
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -177,13 +178,21 @@ int run(const SwapBenchOptions& o) {
     std::vector<physics::SpeedupPoint> points;
     for (const nlohmann::json& c : per_condition) {
       const std::string name = c.at("condition");
-      if (name.rfind("speedup_", 0) != 0) {
+      // smooth_kicks is the sweep's alpha = 1 (the same preparation).
+      const bool at_one = name == "smooth_kicks";
+      if (name.rfind("speedup_", 0) != 0 && !at_one) {
         continue;
       }
+      const double alpha = at_one ? 1.0 : std::stod(name.substr(8));
+      if (at_one && std::find(o.alphas.begin(), o.alphas.end(), 1.0) != o.alphas.end()) {
+        continue;  // the sweep has its own
+      }
       const double runs = c.at("runs").get<double>();
-      points.push_back({std::stod(name.substr(8)), c.at("swaps_per_minute").get<double>(),
+      points.push_back({alpha, c.at("swaps_per_minute").get<double>(),
                         runs > 0 ? c.at("clean_runs").get<double>() / runs : 0.0});
     }
+    std::sort(points.begin(), points.end(),
+              [](const auto& a, const auto& b) { return a.alpha < b.alpha; });
     try {
       physics::plotSpeedup(points, "swap-bench " + o.tape + ": swaps per minute against alpha",
                            o.plot);

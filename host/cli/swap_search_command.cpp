@@ -35,6 +35,7 @@ struct SwapSearchCliOptions {
   double validate_periods = 4.0;
   int population = 0;
   std::string from;
+  std::string family = "keyframes";
   double sigma0 = 0.15;
   bool json = false;
 };
@@ -44,7 +45,13 @@ int run(const SwapSearchCliOptions& o) {
   physics::SwapSearchOptions options;
   try {
     model = physics::loadBenchModel(o.robot);
+    options.wave_family = o.family == "wave";
     if (!o.from.empty()) {
+      if (options.wave_family) {
+        throw std::invalid_argument(
+            "--from starts the keyframe search; --family wave starts at "
+            "the family's own start");
+      }
       options.x0 = physics::keyframeParams(host::readRecording(o.from), o.from);
     }
     options.suite = o.suite > 0 ? physics::perturbationSuite(o.suite) : physics::nominalSuite();
@@ -109,6 +116,7 @@ int run(const SwapSearchCliOptions& o) {
                                 {"swaps", r.best.swaps},
                                 {"min_swaps", r.best.min_swaps},
                                 {"found", found},
+                                {"family", o.family},
                                 {"wall_s", r.wall_s},
                                 {"simulated_s", r.simulated_s}}
                      .dump(2)
@@ -165,6 +173,11 @@ const CommandRegistration kRegistration{
           ->check(CLI::Range(0, 1000));
       sub.add_option("--from", o->from,
                      "start from the parameters of an earlier swap-search tape (its comments)");
+      sub.add_option("--family", o->family,
+                     "what is searched: the 59 keyframe parameters, or the 10 of the wave gait "
+                     "(wave_gait.hpp)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"keyframes", "wave"}));
       sub.add_option("--sigma", o->sigma0, "CMA-ES initial step, rad")
           ->capture_default_str()
           ->check(CLI::Range(1e-4, 1.0));

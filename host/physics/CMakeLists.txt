@@ -12,6 +12,7 @@ add_library(skillsynth_host_physics STATIC
   src/suite_search.cpp
   src/swap_plot.cpp
   src/swap_suite.cpp
+  src/wave_gait.cpp
 )
 target_include_directories(skillsynth_host_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_physics PUBLIC skillsynth_host_common skillsynth_host_kinematics

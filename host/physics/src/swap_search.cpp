@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/wave_gait.hpp"
 
 namespace skillsynth::host::physics {
 
@@ -41,11 +43,16 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.budget = options.budget;
   o.sigma0 = options.sigma0;
   o.population = options.population;
-  keyframeBounds(model.robot, o.lower, o.upper);
-  o.x0 = options.x0.size() > 0 ? options.x0 : initialKeyframes();
+  if (options.wave_family) {
+    waveBounds(o.lower, o.upper);
+    o.x0 = options.x0.size() > 0 ? options.x0 : waveStart();
+  } else {
+    keyframeBounds(model.robot, o.lower, o.upper);
+    o.x0 = options.x0.size() > 0 ? options.x0 : initialKeyframes();
+  }
   if (o.x0.size() != o.lower.size()) {
     throw std::invalid_argument("swap-search: the start has " + std::to_string(o.x0.size()) +
-                                " parameters, a keyframe tape " + std::to_string(o.lower.size()));
+                                " parameters, the search " + std::to_string(o.lower.size()));
   }
   o.suite = options.suite;
   o.per_evaluation = options.per_evaluation;
@@ -54,14 +61,18 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.validate_s = options.period_s * options.validate_periods;
   SuiteSearchProblem problem;
   problem.tape = [&](const Eigen::VectorXd& x) {
-    return keyframeCandidateTape(model, x, options.period_s);
+    return keyframeCandidateTape(model, options.wave_family ? waveKeyframes(x) : x,
+                                 options.period_s);
   };
   problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s) {
     return scoreSwapRun(c, run_s).f + (r.fault != "none" || r.diverged ? 3.0 : 0.0);
   };
   const SuiteSearchResult r = searchOverSuite(model, o, problem, progress);
   SwapSearchResult result;
-  result.best_x = r.best_x;
+  result.best_x = options.wave_family ? waveKeyframes(r.best_x) : r.best_x;
+  if (options.wave_family) {
+    result.best_wave = r.best_x;
+  }
   result.best = r.best;
   result.evaluations = r.evaluations;
   result.generations = r.generations;
@@ -71,7 +82,18 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
       r.best_x, options.period_s, model.robot,
       "found by skillsynth swap-search --seed " + std::to_string(options.seed) + " --budget " +
           std::to_string(options.budget) + " --suite " + std::to_string(options.suite.size()) +
-          " --per-eval " + std::to_string(options.per_evaluation));
+          " --per-eval " + std::to_string(options.per_evaluation) +
+          (options.wave_family ? " --family wave" : ""));
+  if (options.wave_family) {
+    std::ostringstream w;
+    w.precision(6);
+    w << "wave parameters (prox0 mid0 prox_amp mid_amp abd_amp abd0 theta inner_phase "
+         "abd_phase kick):";
+    for (Eigen::Index i = 0; i < r.best_x.size(); ++i) {
+      w << ' ' << r.best_x[i];
+    }
+    result.tape.comments.push_back(w.str());
+  }
   return result;
 }
 

@@ -10,6 +10,7 @@
 
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/wave_gait.hpp"
 #include "skillsynth/host/traj/kicks.hpp"
 
 namespace {
@@ -87,3 +88,31 @@ TEST(KeyframeTape, ParametersTravelInTheTapeAndBack) {
 }
 
 }  // namespace
+
+// The wave family: ten parameters become a keyframe point whose groups move
+// as the formula says.
+TEST(WaveGait, TenParametersMakeTheKeyframesOfTheFormula) {
+  Eigen::VectorXd w = physics::waveStart();
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+  physics::waveBounds(lower, upper);
+  EXPECT_TRUE((w.array() >= lower.array()).all() && (w.array() <= upper.array()).all());
+  w[physics::WaveLayout::kTheta] = 0.5;
+  w[physics::WaveLayout::kInnerPhase] = 0.0;
+  const Eigen::VectorXd x = physics::waveKeyframes(w);
+  ASSERT_EQ(x.size(), physics::KeyframeLayout::dimension());
+  using L = physics::KeyframeLayout;
+  const double p0 = w[physics::WaveLayout::kProx0];
+  const double pa = w[physics::WaveLayout::kProxAmp];
+  // Keyframe 0: the index group at the top of its cycle, the little group
+  // half a period behind, at the bottom.
+  EXPECT_NEAR(x[L::angle(0, 1)], p0 + pa, 1e-12);   // index_prox
+  EXPECT_NEAR(x[L::angle(0, 4)], p0 + pa, 1e-12);   // middle_prox
+  EXPECT_NEAR(x[L::angle(0, 10)], p0 - pa, 1e-12);  // little_prox
+  EXPECT_NEAR(x[L::angle(1, 1)], p0, 1e-12);        // a quarter period on
+  for (int j = 0; j < physics::kKicks; ++j) {
+    EXPECT_DOUBLE_EQ(x[L::kickAmplitude(j)], w[physics::WaveLayout::kKick]);
+    EXPECT_DOUBLE_EQ(x[L::kickInstant(j)], (j + 0.5) / 4);
+  }
+  EXPECT_THROW((void)physics::waveKeyframes(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}

@@ -31,6 +31,9 @@ struct SwapSearchOptions {
   /// Start from these parameters (a tape's, keyframeParams); empty: the
   /// hand-made tray gait of initialKeyframes().
   Eigen::VectorXd x0;
+  /// Search the ten parameters of the wave family (wave_gait.hpp) instead of
+  /// the 59 keyframe parameters; x0 is then a wave point (empty: waveStart()).
+  bool wave_family = false;
   /// The pool of perturbations the conditions are taken from (the nominal
   /// condition is always one of them).
   std::vector<Perturbation> suite = perturbationSuite(14);
@@ -52,8 +55,9 @@ struct SwapScore {
 using SwapSearchProgress = SuiteSearchProgress;
 
 struct SwapSearchResult {
-  Eigen::VectorXd best_x;
-  SuiteValidation best;  ///< nominal + suite, validate_periods long
+  Eigen::VectorXd best_x;     ///< keyframe parameters of the best validated point
+  Eigen::VectorXd best_wave;  ///< its wave parameters (wave_family only)
+  SuiteValidation best;       ///< nominal + suite, validate_periods long
   long evaluations = 0;
   int generations = 0;
   double wall_s = 0.0;

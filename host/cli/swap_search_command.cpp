@@ -15,6 +15,7 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 #include "skillsynth/host/physics/swap_search.hpp"
+#include "skillsynth/host/physics/wave_gait.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::cli {
@@ -36,6 +37,7 @@ struct SwapSearchCliOptions {
   int population = 0;
   std::string from;
   std::string family = "keyframes";
+  std::string start = "tray";
   double sigma0 = 0.15;
   bool json = false;
 };
@@ -53,6 +55,8 @@ int run(const SwapSearchCliOptions& o) {
             "the family's own start");
       }
       options.x0 = physics::keyframeParams(host::readRecording(o.from), o.from);
+    } else if (o.start == "wave" && !options.wave_family) {
+      options.x0 = physics::waveKeyframes(physics::waveStart());
     }
     options.suite = o.suite > 0 ? physics::perturbationSuite(o.suite) : physics::nominalSuite();
   } catch (const hal::ConfigError& e) {
@@ -178,6 +182,11 @@ const CommandRegistration kRegistration{
                      "(wave_gait.hpp)")
           ->capture_default_str()
           ->check(CLI::IsMember({"keyframes", "wave"}));
+      sub.add_option("--start", o->start,
+                     "the keyframe search's start without --from: the hand-made tray gait, or "
+                     "the wave gait's start (wave_gait.hpp)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"tray", "wave"}));
       sub.add_option("--sigma", o->sigma0, "CMA-ES initial step, rad")
           ->capture_default_str()
           ->check(CLI::Range(1e-4, 1.0));

@@ -108,14 +108,21 @@ TEST_F(PhysicsCli, SwapBenchShortFormJsonAndTrace) {
   EXPECT_GT(std::hypot(v[0] - v[3], v[1] - v[4], v[2] - v[5]), 0.024);
 }
 
-TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeTheBenchPlays) {
-  const std::string tape = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_seed1.csv";
+TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const skillsynth::host::Recording rec = skillsynth::host::readRecording(tape);
   EXPECT_EQ(rec.sampleCount(), 225U);  // 7.5 s at 30 Hz
   EXPECT_EQ(rec.jointCount(), 16U);
-  const CommandResult r = run("swap-bench " + tape + " --speedup 1 --nominal --seconds 2 --json");
+  // The bench's short form: the nominal condition, the tape prepared with
+  // kicks at alpha = 2.5 (3 s per swap), 12 s: swaps and no drop.
+  const CommandResult r =
+      run("swap-bench " + tape + " --speedup 2.5 --nominal --seconds 12 --json");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out).at("conditions").size(), 1U);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("conditions").size(), 1U);
+  EXPECT_EQ(j.at("drops").get<int>(), 0);
+  EXPECT_GE(j.at("swaps").get<int>(), 2);
 }
 
 TEST_F(PhysicsCli, SwapBenchRefusesBadInput) {

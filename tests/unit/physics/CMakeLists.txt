@@ -3,4 +3,4 @@ skillsynth_add_gtest(test_host_physics LABEL unit
     suite_search_test.cpp timestep_check_test.cpp
   LIBS skillsynth_host_physics mujoco::mujoco)
 # The tape the step check and the demo play (config/tapes/).
-target_compile_definitions(test_host_physics PRIVATE SKILLSYNTH_SWAP_TAPE="swap_seed1.csv")
+target_compile_definitions(test_host_physics PRIVATE SKILLSYNTH_SWAP_TAPE="swap_robust.csv")

@@ -2,7 +2,8 @@
 // MuJoCo steps of 1 ms (the description's) and 0.5 ms. The system is chaotic,
 // so single trajectories part after a while; what must agree is what the
 // bench reports: drops, swaps and where the balls spend their time, over a
-// few conditions and seconds of the shipped tape (a few seconds of CPU).
+// few conditions and seconds of the shipped tape at alpha = 2.5 (3 s per
+// swap, so a run swaps; a few seconds of CPU).
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,7 @@ Outcome outcome(double timestep_s) {
   EXPECT_DOUBLE_EQ(model.physics.timestep_s, timestep_s);
   const skillsynth::host::Recording rec = skillsynth::host::readRecording(kTape);
   const physics::ActuatorTape tape =
-      physics::prepareForBench(rec, kTape, physics::preparedCondition(1.0), model.robot);
+      physics::prepareForBench(rec, kTape, physics::preparedCondition(2.5), model.robot);
   physics::RunOptions options;
   options.seconds = 6.0;
   options.stop_after_drop_s = 0.0;  // the same length of trace from every run

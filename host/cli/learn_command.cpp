@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,6 +45,7 @@ struct LearnCliOptions {
   std::string output;
   int max_segments = 0;
   unsigned seed = 1;
+  std::string free = "offset";
   bool plot = false;
   bool json = false;
 };
@@ -53,6 +57,14 @@ struct Segment {
   int last_frame = 0;
   std::string label;
 };
+
+/// CPU time of this thread (s): on a machine shared with builds the wall
+/// time of a mapping says more about the load than about the mapping.
+double threadCpuSeconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::vector<std::string> splitCommas(const std::string& text) {
   std::vector<std::string> out;
@@ -67,6 +79,11 @@ std::vector<std::string> splitCommas(const std::string& text) {
 }
 
 int run(const LearnCliOptions& o) {
+  for (const auto& f : splitCommas(o.free)) {
+    if (f != "offset" && f != "rotation" && f != "scale") {
+      throw InputError("--free: unknown parameter '" + f + "' (offset, rotation, scale)");
+    }
+  }
   if (!fs::is_directory(o.dir)) {
     throw InputError(o.dir + ": not a directory");
   }
@@ -125,6 +142,8 @@ int run(const LearnCliOptions& o) {
     int dtw_count = 0;
     double seconds = 0.0;
     std::vector<double> mapping_ms;
+    std::vector<double> mapping_cpu_ms;
+    std::vector<double> time_scales;          ///< of segments failing on velocity alone
     std::vector<learn::WorkspacePath> paths;  ///< for --plot
   };
   std::vector<RobotStats> stats(targets.size());
@@ -163,7 +182,14 @@ int run(const LearnCliOptions& o) {
       } else {
         learn::EmbodimentOptions eo;
         eo.cma.seed = o.seed;
+        eo.free_offset = o.free.find("offset") != std::string::npos;
+        eo.free_rotation = o.free.find("rotation") != std::string::npos;
+        eo.free_scale = o.free.find("scale") != std::string::npos;
+        const double cpu0 = threadCpuSeconds();
         const auto res = learn::embodyTrajectory(demo, target, eo);
+        const double cpu_ms = 1000.0 * (threadCpuSeconds() - cpu0);
+        st.mapping_cpu_ms.push_back(cpu_ms);
+        entry["mapping_cpu_ms"] = cpu_ms;
         st.seconds += res.total_s;
         st.mapping_ms.push_back(1000.0 * res.total_s);
         on_all = on_all && res.ok();
@@ -220,8 +246,24 @@ int run(const LearnCliOptions& o) {
           base::writeFileAtomically((fs::path(o.output) / (base + "_dmp.json")).string(),
                                     learn::dmpToJson(dmp));
         } else {
+          // Each reason counted once per segment (a segment with three joints
+          // too fast is one velocity failure).
+          std::set<std::string> kinds;
           for (const auto& f : res.failures) {
-            ++st.reasons[f.substr(0, f.find(':'))];
+            kinds.insert(f.substr(0, f.find(':')));
+          }
+          for (const auto& k : kinds) {
+            ++st.reasons[k];
+          }
+          if (kinds == std::set<std::string>{"velocity"}) {
+            // How much slower the DMP would have to run to stay within the
+            // limits (velocity scales with 1 / time): reported, not applied.
+            double scale = 1.0;
+            for (int j = 0; j < target.dof(); ++j) {
+              scale = std::max(scale, res.max_velocity_rad_s[j] / target.velocity_max_rad_s[j]);
+            }
+            entry["time_scale_needed"] = scale;
+            st.time_scales.push_back(scale);
           }
         }
       }
@@ -260,6 +302,7 @@ int run(const LearnCliOptions& o) {
   report["segmentation"] = "manual";
   report["segments"] = segments.size();
   report["cma_seed"] = o.seed;
+  report["free_parameters"] = o.free;
   report["transferred_to_all_robots"] = transferred_to_all;
   report["plots"] = plots;
   report["robots"] = nlohmann::json::object();
@@ -278,6 +321,17 @@ int run(const LearnCliOptions& o) {
                                            : nlohmann::json(nullptr)},
         {"mapping_s_total", st.seconds},
         {"mapping_ms_median", median(st.mapping_ms)},
+        {"mapping_cpu_ms_median", median(st.mapping_cpu_ms)},
+        {"mapping_cpu_ms_mean",
+         st.mapping_cpu_ms.empty()
+             ? 0.0
+             : std::accumulate(st.mapping_cpu_ms.begin(), st.mapping_cpu_ms.end(), 0.0) /
+                   static_cast<double>(st.mapping_cpu_ms.size())},
+        {"velocity_only_failures",
+         {{"count", st.time_scales.size()},
+          {"time_scale_needed_median", median(st.time_scales)},
+          {"within_time_scale_1_5", std::count_if(st.time_scales.begin(), st.time_scales.end(),
+                                                  [](double v) { return v <= 1.5; })}}},
         {"mapping_ms_mean", st.mapping_ms.empty()
                                 ? 0.0
                                 : 1000.0 * st.seconds / static_cast<double>(st.mapping_ms.size())},
@@ -299,14 +353,20 @@ int run(const LearnCliOptions& o) {
       const auto& st = stats[r];
       char line[200];
       std::snprintf(line, sizeof line,
-                    "  %-8s transferred %d / %d, mean average DTW %.2f mm, mapping %.1f ms median "
-                    "(%.1f s in all)\n",
+                    "  %-8s transferred %d / %d, mean average DTW %.2f mm, mapping %.1f ms "
+                    "median (CPU %.1f ms, %.1f s wall in all)\n",
                     targets[r].name().c_str(), st.transferred, st.total,
                     st.dtw_count > 0 ? 1000.0 * st.dtw_sum / st.dtw_count : 0.0,
-                    median(st.mapping_ms), st.seconds);
+                    median(st.mapping_ms), median(st.mapping_cpu_ms), st.seconds);
       std::cout << line;
       for (const auto& [reason, count] : st.reasons) {
-        std::cout << "    " << reason << ": " << count << "\n";
+        std::cout << "    " << reason << ": " << count << " segments\n";
+      }
+      if (!st.time_scales.empty()) {
+        std::snprintf(line, sizeof line,
+                      "    velocity alone: %zu segments, %.2f times slower would do (median)\n",
+                      st.time_scales.size(), median(st.time_scales));
+        std::cout << line;
       }
     }
   }
@@ -326,6 +386,9 @@ const CommandRegistration kRegistration{
           ->required();
       sub.add_option("--max-segments", o->max_segments, "use only the first N segments (0: all)");
       sub.add_option("--seed", o->seed, "CMA-ES seed of every mapping (default 1)");
+      sub.add_option("--free", o->free,
+                     "free map parameters: offset, rotation, scale, comma-separated (default "
+                     "offset, as the paper)");
       sub.add_flag("--plot", o->plot,
                    "draw OUT/<robot>_workspace.png: every segment's path in the robot's workspace "
                    "(gnuplot)");

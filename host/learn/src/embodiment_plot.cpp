@@ -60,7 +60,7 @@ std::string header(const std::string& png_output, const std::string& title, cons
   s << "set terminal pngcairo size 1500,700 noenhanced font 'sans,10'\n"
     << "set output " << gnuplotQuoted(png_output) << "\n"
     << "set multiplot layout " << rows << "," << cols << " title " << gnuplotQuoted(title) << "\n"
-    << "set grid\nset key outside bottom center horizontal\n"
+    << "set grid\nset ticslevel 0\nset key at screen 0.5, 0.03 center bottom horizontal\n"
     << "cd " << gnuplotQuoted(dir.string()) << "\n";
   return s.str();
 }
@@ -120,7 +120,7 @@ std::string writeEmbodimentPlotFiles(const EmbodimentResult& r, const Embodiment
     << "'arm.dat' index 0 using 1:2 with linespoints lw 3 pt 7 ps 0.8 lc rgb '#7f7f7f' notitle, "
     << "'' index 1 using 1:2 with linespoints lw 3 pt 7 ps 0.8 lc rgb '#404040' notitle\n"
     << "set size noratio\nset autoscale xy\nset title 'joints'\n"
-    << "set xlabel 'time [s]'\nset ylabel 'angle [rad]'\nset key outside right top vertical\n";
+    << "set xlabel 'time [s]'\nset ylabel 'angle [rad]'\nset key inside top right vertical\n";
   s << "plot ";
   for (int j = 0; j < target.dof(); ++j) {
     s << (j > 0 ? ", " : "") << "'joints.dat' using 1:" << j + 2 << " with lines lw 1.5 title "
@@ -175,15 +175,14 @@ std::string writeWorkspacePlotFiles(const EmbodimentTarget& target,
   equalRanges(s, extent);
   s << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\n"
     << "set view 60, 30\nset view equal xyz\nset title 'workspace'\n"
-    << "splot 'ok.dat' using 1:2:3 with lines lw 1 lc rgb '#2ca02c' title "
-    << gnuplotQuoted(ok_title)
-    << ", 'failed.dat' using 1:2:3 with lines lw 1 lc rgb '#d62728' title "
+    << "splot 'failed.dat' using 1:2:3 with lines lw 1 lc rgb '#d62728' title "
     << gnuplotQuoted(failed_title)
+    << ", 'ok.dat' using 1:2:3 with lines lw 1 lc rgb '#2ca02c' title " << gnuplotQuoted(ok_title)
     << ", 'arm.dat' using 1:2:3 with linespoints lw 3 pt 7 ps 0.8 lc rgb '#404040' title "
        "'arm, neutral posture'\n"
     << "set view map\nset title 'from above (x-y)'\nset size ratio -1\n"
-    << "plot 'ok.dat' using 1:2 with lines lw 1 lc rgb '#2ca02c' notitle, "
-    << "'failed.dat' using 1:2 with lines lw 1 lc rgb '#d62728' notitle, "
+    << "plot 'failed.dat' using 1:2 with lines lw 1 lc rgb '#d62728' notitle, "
+    << "'ok.dat' using 1:2 with lines lw 1 lc rgb '#2ca02c' notitle, "
     << "'arm.dat' using 1:2 with linespoints lw 3 pt 7 ps 0.8 lc rgb '#404040' notitle\n"
     << "unset multiplot\nset output\n";
   writeGnuplotFile((dir / "plot.gp").string(), s.str());

@@ -194,6 +194,82 @@ INSTANTIATE_TEST_SUITE_P(Robots, EmbodyRealSegment,
                          ::testing::Values("config/ur5.yaml", "config/ur10.yaml",
                                            "config/iiwa7.yaml"));
 
+/// A robot described by a kinematics section alone (no HAL part): the UR5's
+/// DH table solved as a general chain, as a new arm (DFKI COMPI, say) would be
+/// added.
+std::string writeChainYaml(const std::string& tag, const std::string& embodiment) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("chain_" + tag + "_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  std::ofstream(path)
+      << "name: yaml_arm\nkinematics:\n  model: chain\n"
+         "  base: {xyz_m: [0, 0, 0], rpy_rad: [0, 0, 0]}\n"
+         "  tool: {xyz_m: [0, 0, 0], rpy_rad: [0, 0, 0]}\n"
+         "  joints:\n"
+         "    - {name: j1, d_m: 0.089159, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-3.2, "
+         "3.2]}\n"
+         "    - {name: j2, d_m: 0, a_m: -0.425, alpha_rad: 0.0, range_rad: [-3.2, 3.2]}\n"
+         "    - {name: j3, d_m: 0, a_m: -0.39225, alpha_rad: 0.0, range_rad: [-3.2, 3.2]}\n"
+         "    - {name: j4, d_m: 0.10915, a_m: 0, alpha_rad: 1.5707963267948966, range_rad: [-3.2, "
+         "3.2]}\n"
+         "    - {name: j5, d_m: 0.09465, a_m: 0, alpha_rad: -1.5707963267948966, range_rad: [-3.2, "
+         "3.2]}\n"
+         "    - {name: j6, d_m: 0.0823, a_m: 0, alpha_rad: 0.0, range_rad: [-3.2, 3.2]}\n"
+      << embodiment;
+  return path;
+}
+
+TEST(Embodiment, AnyYamlChainIsATargetAndItsEmbodimentSectionIsRead) {
+  const std::string path =
+      writeChainYaml("ok",
+                     "  embodiment:\n    seed_rad: [0, -1.5707963267948966, 1.5707963267948966, "
+                     "-1.5707963267948966, -1.5707963267948966, 0]\n    tool_rotvec_rad: "
+                     "[3.141592653589793, 0, 0]\n");
+  const EmbodimentTarget t = loadEmbodimentTarget(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(t.name(), "yaml_arm");
+  ASSERT_EQ(t.seed_rad.size(), 6);
+  EXPECT_DOUBLE_EQ(t.seed_rad[1], -1.5707963267948966);
+  EXPECT_TRUE(t.tool_rotvec_given);
+  EXPECT_EQ(t.velocity_max_rad_s.size(), 0);  // no HAL part: not checked, and said so
+  const TrajectoryIk ik(t, 2);
+  EXPECT_EQ(ik.defaultSeed(), t.seed_rad);
+  // A 20 cm line, tool down, maps with every pose reached by the numerical IK.
+  PoseTrajectory demo = line(12, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0, 0));
+  for (auto& p : demo.poses) {
+    p.linear() = kinematics::rotationFromVector(t.tool_rotvec_rad);
+  }
+  const EmbodimentResult r = embodyTrajectory(demo, t);
+  EXPECT_TRUE(r.ok()) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_EQ(r.reachable, r.samples);
+  EXPECT_LT(r.max_deviation_m, 0.005);
+  bool velocity_unchecked = false;
+  for (const auto& u : r.unchecked) {
+    velocity_unchecked = velocity_unchecked || u.rfind("velocity", 0) == 0;
+  }
+  EXPECT_TRUE(velocity_unchecked);
+}
+
+TEST(Embodiment, BadEmbodimentSectionNamesTheLine) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"  embodiment:\n    seed_rad: [0, 0, 0]\n", ":14: embodiment: seed_rad: expected 6 numbers"},
+      {"  embodiment:\n    seed_rad: [0, 0, 4, 0, 0, 0]\n",
+       ":14: embodiment: seed_rad: j3 outside"},
+      {"  embodiment:\n    tool: [0, 0, 0]\n", ":14: embodiment: unknown field 'tool'"},
+  };
+  int k = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string path = writeChainYaml("bad" + std::to_string(k++), text);
+    try {
+      (void)loadEmbodimentTarget(path);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + expected), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+  }
+}
+
 TEST(Embodiment, ReportsLimitViolationsInsteadOfClipping) {
   // A 0.6 m jump in 50 ms cannot be followed by the UR5 within 3.14 rad/s.
   const EmbodimentTarget ur5 = loadEmbodimentTarget(sourceFile("config/ur5.yaml"));

@@ -60,7 +60,7 @@ std::string header(const std::string& png_output, const std::string& title, cons
   s << "set terminal pngcairo size 1500,700 noenhanced font 'sans,10'\n"
     << "set output " << gnuplotQuoted(png_output) << "\n"
     << "set multiplot layout " << rows << "," << cols << " title " << gnuplotQuoted(title) << "\n"
-    << "set grid\nset ticslevel 0\nset key at screen 0.5, 0.03 center bottom horizontal\n"
+    << "set grid\nset ticslevel 0\nset key inside top left vertical\n"
     << "cd " << gnuplotQuoted(dir.string()) << "\n";
   return s.str();
 }

@@ -2,7 +2,10 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "skillsynth/host/input_error.hpp"
 
 namespace skillsynth::host::learn {
 
@@ -150,6 +153,90 @@ CartesianDmpRollout rolloutCartesianDmp(const CartesianDmp& dmp,
     r.angular_velocity_rad_s.row(k) = omega.transpose();
   }
   return r;
+}
+
+namespace {
+
+nlohmann::json quaternionJson(const Eigen::Quaterniond& q) {
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+Eigen::Quaterniond quaternionField(const nlohmann::json& j, const char* key,
+                                   const std::string& source) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 4) {
+    throw InputError(locate(source, 0, std::string(key) + ": expected [w, x, y, z]"));
+  }
+  double c[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!j[key][i].is_number()) {
+      throw InputError(locate(source, 0, std::string(key) + ": expected numbers"));
+    }
+    c[i] = j[key][i].get<double>();
+  }
+  const Eigen::Quaterniond q(c[0], c[1], c[2], c[3]);
+  if (std::abs(q.norm() - 1.0) > 1e-6) {
+    throw InputError(locate(source, 0, std::string(key) + ": not a unit quaternion"));
+  }
+  return q;
+}
+
+}  // namespace
+
+std::string cartesianDmpToJson(const CartesianDmp& dmp) {
+  nlohmann::json j;
+  j["format"] = "skillsynth-cartesian-dmp-1";
+  j["formulation"] = "dfki-ric/movement_primitives CartesianDMP";
+  j["position"] = nlohmann::json::parse(dmpToJson(dmp.position));
+  j["start_orientation_wxyz"] = quaternionJson(dmp.start_orientation);
+  j["goal_orientation_wxyz"] = quaternionJson(dmp.goal_orientation);
+  j["orientation_weights"] = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < dmp.orientation_weights.rows(); ++r) {
+    const Eigen::VectorXd row = dmp.orientation_weights.row(r).transpose();
+    j["orientation_weights"].push_back(std::vector<double>(row.data(), row.data() + row.size()));
+  }
+  return j.dump(2) + "\n";
+}
+
+CartesianDmp cartesianDmpFromJson(const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(locate(source, 0, std::string("not JSON: ") + e.what()));
+  }
+  if (j.value("format", "") != "skillsynth-cartesian-dmp-1" || !j.contains("position")) {
+    throw InputError(locate(source, 0, "format: expected \"skillsynth-cartesian-dmp-1\""));
+  }
+  CartesianDmp dmp;
+  dmp.position = dmpFromJson(j["position"].dump(), source);
+  if (dmp.position.dimensions() != 3) {
+    throw InputError(locate(source, 0, "position: expected 3 dimensions (x, y, z)"));
+  }
+  dmp.parameters = dmp.position.parameters;
+  dmp.execution_time_s = dmp.position.execution_time_s;
+  dmp.start_orientation = quaternionField(j, "start_orientation_wxyz", source);
+  dmp.goal_orientation = quaternionField(j, "goal_orientation_wxyz", source);
+  const auto k = static_cast<std::size_t>(dmp.parameters.weights_per_dimension);
+  const nlohmann::json& w =
+      j.contains("orientation_weights") ? j["orientation_weights"] : nlohmann::json();
+  if (!w.is_array() || w.size() != 3) {
+    throw InputError(locate(source, 0, "orientation_weights: expected 3 rows"));
+  }
+  dmp.orientation_weights.resize(3, static_cast<Eigen::Index>(k));
+  for (std::size_t r = 0; r < 3; ++r) {
+    if (!w[r].is_array() || w[r].size() != k) {
+      throw InputError(
+          locate(source, 0, "orientation_weights: expected " + std::to_string(k) + " per row"));
+    }
+    for (std::size_t c = 0; c < k; ++c) {
+      if (!w[r][c].is_number()) {
+        throw InputError(locate(source, 0, "orientation_weights: expected numbers"));
+      }
+      dmp.orientation_weights(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+          w[r][c].get<double>();
+    }
+  }
+  return dmp;
 }
 
 }  // namespace skillsynth::host::learn

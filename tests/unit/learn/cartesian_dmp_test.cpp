@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "skillsynth/host/input_error.hpp"
+
 namespace skillsynth::host::learn {
 namespace {
 
@@ -172,6 +174,21 @@ TEST(CartesianDmp, ConstantOrientationStaysPutAndSignFlipsDoNotMatter) {
   for (const auto& q : r.orientations) {
     EXPECT_LT(angleBetween(q, fixed), 1e-9);
   }
+}
+
+TEST(CartesianDmp, JsonRoundTripGivesTheSameRollout) {
+  const Demo d = referenceDemo(101);
+  const CartesianDmp dmp = imitateCartesianDmp(d.t, d.p, d.q);
+  const CartesianDmp back = cartesianDmpFromJson(cartesianDmpToJson(dmp), "mem.json");
+  const auto a = rolloutCartesianDmp(dmp);
+  const auto b = rolloutCartesianDmp(back);
+  ASSERT_EQ(a.t_s.size(), b.t_s.size());
+  EXPECT_LT((a.positions - b.positions).cwiseAbs().maxCoeff(), 1e-12);
+  for (std::size_t i = 0; i < a.orientations.size(); ++i) {
+    EXPECT_LT(angleBetween(a.orientations[i], b.orientations[i]), 1e-9);
+  }
+  EXPECT_THROW((void)cartesianDmpFromJson("{\"format\": \"skillsynth-dmp-1\"}", "x.json"),
+               InputError);
 }
 
 TEST(CartesianDmp, RefusesBadInput) {

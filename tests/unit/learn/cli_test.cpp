@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -109,6 +110,58 @@ TEST_F(CliTest, DmpFitThenRolloutToANewGoalAndDuration) {
   EXPECT_EQ(wrong.status, 2);
   EXPECT_NE(wrong.err.find("--goal"), std::string::npos) << wrong.err;
   EXPECT_FALSE(fs::exists(path("x.csv")));
+}
+
+TEST_F(CliTest, DmpFitsAPoseTrajectoryWithQuaternionsAndRollsItOutToANewGoal) {
+  // 1 s: a 20 cm move in x while the tool turns 1 rad about z (tool down).
+  std::string demo = "t,x,y,z,qw,qx,qy,qz\n";
+  char line[256];
+  for (int i = 0; i <= 100; ++i) {
+    const double t = i / 100.0;
+    const double s = 0.5 - 0.5 * std::cos(M_PI * t);
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(Eigen::AngleAxisd(s, Eigen::Vector3d::UnitZ())) *
+        Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0);
+    std::snprintf(line, sizeof line, "%.6f,%.9f,0.1,0.3,%.12f,%.12f,%.12f,%.12f\n", t, 0.2 * s,
+                  q.w(), q.x(), q.y(), q.z());
+    demo += line;
+  }
+  const auto fit =
+      run("dmp fit " + write("pose.csv", demo) + " -o " + path("cdmp.json") + " --json");
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const auto jf = nlohmann::json::parse(fit.out);
+  EXPECT_EQ(jf["format"], "skillsynth-cartesian-dmp-1");
+  EXPECT_EQ(jf["orientation_weights"].size(), 3U);
+  EXPECT_LT(jf["reproduction_max_position_error"].get<double>(), 0.005);   // ours: 3.1 mm
+  EXPECT_LT(jf["reproduction_max_angle_error_rad"].get<double>(), 0.005);  // ours: 0.0022
+  // A new goal: 0.5 rad about z further, run for three execution times.
+  const Eigen::Quaterniond g =
+      Eigen::Quaterniond(Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitZ())) *
+      Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0);
+  std::snprintf(line, sizeof line, "0.3,0.1,0.3,%.12f,%.12f,%.12f,%.12f", g.w(), g.x(), g.y(),
+                g.z());
+  const auto roll = run("dmp rollout " + path("cdmp.json") + " -o " + path("pose_out.csv") +
+                        " --goal " + line + " --duration 1 --json");
+  ASSERT_EQ(roll.status, 0) << roll.err;
+  const auto jr = nlohmann::json::parse(roll.out);
+  EXPECT_EQ(jr["samples"], 101);
+  EXPECT_LT(jr["final_angle_error_rad"].get<double>(), 0.005);  // ours: 0.0011
+  EXPECT_LT(jr["final_position_error"].get<double>(), 1e-3);    // ours: 3e-5
+  std::ifstream in(path("pose_out.csv"));
+  std::string comment;
+  std::string header;
+  std::getline(in, comment);
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,x,y,z,qw,qx,qy,qz");
+  // A quaternion that is not of unit norm is refused with its line.
+  const auto bad = run("dmp fit " +
+                       write("bad_pose.csv",
+                             "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n"
+                             "0.1,0,0,0,1,0.5,0,0\n0.2,0,0,0,1,0,0,0\n") +
+                       " -o " + path("bad.json"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad_pose.csv:3"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("bad.json")));
 }
 
 TEST_F(CliTest, HelpOnEveryLearningCommand) {

@@ -82,4 +82,10 @@ struct CartesianDmpRollout {
 [[nodiscard]] CartesianDmpRollout rolloutCartesianDmp(
     const CartesianDmp& dmp, const CartesianDmpRolloutOptions& options = {});
 
+/// As JSON text (format "skillsynth-cartesian-dmp-1": the position DMP as
+/// dmpToJson writes it, the orientations as w, x, y, z), and back (throws
+/// InputError naming `source`).
+[[nodiscard]] std::string cartesianDmpToJson(const CartesianDmp& dmp);
+[[nodiscard]] CartesianDmp cartesianDmpFromJson(const std::string& text, const std::string& source);
+
 }  // namespace skillsynth::host::learn

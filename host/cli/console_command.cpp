@@ -12,11 +12,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,12 +28,14 @@
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/console/control_arbiter.hpp"
 #include "skillsynth/host/console/slider_stream.hpp"
+#include "skillsynth/host/console/tape_session.hpp"
 #include "skillsynth/host/console/web_server.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/host/dds/teleop_status.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::cli {
 namespace {
@@ -50,6 +55,24 @@ struct ConsoleOptions {
   double slider_rate_rad_s = 0.5;
   double duration_s = 0.0;
 };
+
+/// Runs `work` on a thread of its own and waits: civetweb's worker threads
+/// have small stacks, and prepare's fit (Eigen) overflowed one (SIGSEGV).
+/// Its exception comes out here.
+void onOwnStack(const std::function<void()>& work) {
+  std::exception_ptr error;
+  std::thread t([&] {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  t.join();
+  if (error) {
+    std::rethrow_exception(error);
+  }
+}
 
 bool isLoopback(const std::string& address) {
   return address == "127.0.0.1" || address == "localhost" || address.rfind("127.", 0) == 0;
@@ -119,6 +142,7 @@ class Console {
       const bool ok = arbiter_.release(client);
       if (ok) {
         stop_stream_ = true;
+        stop_tape_ = true;
       }
       return reply(op, ok, ok ? "" : "this browser does not hold the control");
     }
@@ -132,6 +156,9 @@ class Console {
         return reply(op, false, "slider: joint index and a finite rad expected");
       }
       return {};  // sliders move often: no reply
+    }
+    if (op.rfind("tape_", 0) == 0) {
+      return tapeMessage(client, op, m);
     }
     if (op == "command") {
       const std::string kind_name = m.value("kind", "");
@@ -165,6 +192,7 @@ class Console {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (arbiter_.release(client)) {
       stop_stream_ = true;  // the holder went away: its stream ends, the hand holds
+      stop_tape_ = true;
     }
   }
 
@@ -193,6 +221,13 @@ class Console {
     }
     min_ = lo;
     max_ = hi;
+    std::optional<hal::RobotConfig> robot;
+    try {
+      robot = hal::loadRobotConfig(o_.description);
+    } catch (const std::exception&) {
+      // said above; tapes are then checked by the controller alone
+    }
+    tape_ = std::make_unique<hc::TapeSession>(names_, robot);
     slider_ = std::make_unique<hc::SliderStream>(lo, hi, o_.slider_rate_rad_s);
     return true;
   }
@@ -246,9 +281,44 @@ class Console {
             send_hold = true;
           }
         }
+        if (stop_tape_) {
+          stop_tape_ = false;
+          if (playing_) {
+            playing_ = false;
+            send_hold = true;
+          }
+        }
         if (streaming_ && now >= next_ns) {
           send = slider_->step(static_cast<double>(kStreamPeriodNs) * 1e-9);
           next_ns = now + kStreamPeriodNs;
+        }
+        if (playing_ && lead_in_ && now >= next_ns) {
+          // To the tape's first posture at the sliders' rate first: a tape
+          // starting elsewhere would otherwise ask for a jump the
+          // controller faults on (velocity_limit).
+          send = lead_->step(static_cast<double>(kStreamPeriodNs) * 1e-9);
+          next_ns = now + kStreamPeriodNs;
+          if (lead_->current() == lead_->target()) {
+            lead_in_ = false;
+            play_start_ns_ = now;
+            play_next_ = 0;
+          }
+        } else if (playing_ && !lead_in_) {
+          // One setpoint per tape sample, on the tape's own clock.
+          const double rate = tape_->rateHz();
+          const auto due =
+              static_cast<std::uint64_t>(static_cast<double>(now - play_start_ns_) * 1e-9 * rate);
+          if (due >= play_next_) {
+            const std::size_t n = tape_->samples();
+            if (!tape_->loops() && due >= n) {
+              playing_ = false;
+              send_hold = true;  // the end of the tape: the hand holds there
+            } else {
+              play_next_ = due + 1;
+              send = tape_->sample(static_cast<std::size_t>(due % n), play_held_);
+              play_sample_ = due;
+            }
+          }
         }
       }
       if (send || send_hold) {
@@ -270,6 +340,13 @@ class Console {
 
   std::string snapshot() {
     const std::lock_guard<std::mutex> lock(mutex_);
+    nlohmann::json tape = tape_ ? tape_->summary() : nlohmann::json::object();
+    tape["playing"] = playing_;
+    tape["lead_in"] = playing_ && lead_in_;
+    if (playing_ && !lead_in_ && tape_->samples() > 0) {
+      tape["sample"] = play_sample_ % tape_->samples();
+      tape["played_s"] = static_cast<double>(play_sample_) / tape_->rateHz();
+    }
     nlohmann::json j{{"type", "snapshot"},
                      {"owner", arbiter_.owner()},
                      {"streaming", streaming_},
@@ -299,10 +376,94 @@ class Console {
     if (latest_teleop_) {
       j["teleop"] = dds::teleopStatusToJson(*latest_teleop_);
     }
+    j["tape"] = std::move(tape);
     return j.dump();
   }
 
  private:
+  /// tape_load (path on the host, or an uploaded `csv` text with its
+  /// `name`), tape_prepare (prepare's options), tape_plot, tape_play and
+  /// tape_stop. Loading, preparing and playing change what the hand does
+  /// next: only the browser holding the control may; every browser may
+  /// fetch the plot.
+  std::string tapeMessage(std::uint64_t client, const std::string& op, const nlohmann::json& m) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (op == "tape_plot") {
+      nlohmann::json j = nlohmann::json::parse(reply(op, true, ""));
+      j["plot"] = tape_->plot(600);
+      return j.dump();
+    }
+    if (!arbiter_.holds(client)) {
+      return reply(op, false, "take the control first (only its holder loads and plays tapes)");
+    }
+    try {
+      if (op == "tape_load") {
+        if (playing_) {
+          return reply(op, false, "a tape is playing; stop it first");
+        }
+        if (m.contains("csv") && m["csv"].is_string()) {
+          const std::string name = m.value("name", std::string("upload.csv"));
+          const std::string text = m["csv"];
+          onOwnStack([&] {
+            std::istringstream in(text);
+            tape_->load(host::parseRecording(in, name), name);
+          });
+        } else if (m.contains("path") && m["path"].is_string()) {
+          const std::string path = m["path"];
+          onOwnStack([&] { tape_->load(host::readRecording(path), path); });
+        } else {
+          return reply(op, false, "tape_load: a path or an uploaded csv expected");
+        }
+        return reply(op, true, "");
+      }
+      if (op == "tape_prepare") {
+        if (playing_) {
+          return reply(op, false, "a tape is playing; stop it first");
+        }
+        hc::TapeOptions t;
+        t.speedup = m.value("speedup", 1.0);
+        t.smooth = m.value("smooth", true);
+        t.kicks = m.value("kicks", true);
+        t.loop = m.value("loop", false);
+        onOwnStack([&] { tape_->prepare(t); });
+        return reply(op, true, "");
+      }
+    } catch (const InputError& e) {
+      return reply(op, false, e.what());
+    } catch (const std::exception& e) {
+      return reply(op, false, e.what());
+    }
+    if (op == "tape_play") {
+      if (!tape_->prepared()) {
+        return reply(op, false, "prepare the tape first");
+      }
+      if (!latest_state_ || latest_state_->safety_state != skillsynth_proto_SAFETY_STATE_ENABLED) {
+        return reply(op, false, "enable the controller first");
+      }
+      play_held_ = toVector(latest_state_->position_rad, latest_state_->joint_count);
+      // From the reference in force (where the sliders or the hold left the
+      // hand) to the tape's first sample, then the tape.
+      lead_ = std::make_unique<hc::SliderStream>(min_, max_, o_.slider_rate_rad_s);
+      lead_->reset(streaming_ ? slider_->current()
+                              : toVector(latest_state_->reference_rad, latest_state_->joint_count));
+      const std::vector<double> first = tape_->sample(0, play_held_);
+      for (std::size_t j = 0; j < first.size(); ++j) {
+        (void)lead_->setTarget(j, first[j]);
+      }
+      streaming_ = false;  // the tape replaces the sliders' stream (no HOLD between)
+      playing_ = true;
+      lead_in_ = true;
+      play_next_ = 0;
+      play_sample_ = 0;
+      return reply(op, true, "");
+    }
+    if (op == "tape_stop") {
+      stop_tape_ = true;
+      return reply(op, true, "");
+    }
+    return reply(op, false, "unknown op");
+  }
+
   std::string robotId() const {
     if (!o_.robot.empty()) {
       return o_.robot;
@@ -341,6 +502,15 @@ class Console {
   std::optional<dds::TeleopStatus> latest_teleop_;
   bool streaming_ = false;
   bool stop_stream_ = false;
+  std::unique_ptr<hc::TapeSession> tape_;
+  bool playing_ = false;
+  bool lead_in_ = false;
+  std::unique_ptr<hc::SliderStream> lead_;
+  bool stop_tape_ = false;
+  std::int64_t play_start_ns_ = 0;
+  std::uint64_t play_next_ = 0;
+  std::uint64_t play_sample_ = 0;
+  std::vector<double> play_held_;
   std::uint64_t setpoints_sent_ = 0;
 };
 

@@ -17,8 +17,10 @@ add_custom_command(
           "-DFILES=${_www}" -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   DEPENDS ${_www_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   COMMENT "Embedding the console page" VERBATIM)
-add_library(skillsynth_host_console STATIC src/web_server.cpp ${_assets_cpp})
+add_library(skillsynth_host_console STATIC src/web_server.cpp src/tape_session.cpp ${_assets_cpp})
 target_include_directories(skillsynth_host_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(skillsynth_host_console SYSTEM PRIVATE ${CIVETWEB_INCLUDE_DIR})
 target_link_libraries(skillsynth_host_console PRIVATE ${CIVETWEB_LIBRARY})
+target_link_libraries(skillsynth_host_console PUBLIC skillsynth_host_traj skillsynth_host_common
+                      skillsynth_hal nlohmann_json::nlohmann_json)
 skillsynth_target(skillsynth_host_console)

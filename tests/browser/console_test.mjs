@@ -5,7 +5,9 @@
 // cannot steer; a click on ESTOP puts the controller in ESTOP (timed, and
 // checked with `skillsynth status`); `skillsynth teleop` fed by
 // `mocap-replay` with injected faults takes over the hand and the page's
-// teleop counters move with the stream. Screenshots go to --shots.
+// teleop counters move with the stream; a tape is uploaded, loaded from a
+// path, prepared (speed-up 2) and played, and a joint of the mock follows
+// it, while the watching browser cannot play it. Screenshots go to --shots.
 //
 //   node tests/browser/console_test.mjs --build build/ci --source . [--shots DIR]
 //
@@ -82,16 +84,17 @@ for (let i = 0; ; i++) {
 const browser = await playwright.chromium.launch({ executablePath: chromium, headless: true, args: ['--no-sandbox'] });
 try {
   const a = await (await browser.newContext({ viewport: { width: 1400, height: 1000 } })).newPage();
+  a.on('pageerror', (e) => check(false, `page error in A: ${e.message}`));
   await a.goto(url);
   await a.waitForFunction(() => document.getElementById('state').textContent === 'DISABLED', null, { timeout: 15000 });
   await a.waitForFunction(() => window.consoleStats.snapshots > 10, null, { timeout: 10000 });
-  check(await a.locator('canvas').count() === 10, 'page loads: 5 fingers x (angles, currents) canvases');
+  check(await a.locator('#plots canvas').count() === 10, 'page loads: 5 fingers x (angles, currents) canvases');
   check((await a.textContent('#owner')) === 'nobody steers', 'nobody steers at first');
 
   const reply = async (page, fn) => {
     const n = await page.evaluate(() => window.consoleStats.replies.length);
     await fn();
-    await page.waitForFunction((k) => window.consoleStats.replies.length > k, n, { timeout: 5000 });
+    await page.waitForFunction((k) => window.consoleStats.replies.length > k, n, { timeout: 10000 });
     return page.evaluate(() => window.consoleStats.lastReply);
   };
   let r = await reply(a, () => a.click('#btn-take'));
@@ -175,6 +178,64 @@ try {
   check(end.frames === 145 && end.lost_frames === 6 && end.tip_occluded === 15 && end.jumps === 1,
     `final counters on the page: frames ${end.frames}, lost ${end.lost_frames}, occluded ${end.tip_occluded}, jumps ${end.jumps}`);
   results.teleop = end;
+
+  // The tape: A takes the control again, uploads a tape and loads one from
+  // a path, prepares it, and plays it; B sees the plot but cannot play.
+  r = await reply(a, () => a.click('#btn-take'));
+  check(r.ok === true, 'A takes the control again');
+  r = await reply(a, () => a.click('#btn-enable'));
+  check(r.ok === true, `A: enable after teleop (${r.reason || 'ok'})`);
+  await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 5000 });
+  let upload = 't,index_prox_deg\n';
+  for (let i = 0; i < 90; i++) upload += `${(i / 30).toFixed(6)},${(20 + 15 * Math.sin(i / 10)).toFixed(4)}\n`;
+  r = await reply(a, () => a.setInputFiles('#tape-file', { name: 'upload.csv', mimeType: 'text/csv', buffer: Buffer.from(upload) }));
+  check(r.ok === true, `an uploaded tape loads (${r.reason || 'ok'})`);
+  await a.waitForFunction(() => window.consoleStats.tape && window.consoleStats.tape.name === 'upload.csv', null, { timeout: 5000 });
+  check((await a.evaluate(() => window.consoleStats.tape)).held_joints === 15, 'upload: one joint played, 15 held');
+  await a.fill('#tape-path', path.join(source, 'config/tapes/none.csv'));
+  r = await reply(a, () => a.click('#btn-tape-load'));
+  check(r.ok === false && r.reason.includes('none.csv'), `a missing path is refused naming it (${r.reason})`);
+  await a.fill('#tape-path', path.join(source, 'config/tapes/swap_seed1.csv'));
+  r = await reply(a, () => a.click('#btn-tape-load'));
+  check(r.ok === true, `the shipped tape loads from its path (${r.reason || 'ok'})`);
+  await a.fill('#tape-speedup', '2');
+  r = await reply(a, () => a.click('#btn-tape-prepare'));
+  check(r.ok === true, `prepare with speed-up 2, smoothing, kicks (${r.reason || 'ok'})`);
+  await a.waitForFunction(() => window.consoleStats.tape.prepared && document.getElementById('tape-summary').textContent.includes('prepared'), null, { timeout: 5000 });
+  const tape = await a.evaluate(() => window.consoleStats.tape);
+  // 225 samples at 30 Hz (7.5 s) -> about 3.75 s at speed-up 2 (after the idle crop).
+  check(tape.duration_s > 3 && tape.duration_s < 3.9 && tape.options.speedup === 2, `prepared: ${tape.samples} samples, ${tape.duration_s.toFixed(2)} s at ${tape.rate_hz} Hz, ${tape.kicks} kicks`);
+  await a.waitForFunction(() => tapeView.plot && tapeView.plot.prepared && tapeView.plot.series.length === 16, null, { timeout: 5000 });
+  const plot = await a.evaluate(() => tapeView.plot);
+  let best = 0, bestJoint = '', bestLo = 0, bestHi = 0;
+  for (const sr of plot.series) {
+    const lo = Math.min(...sr.rad), hi = Math.max(...sr.rad);
+    if (hi - lo > best) { best = hi - lo; bestJoint = sr.joint; bestLo = lo; bestHi = hi; }
+  }
+  check(best > 0.2, `the plot of what will be sent: 16 joints, ${bestJoint} spans ${best.toFixed(2)} rad`);
+  await b.waitForFunction(() => tapeView.plot && tapeView.plot.prepared, null, { timeout: 5000 });
+  r = await reply(b, () => b.evaluate(() => ws.send(JSON.stringify({ op: 'tape_play' }))));
+  check(r.ok === false, `B: play refused by the server (${r.reason})`);
+  const jointIndex = await a.evaluate((j) => view.joints.indexOf(j), bestJoint);
+  await a.evaluate((i) => {
+    window.tapeSeen = { lo: Infinity, hi: -Infinity, playing: 0 };
+    window.tapeWatch = setInterval(() => {
+      const t = window.consoleStats.tape;
+      if (t && t.playing) window.tapeSeen.playing++;
+      const v = parseFloat(document.getElementById(`value-${view.joints[i]}`).textContent);
+      if (t && t.playing && !t.lead_in && isFinite(v)) { window.tapeSeen.lo = Math.min(window.tapeSeen.lo, v); window.tapeSeen.hi = Math.max(window.tapeSeen.hi, v); }
+    }, 50);
+  }, jointIndex);
+  r = await reply(a, () => a.click('#btn-tape-play'));
+  check(r.ok === true, `A: play (${r.reason || 'ok'})`);
+  // First to the tape's start at the sliders' rate (0.5 rad/s), then the tape.
+  await a.waitForFunction(() => window.consoleStats.tape.playing && window.consoleStats.tape.sample > 40, null, { timeout: 15000 });
+  await a.screenshot({ path: path.join(shots, 'console_tape_playing.png'), fullPage: true });
+  await a.waitForFunction(() => !window.consoleStats.tape.playing, null, { timeout: 10000 });
+  const seen = await a.evaluate(() => { clearInterval(window.tapeWatch); return window.tapeSeen; });
+  check(seen.hi - seen.lo > 0.7 * best, `the mock's ${bestJoint} followed the tape: ${seen.lo.toFixed(2)}..${seen.hi.toFixed(2)} rad measured, ${bestLo.toFixed(2)}..${bestHi.toFixed(2)} sent`);
+  await a.waitForFunction(() => document.getElementById('state').textContent === 'HOLD', null, { timeout: 5000 });
+  check(true, 'the tape ended and the controller holds');
 
   // ESTOP: click -> the page shows ESTOP (its 20 Hz snapshot), and the controller is in ESTOP.
   // Timed in the page: the click event -> the first snapshot showing ESTOP.

@@ -170,6 +170,48 @@ function showTeleop(t) {
   window.consoleStats.teleop = t;
 }
 
+// The tape: what will be sent, one line per joint of the tape (rad) over
+// the prepared time, kicks as grey ticks, the playing position as a bar.
+const tapeView = { version: -1, plot: null, summary: null };
+function drawTape() {
+  const canvas = document.getElementById('plot-tape');
+  const ctx = canvas.getContext('2d');
+  const w = canvas.width, h = canvas.height;
+  ctx.clearRect(0, 0, w, h);
+  const p = tapeView.plot;
+  if (!p || !p.t || p.t.length < 2) return;
+  const t0 = p.t[0], t1 = p.t[p.t.length - 1], span = t1 - t0 || 1;
+  const [lo, hi] = range(p.series.flatMap((s) => s.rad));
+  ctx.fillStyle = '#667'; ctx.font = '10px sans-serif';
+  ctx.fillText(`${hi.toFixed(2)} rad`, 2, 10); ctx.fillText(`${lo.toFixed(2)}`, 2, h - 12);
+  ctx.fillText(`${t1.toFixed(1)} s`, w - 40, h - 2);
+  ctx.strokeStyle = '#bbb';
+  for (const k of p.kicks_s || []) { const x = ((k - t0) / span) * w; ctx.beginPath(); ctx.moveTo(x, h - 10); ctx.lineTo(x, h); ctx.stroke(); }
+  p.series.forEach((s, k) => {
+    ctx.strokeStyle = `hsl(${(k * 47) % 360}, 60%, 40%)`; ctx.lineWidth = 1.2; ctx.beginPath();
+    s.rad.forEach((v, i) => { const x = ((p.t[i] - t0) / span) * w, y = h - ((v - lo) / (hi - lo)) * h; if (i) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    ctx.stroke();
+  });
+  const sm = tapeView.summary;
+  if (sm && sm.playing && sm.played_s !== undefined && sm.duration_s) {
+    const x = (((sm.played_s % (sm.duration_s + 1 / sm.rate_hz)) ) / span) * w;
+    ctx.strokeStyle = '#c62828'; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, h); ctx.stroke();
+  }
+}
+function showTape(t, steering) {
+  tapeView.summary = t;
+  window.consoleStats.tape = t;
+  for (const id of ['btn-tape-load', 'btn-tape-prepare', 'btn-tape-play', 'btn-tape-stop', 'tape-file']) document.getElementById(id).disabled = !steering;
+  const s = document.getElementById('tape-summary');
+  if (!t.loaded) s.textContent = 'no tape (load one, prepare it, then play it while you hold the control)';
+  else if (!t.prepared) s.textContent = `${t.name}: ${t.input_samples} samples, ${t.joints} joints (the raw tape below); prepare it to play`;
+  else s.textContent = `${t.name}: prepared, ${t.samples} samples at ${t.rate_hz.toFixed(1)} Hz, ${t.duration_s.toFixed(2)} s, ` +
+    `speed-up ${t.options.speedup}, ${t.options.smooth ? 'smoothed' : 'raw'}, ${t.options.kicks ? `${t.kicks} kicks kept` : 'no kicks'}${t.options.loop ? ', looped' : ''}` +
+    `${t.held_joints ? `, ${t.held_joints} joints held` : ''}${t.lead_in ? ' - moving to the tape\'s first posture' : t.playing ? ` - playing sample ${t.sample}` : ''}`;
+  if (t.version !== tapeView.version) { tapeView.version = t.version; send('tape_plot'); }
+  drawTape();
+}
+
 let drawPending = false;
 function onSnapshot(s) {
   window.consoleStats.snapshots++;
@@ -188,6 +230,7 @@ function onSnapshot(s) {
     showCounters(s.status);
   }
   if (s.teleop) showTeleop(s.teleop);
+  if (s.tape) showTape(s.tape, steering);
   if (s.position) {
     view.history.push({ t: s.t, position: s.position, reference: s.reference, current: s.current });
     while (view.history.length > 2 && view.history[0].t < s.t - WINDOW_S - 1) view.history.shift();
@@ -205,6 +248,7 @@ ws.onmessage = (ev) => {
   const m = JSON.parse(ev.data);
   if (m.type === 'hello') build(m);
   else if (m.type === 'snapshot') onSnapshot(m);
+  else if (m.type === 'reply' && m.op === 'tape_plot') { tapeView.plot = m.plot; drawTape(); }
   else if (m.type === 'reply') {
     window.consoleStats.lastReply = m;
     window.consoleStats.replies.push(m);
@@ -219,3 +263,17 @@ document.getElementById('btn-release').onclick = () => send('release');
 for (const kind of ['enable', 'hold', 'reset', 'estop']) {
   document.getElementById(`btn-${kind}`).onclick = () => send('command', { kind });
 }
+document.getElementById('btn-tape-load').onclick = () => send('tape_load', { path: document.getElementById('tape-path').value });
+document.getElementById('tape-file').onchange = (ev) => {
+  const f = ev.target.files[0];
+  if (!f) return;
+  f.text().then((csv) => send('tape_load', { name: f.name, csv }));
+};
+document.getElementById('btn-tape-prepare').onclick = () => send('tape_prepare', {
+  speedup: parseFloat(document.getElementById('tape-speedup').value),
+  smooth: document.getElementById('tape-smooth').checked,
+  kicks: document.getElementById('tape-kicks').checked,
+  loop: document.getElementById('tape-loop').checked,
+});
+document.getElementById('btn-tape-play').onclick = () => send('tape_play');
+document.getElementById('btn-tape-stop').onclick = () => send('tape_stop');

@@ -396,44 +396,64 @@ class Console {
     if (!arbiter_.holds(client)) {
       return reply(op, false, "take the control first (only its holder loads and plays tapes)");
     }
-    try {
-      if (op == "tape_load") {
-        if (playing_) {
-          return reply(op, false, "a tape is playing; stop it first");
-        }
-        if (m.contains("csv") && m["csv"].is_string()) {
-          const std::string name = m.value("name", std::string("upload.csv"));
-          const std::string text = m["csv"];
-          onOwnStack([&] {
-            std::istringstream in(text);
-            tape_->load(host::parseRecording(in, name), name);
-          });
-        } else if (m.contains("path") && m["path"].is_string()) {
-          const std::string path = m["path"];
-          onOwnStack([&] { tape_->load(host::readRecording(path), path); });
+    if (op == "tape_load" || op == "tape_prepare") {
+      if (playing_) {
+        return reply(op, false, "a tape is playing; stop it first");
+      }
+      if (tape_busy_) {
+        return reply(op, false, "a tape is being loaded or prepared");
+      }
+      // Parsing and preparing take a while on a loaded machine: on a copy,
+      // without the lock, so the DDS side keeps streaming the sliders (a
+      // stalled stream puts the controller in HOLD after 0.2 s).
+      tape_busy_ = true;
+      hc::TapeSession next = *tape_;
+      lock.unlock();
+      std::string error;
+      try {
+        if (op == "tape_load") {
+          if (m.contains("csv") && m["csv"].is_string()) {
+            const std::string name = m.value("name", std::string("upload.csv"));
+            const std::string text = m["csv"];
+            onOwnStack([&] {
+              std::istringstream in(text);
+              next.load(host::parseRecording(in, name), name);
+            });
+          } else if (m.contains("path") && m["path"].is_string()) {
+            const std::string path = m["path"];
+            onOwnStack([&] { next.load(host::readRecording(path), path); });
+          } else {
+            error = "tape_load: a path or an uploaded csv expected";
+          }
         } else {
-          return reply(op, false, "tape_load: a path or an uploaded csv expected");
+          hc::TapeOptions t;
+          t.speedup = m.value("speedup", 1.0);
+          t.smooth = m.value("smooth", true);
+          t.kicks = m.value("kicks", true);
+          t.loop = m.value("loop", false);
+          onOwnStack([&] { next.prepare(t); });
         }
-        return reply(op, true, "");
+      } catch (const std::exception& e) {
+        error = e.what();  // InputError: file and line
       }
-      if (op == "tape_prepare") {
-        if (playing_) {
-          return reply(op, false, "a tape is playing; stop it first");
-        }
-        hc::TapeOptions t;
-        t.speedup = m.value("speedup", 1.0);
-        t.smooth = m.value("smooth", true);
-        t.kicks = m.value("kicks", true);
-        t.loop = m.value("loop", false);
-        onOwnStack([&] { tape_->prepare(t); });
-        return reply(op, true, "");
+      lock.lock();
+      tape_busy_ = false;
+      if (error.empty() && !arbiter_.holds(client)) {
+        error = "the control was released meanwhile";
       }
-    } catch (const InputError& e) {
-      return reply(op, false, e.what());
-    } catch (const std::exception& e) {
-      return reply(op, false, e.what());
+      if (error.empty() && playing_) {
+        error = "a tape started playing meanwhile";
+      }
+      if (!error.empty()) {
+        return reply(op, false, error);
+      }
+      *tape_ = std::move(next);
+      return reply(op, true, "");
     }
     if (op == "tape_play") {
+      if (tape_busy_) {
+        return reply(op, false, "a tape is being loaded or prepared");
+      }
       if (!tape_->prepared()) {
         return reply(op, false, "prepare the tape first");
       }
@@ -504,6 +524,7 @@ class Console {
   bool stop_stream_ = false;
   std::unique_ptr<hc::TapeSession> tape_;
   bool playing_ = false;
+  bool tape_busy_ = false;
   bool lead_in_ = false;
   std::unique_ptr<hc::SliderStream> lead_;
   bool stop_tape_ = false;

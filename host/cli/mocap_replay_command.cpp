@@ -1,5 +1,6 @@
 // `skillsynth mocap-replay TAKE.tsv --to ADDR:PORT`: the replay source of
-// teleoperation. Streams a recorded take (Qualisys TSV) frame by frame in
+// teleoperation. Streams a recorded take (Qualisys TSV, or a CSV of
+// fingertip positions: teleop/marker_take.hpp) frame by frame in
 // real time as marker packets over UDP (teleop/marker_packet.hpp), each
 // stamped with its capture time, and can inject the stream's faults for
 // tests: lost packets, late (reordered) packets, occluded markers and jumps.
@@ -166,11 +167,15 @@ int runReplay(const ReplayOptions& o) {
 
 const CommandRegistration kRegistration{
     "mocap-replay",
-    "stream a recorded mocap take (Qualisys TSV) in real time as marker packets over UDP, with "
+    "stream a recorded mocap take (Qualisys TSV or a CSV of fingertip positions) in real time as "
+    "marker packets over UDP, with "
     "optional injected faults",
     [](CLI::App& sub) {
       auto o = std::make_shared<ReplayOptions>();
-      sub.add_option("file", o->file, "the take, Qualisys TSV (marker ids: 1-based MARKER_NAMES)")
+      sub.add_option(
+             "file", o->file,
+             "the take: Qualisys TSV (marker ids: 1-based MARKER_NAMES), or .csv: t[,frame],"
+             "NAME_x_mm,NAME_y_mm,NAME_z_mm... (ids in column order)")
           ->required();
       sub.add_option("--to", o->to, "teleop's address, ADDR:PORT")->capture_default_str();
       sub.add_option("--speed", o->speed, "replay speed (1 = real time)")

@@ -24,6 +24,7 @@ struct SynthOptions {
   std::string output;
   std::string calib_out;
   std::string truth_out;
+  std::string fingertips_csv;
   std::string robot = "config/gifu_hand.yaml";
   host::teleop::SyntheticTakeOptions take;
   bool json = false;
@@ -38,6 +39,9 @@ int runSynth(const SynthOptions& o) {
     identity.model = host::calib::FitModel::kRigid;
     base::writeFileAtomically(o.calib_out, host::calib::formatCalibrationYaml(
                                                identity, "mocap-synth (identity: synthetic take)"));
+  }
+  if (!o.fingertips_csv.empty()) {
+    base::writeFileAtomically(o.fingertips_csv, take.fingertips_csv);
   }
   if (!o.truth_out.empty()) {
     host::writeRecording(o.truth_out, take.truth);
@@ -69,6 +73,9 @@ const CommandRegistration kRegistration{
       sub.add_option("-o,--output", o->output, "the take, Qualisys TSV")->required();
       sub.add_option("--calib-out", o->calib_out, "write the identity calibration YAML here");
       sub.add_option("--truth", o->truth_out, "write the joint motion (recording CSV, rad) here");
+      sub.add_option("--fingertips-csv", o->fingertips_csv,
+                     "also write the fingertips in the hand frame as a CSV of fingertip positions "
+                     "(mm; replay it with teleop --base none)");
       sub.add_option("--robot", o->robot, "robot description with kinematics")
           ->capture_default_str();
       sub.add_option("--duration", o->take.duration_s, "seconds")

@@ -93,11 +93,13 @@ tp::TeleopMapConfig mapConfig(const TeleopOptions& o) {
   }
   tp::TeleopMapConfig c;
   const auto base = splitComma(o.base);
-  if (base.size() != 3) {
+  if (o.base == "none") {
+    // c.base_ids stay 0: the fingertips are in the hand frame already.
+  } else if (base.size() != 3) {
     throw InputError("--base: three markers (origin, on the x axis, in the x-y plane), got '" +
                      o.base + "'");
   }
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3 && o.base != "none"; ++i) {
     c.base_ids[i] = tp::markerIdOf(base[i], names, "--base");
   }
   if (o.tips.empty()) {
@@ -492,10 +494,12 @@ const CommandRegistration kRegistration{
                      "FINGER=MARKER, repeated: e.g. --tip index=Index (marker name or id)")
           ->required();
       sub.add_option("--base", o->base,
-                     "the three base markers: origin, on the x axis, in the x-y plane")
+                     "the three base markers: origin, on the x axis, in the x-y plane; none: the "
+                     "fingertips are in the hand frame already (a CSV of fingertip positions)")
           ->capture_default_str();
       sub.add_option("--labels", o->labels,
-                     "a take (Qualisys TSV) whose MARKER_NAMES give the ids of marker names");
+                     "a take (Qualisys TSV, or a CSV of fingertip positions) whose marker order "
+                     "gives the ids of marker names");
       sub.add_option("--listen", o->listen, "UDP address to receive marker packets on, ADDR:PORT")
           ->capture_default_str();
       sub.add_option("--description", o->description, "robot description (kinematics and limits)")

@@ -226,6 +226,13 @@ try {
       if (t && t.playing && !t.lead_in && isFinite(v)) { window.tapeSeen.lo = Math.min(window.tapeSeen.lo, v); window.tapeSeen.hi = Math.max(window.tapeSeen.hi, v); }
     }, 50);
   }, jointIndex);
+  // The sliders' stream is the console's: on this shared machine a stall of
+  // more than 0.2 s can still put the controller in HOLD before the play.
+  if ((await a.textContent('#state')) !== 'ENABLED') {
+    console.log(`note: the controller is in ${await a.textContent('#state')} before the play; enabling again`);
+    r = await reply(a, () => a.click('#btn-enable'));
+    await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 5000 });
+  }
   r = await reply(a, () => a.click('#btn-tape-play'));
   check(r.ok === true, `A: play (${r.reason || 'ok'})`);
   // First to the tape's start at the sliders' rate (0.5 rad/s), then the tape.

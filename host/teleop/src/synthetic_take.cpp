@@ -59,6 +59,13 @@ SyntheticTake makeSyntheticTake(const kinematics::RobotKinematics& robot,
     out << "\t" << m << " X\t" << m << " Y\t" << m << " Z";
   }
   out << "\n" << std::fixed;
+  std::ostringstream csv;
+  csv << "# synthetic (skillsynth mocap-synth): fingertips in the hand frame, mm\nt";
+  for (std::size_t m = 3; m < take.markers.size(); ++m) {
+    csv << "," << take.markers[m] << "_x_mm," << take.markers[m] << "_y_mm," << take.markers[m]
+        << "_z_mm";
+  }
+  csv << "\n" << std::fixed;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / options.rate_hz;
     take.truth.t_s.push_back(t);
@@ -91,8 +98,14 @@ SyntheticTake makeSyntheticTake(const kinematics::RobotKinematics& robot,
       }
       take.truth.values.row(i).segment(col, ik.dof()) = q.transpose();
       col += ik.dof();
-      points.push_back(world(ik.forward(q).translation() * 1e3));
+      const Eigen::Vector3d tip_mm = ik.forward(q).translation() * 1e3;
+      points.push_back(world(tip_mm));
+      if (p == 0) {
+        csv << std::setprecision(9) << t;
+      }
+      csv << std::setprecision(3) << "," << tip_mm.x() << "," << tip_mm.y() << "," << tip_mm.z();
     }
+    csv << "\n";
     out << std::setprecision(0) << i + 1 << "\t" << std::setprecision(5) << t;
     out << std::setprecision(3);
     for (const auto& pt : points) {
@@ -101,6 +114,7 @@ SyntheticTake makeSyntheticTake(const kinematics::RobotKinematics& robot,
     out << "\n";
   }
   take.tsv = out.str();
+  take.fingertips_csv = csv.str();
   return take;
 }
 

@@ -72,10 +72,13 @@ const std::vector<double>& TeleopMapper::onFrame(const MarkerPacket& packet, dou
     return std::nullopt;
   };
   std::optional<Eigen::Isometry3d> T_world_hand;
+  if (config_.base_ids[0] == 0) {
+    T_world_hand = Eigen::Isometry3d::Identity();  // already in the hand frame
+  }
   const auto o = find(config_.base_ids[0]);
   const auto x = find(config_.base_ids[1]);
   const auto xy = find(config_.base_ids[2]);
-  if (o && x && xy) {
+  if (!T_world_hand && o && x && xy) {
     try {
       T_world_hand = calib::handFrameFromMarkers(*o, *x, *xy);
     } catch (const std::invalid_argument&) {

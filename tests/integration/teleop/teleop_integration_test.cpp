@@ -46,22 +46,26 @@ class TeleopFixture : public DdsFixture {
     ChildProcess p(argv, logPath(name));
     return p.wait(timeout).value_or(-1);
   }
-  /// Writes the synthetic take, its identity calibration and its truth.
+  /// Writes the synthetic take, its identity calibration and its truth,
+  /// and the fingertips in the hand frame as a CSV.
   void synth(double seconds) {
     take_ = logPath("take") + ".tsv";
+    tips_ = logPath("tips") + ".csv";
     calib_ = logPath("calib") + ".yaml";
     truth_ = logPath("truth") + ".csv";
     ASSERT_EQ(runCli("synth", {"mocap-synth", "-o", take_, "--calib-out", calib_, "--truth", truth_,
-                               "--duration", std::to_string(seconds), "--rate", "30"}),
+                               "--fingertips-csv", tips_, "--duration", std::to_string(seconds),
+                               "--rate", "30"}),
               0)
         << slurp(logPath("synth"));
   }
   /// Starts teleop and waits until it listens (its IK tables are built).
   std::unique_ptr<ChildProcess> startTeleop(const std::string& port,
-                                            const std::vector<std::string>& extra) {
+                                            const std::vector<std::string>& extra,
+                                            const std::string& labels = {}) {
     std::vector<std::string> argv = {cli_binary_, "teleop",
                                      "--calib",   calib_,
-                                     "--labels",  take_,
+                                     "--labels",  labels.empty() ? take_ : labels,
                                      "--tip",     "thumb=Thumb",
                                      "--tip",     "index=Index",
                                      "--tip",     "middle=Middle",
@@ -89,7 +93,7 @@ class TeleopFixture : public DdsFixture {
     return jointCount();
   }
 
-  std::string take_, calib_, truth_;
+  std::string take_, tips_, calib_, truth_;
 };
 
 TEST_F(TeleopFixture, AReplayedTakeWithFaultsDrivesTheMockAndRecordsAPreparableTape) {
@@ -256,6 +260,51 @@ TEST_F(TeleopFixture, AReplayedTakeDrivesTheSimulatedHand) {
             << last.position_rad[prox] << " truth " << last_truth << "\n";
   EXPECT_NEAR(last.reference_rad[prox], last_truth, 0.1);
   EXPECT_NEAR(last.position_rad[prox], last.reference_rad[prox], 0.01);
+}
+
+TEST_F(TeleopFixture, ACsvOfFingertipPositionsDrivesTheMock) {
+  // The take's fingertips in the hand frame (no base markers): replayed as
+  // a CSV, mapped with --base none, the same joint motion.
+  ASSERT_NO_FATAL_FAILURE(startController(174));
+  ASSERT_NO_FATAL_FAILURE(synth(4.0));
+  const std::string tape = logPath("tape") + ".csv";
+  auto teleop =
+      startTeleop("22374", {"--base", "none", "--idle-exit", "1", "--record", tape}, tips_);
+  ASSERT_FALSE(HasFailure());
+  ASSERT_EQ(runCli("replay",
+                   {"mocap-replay", tips_, "--to", "127.0.0.1:22374", "--occlude", "Index@60:65"}),
+            0)
+      << slurp(logPath("replay"));
+  const auto rc = teleop->wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
+  EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
+  const nlohmann::json report = lastJson(logPath("teleop"));
+  ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  EXPECT_EQ(report["counters"]["frames"], 121) << report.dump();
+  EXPECT_EQ(report["counters"]["tip_occluded"], 6) << report.dump();
+  EXPECT_EQ(report["counters"]["base_occluded"], 0) << report.dump();
+  EXPECT_EQ(report["setpoints_rejected"], 0);
+  const host::Recording truth = host::readRecording(truth_);
+  const host::Recording rec = host::readRecording(tape);
+  ASSERT_EQ(rec.sampleCount(), 121U);
+  Eigen::Index tc = -1;
+  Eigen::Index rc_col = -1;
+  for (std::size_t k = 0; k < truth.columns.size(); ++k) {
+    tc = truth.columns[k] == "index_prox_rad" ? static_cast<Eigen::Index>(k) : tc;
+  }
+  for (std::size_t k = 0; k < rec.columns.size(); ++k) {
+    rc_col = rec.columns[k] == "index_prox_rad" ? static_cast<Eigen::Index>(k) : rc_col;
+  }
+  ASSERT_GE(tc, 0);
+  ASSERT_GE(rc_col, 0);
+  double worst = 0.0;
+  for (Eigen::Index i = 10; i < 121; ++i) {
+    if (i >= 55 && i <= 75) {
+      continue;  // the occlusion (frames 60..65) and the finger's return
+    }
+    worst = std::max(worst, std::abs(rec.values(i, rc_col) - truth.values(i, tc)));
+  }
+  EXPECT_LT(worst, 2e-3);
 }
 
 TEST_F(TeleopFixture, AnEstopStopsTeleopWithTheReason) {

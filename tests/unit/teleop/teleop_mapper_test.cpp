@@ -282,5 +282,37 @@ TEST(TeleopMapper, LostBaseMarkersOrAllNanCoastEveryFinger) {
   EXPECT_EQ(m->counters().extrapolated, 12U);
 }
 
+TEST(TeleopMapper, ACsvOfFingertipsInTheHandFrameNeedsNoBaseMarkers) {
+  // The same take as fingertip positions in the hand frame (mocap-synth
+  // --fingertips-csv), mapped with --base none: the same joints.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "teleop_mapper_test_tips.csv").string();
+  base::writeFileAtomically(path, rig().synth.fingertips_csv);
+  const MarkerTake tips = readMarkerTake(path);
+  ASSERT_EQ(tips.names, (std::vector<std::string>{"Thumb", "Index", "Middle"}));
+  ASSERT_EQ(tips.frameCount(), rig().take.frameCount());
+  EXPECT_NEAR(tips.frequency_hz, kRate, 1e-6);
+  TeleopMapConfig c;  // base_ids 0: none
+  c.fingers = {{"thumb", 1}, {"index", 2}, {"middle", 3}};
+  std::vector<double> start(rig().names.size(), 0.0);
+  for (std::size_t j = 0; j < start.size(); ++j) {
+    const Eigen::Index col = rig().truthColumn(rig().names[j]);
+    if (col >= 0) {
+      start[j] = rig().synth.truth.values(0, col);
+    }
+  }
+  TeleopMapper m(rig().robot, c, rig().names, rig().limits, start);
+  double worst_mm = 0.0;
+  for (std::size_t k = 0; k < tips.frameCount(); ++k) {
+    const auto& q = m.onFrame(tips.packetOf(k), 1.0 / kRate);
+    for (const char* f : {"thumb", "index", "middle"}) {
+      worst_mm = std::max(worst_mm, tipErrorMm(k, q, f));
+    }
+  }
+  EXPECT_LT(worst_mm, 0.01);
+  EXPECT_EQ(m.counters().base_occluded, 0U);
+  EXPECT_EQ(m.counters().tip_occluded + m.counters().unreachable, 0U);
+}
+
 }  // namespace
 }  // namespace skillsynth::host::teleop

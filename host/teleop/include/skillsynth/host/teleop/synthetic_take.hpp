@@ -22,7 +22,10 @@ struct SyntheticTakeOptions {
 };
 
 struct SyntheticTake {
-  std::string tsv;                   ///< the Qualisys TSV text
+  std::string tsv;  ///< the Qualisys TSV text
+  /// The same fingertips in the hand frame (mm), as a CSV of fingertip
+  /// positions (marker_take.hpp, readFingertipCsv): no base markers.
+  std::string fingertips_csv;
   std::vector<std::string> markers;  ///< Hand top, Hand right, Hand left, then one per finger
   Recording truth;                   ///< the joint motion (rad) the fingertips come from
 };

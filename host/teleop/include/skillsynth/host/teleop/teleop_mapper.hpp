@@ -36,7 +36,8 @@ struct JointLimit {
 
 struct TeleopMapConfig {
   /// Base markers: the origin, one on the x axis, one in the x-y plane
-  /// (calib/hand_frame.hpp).
+  /// (calib/hand_frame.hpp). All 0: none, the fingertips arrive in the hand
+  /// frame already (a CSV of fingertip positions, `--base none`).
   std::array<std::uint32_t, 3> base_ids{};
   std::vector<FingerBinding> fingers;
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();  ///< mm, row-vector convention

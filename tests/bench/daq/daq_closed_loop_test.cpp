@@ -49,6 +49,9 @@ class DaqLoopRig {
     options.period_ns = rig_.robot().period_ns;
     options.status_every_cycles = 1;
     options.free_run_start_ns = kStartNs;
+    // Simulated time alone: a loaded host must not turn a slow cycle into
+    // skipped periods, which moved the stuck-counter timing under load.
+    options.free_run_overruns = false;
     executive_ =
         std::make_unique<rt::CyclicExecutive>(*controller_, rig_.hw(), *channels_, options);
   }

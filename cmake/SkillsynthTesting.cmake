@@ -1,15 +1,26 @@
 include(GoogleTest)
 
-# skillsynth_add_gtest(<name> LABEL <label> SOURCES <src...> LIBS <lib...> [TIMEOUT <s>] [SERIAL])
+# skillsynth_add_gtest(<name> LABEL <label> SOURCES <src...> LIBS <lib...> [TIMEOUT <s>] [SERIAL]
+#                      [THREADS])
 # One GoogleTest executable; each TEST becomes a ctest entry carrying the label
 # (unit, bench, integration, rtvm), so `ctest -L unit` selects a tier.
 # SERIAL: its tests run alone (ctest RUN_SERIAL), for a test that loads the
 # machine on purpose and would disturb the timing of the others.
+# THREADS: the code under test shares memory between threads (the RT thread
+# and its mailboxes, DDS listeners, a server's workers), so the executable
+# joins `skillsynth_tests_threads`, the set the ThreadSanitizer checker builds
+# and runs (scripts/test-checkers). Single-threaded numerics (kinematics,
+# learning, trajectories) are left to the AddressSanitizer checker: TSan would
+# only make them slower. Not a second ctest label: gtest_discover_tests (CMake
+# 3.25) splits a label list into separate property arguments.
 function(skillsynth_add_gtest name)
-  cmake_parse_arguments(ARG "SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;THREADS" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   set(_serial)
   if(ARG_SERIAL)
     set(_serial RUN_SERIAL TRUE)
+  endif()
+  if(ARG_THREADS)
+    set_property(GLOBAL APPEND PROPERTY SKILLSYNTH_TESTS_threads ${name})
   endif()
   if(NOT ARG_LABEL)
     message(FATAL_ERROR "skillsynth_add_gtest(${name}): LABEL is required")

@@ -1,6 +1,6 @@
 # `skillsynth teleop` fed by `skillsynth mocap-replay` over UDP, driving the
 # real skillsynth-rt --hal mock over loopback DDS (issue 17).
-skillsynth_add_gtest(teleop_integration_test LABEL integration TIMEOUT 120
+skillsynth_add_gtest(teleop_integration_test LABEL integration THREADS TIMEOUT 120
   SOURCES teleop_integration_test.cpp
   LIBS skillsynth_host_dds skillsynth_host_common skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(teleop_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dds)

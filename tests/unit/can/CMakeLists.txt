@@ -1,14 +1,14 @@
 # drivers/can: codecs with known byte vectors, the CiA 402 state machine from
 # every state, bus load against hand computations, the `can:` loader, the
 # virtual bus, and the SocketCAN backend (skipped, saying why, without AF_CAN).
-skillsynth_add_gtest(can_unit_test LABEL unit
+skillsynth_add_gtest(can_unit_test LABEL unit THREADS
   SOURCES codec_test.cpp cia402_test.cpp bus_load_test.cpp can_config_test.cpp
           virtual_bus_test.cpp
   LIBS skillsynth_can)
 
 # The real SocketCAN path: runs for real where vcan exists (the RT VM),
 # reports SKIPPED with the reason elsewhere.
-skillsynth_add_gtest(can_socketcan_test LABEL unit
+skillsynth_add_gtest(can_socketcan_test LABEL unit THREADS
   SOURCES socketcan_test.cpp
   LIBS skillsynth_can)
 # ... and inside the PREEMPT_RT VM with vcan0 up (rtvm.registered, toolchain/rtvm/README.md).

@@ -38,20 +38,26 @@ class BenchRig {
  public:
   static constexpr std::int64_t kStartNs = 1'000'000'000;
 
+  /// `charge_compute_time`: a cycle's real compute time counts against its
+  /// period, as on the clock (for the stall and overrun tests, whose late
+  /// cycles are real busy waits). Off by default, so a loaded or sanitized host
+  /// cannot turn a slow cycle into skipped periods, a stale stream or a stall
+  /// FAULT in a test about something else.
   explicit BenchRig(InterpolationMode mode = InterpolationMode::kHold,
                     const hal::RobotConfig& config = gifuConfig(),
-                    const hal::mock::MockOptions& mock = referencedMock())
+                    const hal::mock::MockOptions& mock = referencedMock(),
+                    bool charge_compute_time = false)
       : config_(config),
         hardware_(std::make_unique<hal::mock::MockHardware>(config_, mock)),
         hal_(hardware_.get()) {
-    init(mode);
+    init(mode, charge_compute_time);
   }
 
   /// The same loop over another backend (the CAN drives on a virtual bus),
   /// which must outlive the rig; started here. hardware() is not available.
   BenchRig(InterpolationMode mode, const hal::RobotConfig& config, hal::HardwareInterface& hal)
       : config_(config), hal_(&hal) {
-    init(mode);
+    init(mode, false);
   }
 
   /// Control time of the next cycle, ns.
@@ -134,7 +140,7 @@ class BenchRig {
   [[nodiscard]] const StateSample& last() const noexcept { return last_; }
 
  private:
-  void init(InterpolationMode mode) {
+  void init(InterpolationMode mode, bool charge_compute_time) {
     controller_ = std::make_unique<Controller>(config_, ControllerOptions{mode});
     channels_ = std::make_unique<ControllerChannels>();
     ExecutiveOptions options;
@@ -142,6 +148,7 @@ class BenchRig {
     options.period_ns = config_.period_ns;
     options.status_every_cycles = 1;
     options.free_run_start_ns = kStartNs;
+    options.free_run_overruns = charge_compute_time;
     executive_ = std::make_unique<CyclicExecutive>(*controller_, *hal_, *channels_, options);
     hal_->start();
     setpoint_.joint_count = static_cast<std::uint32_t>(config_.actuators.size());

@@ -153,8 +153,12 @@ hal::mock::MockOptions unreferencedMock() {
 }
 
 Result runRow(const Row& row) {
+  // The stall and overrun rows inject real late cycles, which count only when
+  // compute time is charged; every other row runs on simulated time alone.
+  const bool timing_row =
+      row.expected_fault == FaultCode::kStall || row.expected_fault == FaultCode::kOverruns;
   BenchRig rig(InterpolationMode::kHold, gifuConfig(),
-               row.homing ? unreferencedMock() : referencedMock());
+               row.homing ? unreferencedMock() : referencedMock(), timing_row);
   Streamer streamer(rig.config());
   Result r;
   rig.cycle();

@@ -69,7 +69,11 @@ TEST(SkillsynthRtCli, FreeRunSineReportsTrackingAndTiming) {
   EXPECT_EQ(j.at("clock"), "free_run");
   EXPECT_EQ(j.at("safety_state"), "ENABLED");
   EXPECT_EQ(j.at("fault"), "none");
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+  // Not under a sanitizer: its shadow memory is mapped lazily, and its first
+  // touches on the RT thread are page faults no pre-faulting can avoid.
   EXPECT_EQ(j.at("rt_thread_minor_faults").get<std::int64_t>(), 0);
+#endif
   ASSERT_EQ(j.at("tracking").size(), 16U);
   const nlohmann::json& thumb = j.at("tracking").at(0);
   EXPECT_EQ(thumb.at("joint"), "thumb_j1");

@@ -71,7 +71,11 @@ struct Loop {
 };
 
 TEST(CyclicExecutive, FreeRunTimeAdvancesOnePeriodPerCycle) {
-  Loop loop(Loop::freeRun());
+  // Simulated time alone: on a loaded or sanitized host a cycle may take more
+  // than a period of real time (ALateCycleIsAnOverrun... covers that case).
+  ExecutiveOptions o = Loop::freeRun();
+  o.free_run_overruns = false;
+  Loop loop(o);
   loop.executive->runOnCallingThread(10);
   const ExecutiveStats& s = loop.executive->stats();
   EXPECT_EQ(s.cycles, 10U);

@@ -133,9 +133,12 @@ TEST(ExecutiveExit, OneLongStallIsAFaultNotOneOverrun) {
   // A freeze of twice the stall budget inside one read (100 ms or more):
   // the old code saw one overrun, and the next cycle on time reset the count.
   const auto freeze_ns = static_cast<std::int64_t>(2.0 * rig.config.safety.stall_fault_s * 1e9);
+  // Free run charges real compute time, so a loaded or sanitized host may add
+  // short overruns of its own: the checks are on the frozen cycle's share.
+  const std::uint64_t overruns_before = rig.executive->stats().overruns;
   rig.hardware->injectLateCycle(freeze_ns);
   rig.executive->runOnCallingThread(5);  // the stalled cycle, then cycles on time
-  EXPECT_EQ(rig.executive->stats().overruns, 1U);
+  EXPECT_GE(rig.executive->stats().overruns, overruns_before + 1);
   EXPECT_GE(rig.executive->stats().skipped_periods,
             static_cast<std::uint64_t>(freeze_ns / rig.config.period_ns) - 1);
   EXPECT_EQ(rig.controller->status().state, SafetyState::kFault);

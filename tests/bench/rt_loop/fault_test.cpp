@@ -28,7 +28,9 @@ constexpr std::size_t kJoint = 6;  // index_mid: the coupled one, for good measu
 
 TEST_P(BenchFault, ReachesFaultWithZeroOutputInTheSameCycle) {
   const FaultCase& c = GetParam();
-  BenchRig rig;
+  // Late cycles are real busy waits: they count only with compute time charged.
+  BenchRig rig(InterpolationMode::kHold, gifuConfig(), referencedMock(),
+               c.injected == Injected::kLateCycles);
   hal::JointVector q{};
   for (std::size_t i = 0; i < rig.joints(); ++i) {
     q[i] = 0.1;

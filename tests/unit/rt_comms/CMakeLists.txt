@@ -1,6 +1,6 @@
 # The comms thread's ingress gate (private to rt/comms: its src/ folder).
 get_target_property(_comms_dir skillsynth_rt_comms SOURCE_DIR)
-skillsynth_add_gtest(rt_ingress_gate_test LABEL unit
+skillsynth_add_gtest(rt_ingress_gate_test LABEL unit THREADS
   SOURCES ingress_gate_test.cpp
   LIBS skillsynth_rt_comms skillsynth_rt_core skillsynth_proto)
 target_include_directories(rt_ingress_gate_test PRIVATE ${_comms_dir}/src)

@@ -84,6 +84,15 @@ class TeleopFixture : public DdsFixture {
     }
     return p;
   }
+  /// Waits for teleop to end on its own (--idle-exit) with exit 0 and reads
+  /// its JSON report.
+  void finishTeleop(ChildProcess& teleop, nlohmann::json& report) {
+    const auto rc = teleop.wait(std::chrono::seconds(20));
+    ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
+    EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
+    report = lastJson(logPath("teleop"));
+    ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  }
   std::size_t joint(const std::string& name) const {
     for (std::size_t j = 0; j < jointCount(); ++j) {
       if (config_.actuators[j].name == name) {
@@ -109,11 +118,8 @@ TEST_F(TeleopFixture, AReplayedTakeWithFaultsDrivesTheMockAndRecordsAPreparableT
                               "Middle@120:80", "--json"}),
             0)
       << slurp(logPath("replay"));
-  const auto rc = teleop->wait(std::chrono::seconds(20));
-  ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
-  EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
-  const nlohmann::json report = lastJson(logPath("teleop"));
-  ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  nlohmann::json report;
+  ASSERT_NO_FATAL_FAILURE(finishTeleop(*teleop, report));
   const auto& c = report["counters"];
   EXPECT_EQ(report["result"], "done");
   // A late frame is a gap too when its successor came first: 3 + 4.
@@ -189,11 +195,8 @@ TEST_F(TeleopFixture, AReplayedTakeDrivesTheSimulatedHand) {
   ASSERT_FALSE(HasFailure());
   ASSERT_EQ(runCli("replay", {"mocap-replay", take_, "--to", "127.0.0.1:22373", "--json"}), 0)
       << slurp(logPath("replay"));
-  const auto rc = teleop->wait(std::chrono::seconds(20));
-  ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
-  EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
-  const nlohmann::json report = lastJson(logPath("teleop"));
-  ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  nlohmann::json report;
+  ASSERT_NO_FATAL_FAILURE(finishTeleop(*teleop, report));
   EXPECT_EQ(report["result"], "done");
   EXPECT_EQ(report["counters"]["frames"], 121) << report.dump();
   EXPECT_EQ(report["counters"]["non_finite"], 0);
@@ -275,11 +278,8 @@ TEST_F(TeleopFixture, ACsvOfFingertipPositionsDrivesTheMock) {
                    {"mocap-replay", tips_, "--to", "127.0.0.1:22374", "--occlude", "Index@60:65"}),
             0)
       << slurp(logPath("replay"));
-  const auto rc = teleop->wait(std::chrono::seconds(20));
-  ASSERT_TRUE(rc.has_value()) << "teleop did not stop after the stream ended";
-  EXPECT_EQ(*rc, 0) << slurp(logPath("teleop"));
-  const nlohmann::json report = lastJson(logPath("teleop"));
-  ASSERT_TRUE(report.is_object()) << slurp(logPath("teleop"));
+  nlohmann::json report;
+  ASSERT_NO_FATAL_FAILURE(finishTeleop(*teleop, report));
   EXPECT_EQ(report["counters"]["frames"], 121) << report.dump();
   EXPECT_EQ(report["counters"]["tip_occluded"], 6) << report.dump();
   EXPECT_EQ(report["counters"]["base_occluded"], 0) << report.dump();

@@ -9,8 +9,7 @@
 // unsynchronised stream); the transport figure is the DDS part alone.
 // Measured, never asserted: scripts/setpoint-latency runs it beside ddsperf.
 //
-// Usage: setpoint_latency --domain N [--count 10000] [--rate 500] [--security DIR] [--json]
-// (--security: this host's DDS Security folder, toolchain/security/make-pki)
+// Usage: see --help.
 
 #include <atomic>
 #include <chrono>
@@ -42,11 +41,22 @@ struct Options {
   std::string security;
 };
 
+constexpr const char* kUsage =
+    "usage: setpoint_latency --domain N [--count N] [--rate HZ] [--timeout S] [--security DIR]\n"
+    "                        [--json]\n"
+    "Publishes JointSetpoint samples to a running skillsynth-rt (--source dds) on this\n"
+    "machine and prints, per applied setpoint, host publish -> RT apply and host\n"
+    "publish -> the controller's take (p50/p99/max, us), and how long dds_write took.\n"
+    "scripts/setpoint-latency runs it beside ddsperf; docs/latency.md.\n"
+    "  --domain N      the controller's DDS domain id (required)\n"
+    "  --count N       applied setpoints to measure (default 10000)\n"
+    "  --rate HZ       publish rate (default 500)\n"
+    "  --timeout S     give up after S seconds (default 120)\n"
+    "  --security DIR  this host's DDS Security folder (toolchain/security/make-pki)\n"
+    "  --json          also print every figure as one JSON line on stdout\n";
+
 int usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s --domain N [--count N] [--rate HZ] [--timeout S] [--security DIR] "
-               "[--json]\n",
-               argv0);
+  std::fprintf(stderr, "%s: bad arguments\n%s", argv0, kUsage);
   return 2;
 }
 
@@ -58,6 +68,10 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     const auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     const char* v = nullptr;
+    if (a == "-h" || a == "--help") {
+      std::printf("%s", kUsage);
+      return 0;
+    }
     if (a == "--json") {
       o.json = true;
     } else if (a == "--domain" && (v = next()) != nullptr) {

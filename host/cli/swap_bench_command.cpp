@@ -66,6 +66,7 @@ nlohmann::json conditionJson(const physics::ConditionScore& c) {
                     {"reverse_swaps", r.count.reverse_swaps},
                     {"net_turn_rad", r.count.net_turn_rad},
                     {"dropped", r.count.dropped},
+                    {"clean", r.clean()},
                     {"drop_t_s", r.count.dropped ? nlohmann::json(r.count.drop_t_s) : nullptr},
                     {"swaps_per_minute", r.count.swaps_per_minute},
                     {"mean_swap_period_s", r.count.mean_period_s},
@@ -86,6 +87,8 @@ nlohmann::json conditionJson(const physics::ConditionScore& c) {
                           : static_cast<double>(c.clean_runs) / static_cast<double>(c.runs.size())},
           {"perturbations", c.perturbations},
           {"clean_perturbations", c.clean_perturbations},
+          {"reference_swaps", c.reference_swaps},
+          {"required_swaps", c.required_swaps},
           {"swaps_per_minute", c.swaps_per_minute},
           {"tracking_rms_rad", c.tracking_rms_rad},
           {"tracking_max_rad", c.tracking_max_rad},
@@ -150,14 +153,15 @@ int run(const SwapBenchOptions& o) {
       base::writeFileAtomically(o.trace, traceCsv(score.runs.front().run.trace));
       trace_written = true;
     }
-    std::fprintf(stderr,
-                 "swap-bench: %-16s swaps %4d  drops %3d  clean %3d/%zu runs, %2d/%d "
-                 "perturbations  %.1f swaps/min  tracking rms %.2f mrad  (%.0f s simulated in "
-                 "%.1f s wall, %.1f s CPU: %.1fx real time on the CPU)\n",
-                 c.name.c_str(), score.swaps, score.drops, score.clean_runs, score.runs.size(),
-                 score.clean_perturbations, score.perturbations, score.swaps_per_minute,
-                 score.tracking_rms_rad * 1e3, score.simulated_s, score.wall_s, score.cpu_s,
-                 score.cpu_s > 0 ? score.simulated_s / score.cpu_s : 0.0);
+    std::fprintf(
+        stderr,
+        "swap-bench: %-16s swaps %4d  drops %3d  clean (no drop, >= %d swaps) %3d/%zu runs, "
+        "%2d/%d perturbations  %.1f swaps/min  tracking rms %.2f mrad  (%.0f s simulated in "
+        "%.1f s wall, %.1f s CPU: %.1fx real time on the CPU)\n",
+        c.name.c_str(), score.swaps, score.drops, score.required_swaps, score.clean_runs,
+        score.runs.size(), score.clean_perturbations, score.perturbations, score.swaps_per_minute,
+        score.tracking_rms_rad * 1e3, score.simulated_s, score.wall_s, score.cpu_s,
+        score.cpu_s > 0 ? score.simulated_s / score.cpu_s : 0.0);
     swaps += score.swaps;
     drops += score.drops;
     simulated += score.simulated_s;

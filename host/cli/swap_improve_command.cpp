@@ -47,6 +47,8 @@ struct SwapImproveCliOptions {
 nlohmann::json validationJson(const physics::SuiteValidation& v) {
   return {{"runs", v.runs},
           {"clean_runs", v.clean_runs},
+          {"reference_swaps", v.reference_swaps},
+          {"required_swaps", physics::requiredSwaps(v.reference_swaps)},
           {"swaps", v.swaps},
           {"min_swaps", v.min_swaps},
           {"swaps_per_minute", v.swaps_per_minute},

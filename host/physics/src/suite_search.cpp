@@ -36,7 +36,11 @@ SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tap
         *simulated_s += r.simulated_s;
       }
       const SwapCount c = countSwaps(r.trace, 0.0);
-      if (c.dropped || r.fault != "none" || r.diverged) {
+      if (p.name == "nominal" && s == 1) {  // played first: the reference
+        v.reference_swaps = c.swaps;
+      }
+      if (c.dropped || r.fault != "none" || r.diverged ||
+          c.swaps < requiredSwaps(v.reference_swaps)) {
         continue;
       }
       ++v.clean_runs;

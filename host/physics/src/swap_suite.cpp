@@ -139,6 +139,10 @@ RunConditions seededConditions(const Perturbation& p, int seed) {
   return c;
 }
 
+int requiredSwaps(int reference_swaps) {
+  return std::max(1, reference_swaps / 2 + 1);
+}
+
 ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
                               const std::string& condition_name,
                               const std::vector<Perturbation>& suite, int seeds,
@@ -148,6 +152,16 @@ ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
   score.perturbations = static_cast<int>(suite.size());
   double spm = 0.0;
   double rms = 0.0;
+  const bool nominal_only = suite.size() == 1 && suite.front().name == "nominal";
+  if (!nominal_only) {
+    const RunResult reference =
+        runBench(model, tape, seededConditions(nominalSuite().front(), 1), options);
+    score.reference_swaps = countSwaps(reference.trace, 0.0).swaps;
+    score.required_swaps = requiredSwaps(score.reference_swaps);
+    score.simulated_s += reference.simulated_s;
+    score.wall_s += reference.wall_s;
+    score.cpu_s += reference.cpu_s;
+  }
   for (const Perturbation& p : suite) {
     bool all_clean = true;
     for (int s = 1; s <= seeds; ++s) {
@@ -157,6 +171,11 @@ ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
       r.seed = c.seed;
       r.run = runBench(model, tape, c, options);
       r.count = countSwaps(r.run.trace, 0.0);
+      if (nominal_only && s == 1) {
+        score.reference_swaps = r.count.swaps;
+        score.required_swaps = requiredSwaps(score.reference_swaps);
+      }
+      r.required_swaps = score.required_swaps;
       if (!(keep_trace_of_first && score.runs.empty())) {
         r.run.trace.clear();
         r.run.trace.shrink_to_fit();

@@ -176,6 +176,28 @@ TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
 }
 
+TEST(SwapSuite, ACleanRunMustSwapMoreThanHalfWhatTheNominalDoes) {
+  EXPECT_EQ(physics::requiredSwaps(0), 1);  // a nominal that never swaps: nothing is clean
+  EXPECT_EQ(physics::requiredSwaps(1), 1);
+  EXPECT_EQ(physics::requiredSwaps(2), 2);
+  EXPECT_EQ(physics::requiredSwaps(19), 10);
+  EXPECT_EQ(physics::requiredSwaps(20), 11);
+  physics::RunScore r;
+  r.run.fault = "none";
+  r.required_swaps = physics::requiredSwaps(19);
+  r.count = counted(0, 0.0);  // the balls never moved (the Styrofoam case)
+  EXPECT_FALSE(r.clean());
+  r.count = counted(9, 9.2);
+  EXPECT_FALSE(r.clean());
+  r.count = counted(10, 10.3);
+  EXPECT_TRUE(r.clean());
+  r.count.dropped = true;  // swapped enough, then dropped
+  EXPECT_FALSE(r.clean());
+  r.count.dropped = false;
+  r.run.fault = "tracking";
+  EXPECT_FALSE(r.clean());
+}
+
 TEST(SuiteSearch, ValidationCountsCleanRunsOverNominalAndSuiteTimesSeeds) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   double simulated = 0.0;
@@ -183,7 +205,9 @@ TEST(SuiteSearch, ValidationCountsCleanRunsOverNominalAndSuiteTimesSeeds) {
       model, physics::keyframeCandidateTape(model, physics::initialKeyframes(), 7.5),
       physics::perturbationSuite(1), 2, 0.5, &simulated);
   EXPECT_EQ(v.runs, 4);
-  EXPECT_GE(v.clean_runs, 0);
+  // Half a second swaps nothing, so no run is clean: a clean run must swap.
+  EXPECT_EQ(v.reference_swaps, 0);
+  EXPECT_EQ(v.clean_runs, 0);
   EXPECT_NEAR(simulated, 4 * (1.5 + 0.5), 0.05);  // settling + the tape, per run
   const physics::SuiteValidation refused =
       physics::validateOnSuite(model, {}, physics::perturbationSuite(1), 1, 0.5);

@@ -46,7 +46,10 @@ struct SuiteSearchOptions {
 /// A tape played on the nominal condition and a suite.
 struct SuiteValidation {
   int runs = 0;
-  int clean_runs = 0;             ///< no drop, no fault, no divergence
+  /// No drop, no fault, no divergence, and requiredSwaps of the nominal
+  /// run (seed 1) or more.
+  int clean_runs = 0;
+  int reference_swaps = 0;        ///< the nominal run's (seed 1)
   int swaps = 0;                  ///< over the clean runs
   int min_swaps = 0;              ///< fewest in a clean run (0 without one)
   double swaps_per_minute = 0.0;  ///< mean over the clean runs

@@ -53,13 +53,21 @@ struct TapeCondition {
                                            const TapeCondition& condition,
                                            const hal::RobotConfig& robot);
 
+/// Swaps a clean run must make: more than half the `reference_swaps` the
+/// nominal condition makes with the same tape (seed 1), and at least one. A
+/// run whose balls never move (a light ball the fingers cannot roll) is not
+/// clean, however long it keeps them.
+[[nodiscard]] int requiredSwaps(int reference_swaps);
+
 struct RunScore {
   std::string perturbation;
   std::uint64_t seed = 0;
   SwapCount count;
-  RunResult run;  ///< without its trace unless kept
+  RunResult run;           ///< without its trace unless kept
+  int required_swaps = 1;  ///< requiredSwaps of the condition's nominal run
+  /// No drop, no fault, no divergence, and it swapped: required_swaps or more.
   [[nodiscard]] bool clean() const {
-    return !count.dropped && run.fault == "none" && !run.diverged;
+    return !count.dropped && run.fault == "none" && !run.diverged && count.swaps >= required_swaps;
   }
 };
 
@@ -74,6 +82,8 @@ struct ConditionScore {
   double tracking_max_rad = 0.0;  ///< worst over the runs
   /// Perturbations whose every seed was clean.
   int clean_perturbations = 0;
+  int reference_swaps = 0;  ///< the nominal run's (seed 1)
+  int required_swaps = 1;   ///< of a clean run: requiredSwaps(reference_swaps)
   int perturbations = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;
@@ -81,7 +91,9 @@ struct ConditionScore {
 };
 
 /// Runs one prepared tape over a suite x seeds. `keep_trace_of_first`
-/// keeps the first run's trace (for --trace).
+/// keeps the first run's trace (for --trace). The nominal condition (seed 1)
+/// is played first as the reference for requiredSwaps (the suite's own run
+/// when the suite is the nominal one; not counted otherwise).
 [[nodiscard]] ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
                                             const std::string& condition_name,
                                             const std::vector<Perturbation>& suite, int seeds,

@@ -60,22 +60,26 @@ std::string traceCsv(const std::vector<physics::BallSample>& trace) {
 nlohmann::json conditionJson(const physics::ConditionScore& c) {
   nlohmann::json runs = nlohmann::json::array();
   for (const physics::RunScore& r : c.runs) {
-    runs.push_back({{"perturbation", r.perturbation},
-                    {"seed", r.seed},
-                    {"swaps", r.count.swaps},
-                    {"reverse_swaps", r.count.reverse_swaps},
-                    {"net_turn_rad", r.count.net_turn_rad},
-                    {"dropped", r.count.dropped},
-                    {"clean", r.clean()},
-                    {"drop_t_s", r.count.dropped ? nlohmann::json(r.count.drop_t_s) : nullptr},
-                    {"swaps_per_minute", r.count.swaps_per_minute},
-                    {"mean_swap_period_s", r.count.mean_period_s},
-                    {"tracking_rms_rad", r.run.tracking_rms_rad},
-                    {"tracking_max_rad", r.run.tracking_max_rad},
-                    {"max_penetration_m", r.run.max_penetration_m},
-                    {"state", r.run.final_state},
-                    {"diverged", r.run.diverged},
-                    {"fault", r.run.fault}});
+    runs.push_back(
+        {{"perturbation", r.perturbation},
+         {"seed", r.seed},
+         {"swaps", r.count.swaps},
+         {"reverse_swaps", r.count.reverse_swaps},
+         {"net_turn_rad", r.count.net_turn_rad},
+         {"dropped", r.count.dropped},
+         {"clean", r.clean()},
+         {"drop_t_s", r.count.dropped ? nlohmann::json(r.count.drop_t_s) : nullptr},
+         {"drop_side",
+          r.count.dropped ? nlohmann::json(physics::dropSide(r.count.drop_position_m)) : nullptr},
+         {"drop_at_m", r.count.dropped ? nlohmann::json(r.count.drop_position_m) : nullptr},
+         {"swaps_per_minute", r.count.swaps_per_minute},
+         {"mean_swap_period_s", r.count.mean_period_s},
+         {"tracking_rms_rad", r.run.tracking_rms_rad},
+         {"tracking_max_rad", r.run.tracking_max_rad},
+         {"max_penetration_m", r.run.max_penetration_m},
+         {"state", r.run.final_state},
+         {"diverged", r.run.diverged},
+         {"fault", r.run.fault}});
   }
   return {{"condition", c.condition},
           {"swaps", c.swaps},

@@ -44,6 +44,7 @@ SwapCount countSwaps(const std::vector<BallSample>& trace, double t_from_s,
       out.dropped = true;
       out.drop_t_s = s.t_s;
       out.dropped_ball = in_a ? 1 : 0;
+      out.drop_position_m = in_a ? s.b : s.a;
       break;
     }
     const double dx = s.b[0] - s.a[0];
@@ -96,6 +97,28 @@ SwapCount countSwaps(const std::vector<BallSample>& trace, double t_from_s,
                         static_cast<double>(out.events.size() - 1);
   }
   return out;
+}
+
+const char* dropSide(const hal::mujoco::Vec3& p, const HandWorkspace& w) {
+  if (p[0] > w.half_width_m) {
+    return "index";
+  }
+  if (p[0] < -w.half_width_m) {
+    return "little";
+  }
+  if (p[1] > w.y_max_m) {
+    return "fingertips";
+  }
+  if (p[1] < w.y_min_m) {
+    return "wrist";
+  }
+  if (p[2] < w.z_min_m) {
+    return "below";
+  }
+  if (p[2] > w.z_max_m) {
+    return "above";
+  }
+  return "inside";
 }
 
 }  // namespace skillsynth::host::physics

@@ -126,7 +126,18 @@ TEST(SwapDetector, DropStopsCountingAtTheDrop) {
   EXPECT_TRUE(c.dropped);
   EXPECT_NEAR(c.drop_t_s, 12.0, 1e-9);
   EXPECT_EQ(c.dropped_ball, 1);
+  EXPECT_STREQ(physics::dropSide(c.drop_position_m), "below");
   EXPECT_EQ(c.swaps, 1);  // pi + 0.35 is reached at 10.1 s, 2 pi + 0.35 only at 19.2 s
+}
+
+TEST(SwapDetector, DropSideNamesTheWorkspaceFaceLeft) {
+  const physics::HandWorkspace w;
+  EXPECT_STREQ(physics::dropSide({0.07, 0.0, 0.01}, w), "index");
+  EXPECT_STREQ(physics::dropSide({-0.07, 0.0, 0.01}, w), "little");
+  EXPECT_STREQ(physics::dropSide({0.0, 0.16, 0.01}, w), "fingertips");
+  EXPECT_STREQ(physics::dropSide({0.0, -0.07, 0.01}, w), "wrist");
+  EXPECT_STREQ(physics::dropSide({0.0, 0.0, 0.13}, w), "above");
+  EXPECT_STREQ(physics::dropSide({0.0, 0.0, 0.01}, w), "inside");
 }
 
 TEST(SwapDetector, SettlingBeforeTheTapeIsLeftOut) {

@@ -48,13 +48,19 @@ struct SwapCount {
   std::vector<SwapEvent> events;
   bool dropped = false;
   double drop_t_s = 0.0;
-  int dropped_ball = -1;      ///< 0 (a) or 1 (b)
-  double net_turn_rad = 0.0;  ///< phi at the end (or at the drop) - phi_0
+  int dropped_ball = -1;                ///< 0 (a) or 1 (b)
+  hal::mujoco::Vec3 drop_position_m{};  ///< the dropped ball's centre, palm frame
+  double net_turn_rad = 0.0;            ///< phi at the end (or at the drop) - phi_0
   /// Swaps per minute over [t_from, t_to] of the trace (to the drop if any).
   double swaps_per_minute = 0.0;
   /// Mean time between consecutive swaps, s (0 with fewer than two).
   double mean_period_s = 0.0;
 };
+
+/// Which face of the workspace a ball centre `p` outside it left by:
+/// "index" (+x), "little" (-x), "fingertips" (+y), "wrist" (-y), "below"
+/// (-z), "above" (+z), "inside" when it has not left.
+[[nodiscard]] const char* dropSide(const hal::mujoco::Vec3& p, const HandWorkspace& workspace = {});
 
 /// Counts over the samples with t_s >= t_from_s (the settling before the tape
 /// starts is left out). The samples must be in time order.

@@ -63,16 +63,16 @@
       </body>
       <body name="thumb_j1_link" pos="0.03 0.035 -0.01" quat="0.707106781 0 0.707106781 0">
         <joint name="thumb_j1" type="hinge" axis="0 0 1" limited="true" range="-0.17 1.57" armature="0.001" damping="0.002" frictionloss="0.001"/>
-        <geom type="sphere" contype="0" size="0.008"/>
+        <geom type="sphere" size="0.008"/>
         <body name="thumb_j2_link" pos="0 0 0" quat="0.707106781 0.707106781 0 0">
           <joint name="thumb_j2" type="hinge" axis="0 0 1" limited="true" range="-0.17 1.57" armature="0.001" damping="0.002" frictionloss="0.001"/>
-          <geom type="capsule" contype="0" fromto="0 0 0 0.045 0 0" size="0.008"/>
+          <geom type="capsule" fromto="0 0 0 0.045 0 0" size="0.008"/>
           <body name="thumb_j3_link" pos="0.045 0 0" quat="1 0 0 0">
             <joint name="thumb_j3" type="hinge" axis="0 0 1" limited="true" range="-0.17 1.57" armature="0.001" damping="0.002" frictionloss="0.001"/>
-            <geom type="capsule" contype="0" fromto="0 0 0 0.03 0 0" size="0.008"/>
+            <geom type="capsule" fromto="0 0 0 0.03 0 0" size="0.008"/>
             <body name="thumb_j4_link" pos="0.03 0 0" quat="1 0 0 0">
               <joint name="thumb_j4" type="hinge" axis="0 0 1" limited="true" range="-0.17 1.57" armature="0.001" damping="0.002" frictionloss="0.001"/>
-              <geom type="capsule" contype="0" fromto="0 0 0 0.025 0 0" size="0.008"/>
+              <geom type="capsule" fromto="0 0 0 0.025 0 0" size="0.008"/>
             </body>
           </body>
         </body>

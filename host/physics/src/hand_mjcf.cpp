@@ -126,7 +126,8 @@ std::string generateHandMjcf(const hal::RobotConfig& robot,
       << " 0 0\" size=\"" << num(0.9 * r) << "\"/>\n";
     x << "          </body>\n        </body>\n      </body>\n";
   }
-  // Thumb: A_i = Rz(q_i + theta_offset) Tz(d) Tx(a) Rx(alpha); no contacts.
+  // Thumb: A_i = Rz(q_i + theta_offset) Tz(d) Tx(a) Rx(alpha). Its links touch
+  // the balls like the fingers' (it holds still in the swap but is a wall).
   const kinematics::DhChain& thumb = hand.thumb;
   int open = 0;
   Eigen::Vector3d pos = thumb.base().translation();
@@ -141,10 +142,10 @@ std::string generateHandMjcf(const hal::RobotConfig& robot,
     x << in << actuatedJoint(a, "0 0 1", arm.thumb_kg_m2) << "\n";
     const Eigen::Vector3d tip(j.a_m, 0.0, j.d_m);
     if (tip.norm() > 1e-6) {
-      x << in << "<geom type=\"capsule\" contype=\"0\" fromto=\"0 0 0 " << vec(tip) << "\" size=\""
-        << num(r) << "\"/>\n";
+      x << in << "<geom type=\"capsule\" fromto=\"0 0 0 " << vec(tip) << "\" size=\"" << num(r)
+        << "\"/>\n";
     } else {
-      x << in << "<geom type=\"sphere\" contype=\"0\" size=\"" << num(r) << "\"/>\n";
+      x << in << "<geom type=\"sphere\" size=\"" << num(r) << "\"/>\n";
     }
     pos = tip;
     q = Eigen::Quaterniond(Eigen::AngleAxisd(j.alpha_rad, Eigen::Vector3d::UnitX()));

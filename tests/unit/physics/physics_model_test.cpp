@@ -75,6 +75,34 @@ TEST(PhysicsModel, SixteenActuatedJointsFourCoupledTwoBalls) {
   EXPECT_NEAR(scene.ballRadiusM(1), 0.0125, 1e-12);
 }
 
+TEST(PhysicsModel, TheThumbsLinksAreContactGeomsTheBallsCannotPass) {
+  // The thumb holds still in the swap, but the balls must meet it as a wall
+  // (before, its geoms had no contacts and a ball rolled through it).
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated(), "gifu");
+  const mjModel* m = scene.model();
+  const int ball = mj_name2id(m, mjOBJ_BODY, "ball_a");
+  ASSERT_GE(ball, 0);
+  const int ball_geom = m->body_geomadr[ball];
+  int thumb_geoms = 0;
+  double capsule_length = 0.0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+    if (body.rfind("thumb_", 0) != 0) {
+      continue;
+    }
+    ++thumb_geoms;
+    const bool collides = (m->geom_contype[g] & m->geom_conaffinity[ball_geom]) != 0 ||
+                          (m->geom_contype[ball_geom] & m->geom_conaffinity[g]) != 0;
+    EXPECT_TRUE(collides) << body;
+    if (m->geom_type[g] == mjGEOM_CAPSULE) {
+      capsule_length += 2.0 * m->geom_size[3 * g + 1];
+      EXPECT_NEAR(m->geom_size[3 * g], 0.008, 1e-12) << body;  // physics.finger_radius_m
+    }
+  }
+  EXPECT_EQ(thumb_geoms, 4);
+  EXPECT_NEAR(capsule_length, 0.045 + 0.030 + 0.025, 1e-9);  // kinematics.thumb a_m
+}
+
 TEST(PhysicsModel, BallKindsComeFromTheConfig) {
   mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(generated("large_metal"), "gifu");
   EXPECT_NEAR(scene.ballRadiusM(0), 0.015, 1e-12);

@@ -39,6 +39,7 @@ struct SwapSearchCliOptions {
   std::string family = "keyframes";
   std::string start = "tray";
   double sigma0 = 0.15;
+  double speedup = 0.0;
   bool json = false;
 };
 
@@ -78,6 +79,8 @@ int run(const SwapSearchCliOptions& o) {
   options.validate_every = o.validate_every;
   options.validate_periods = o.validate_periods;
   options.population = o.population;
+  options.speedup = o.speedup;
+  const double played_period_s = o.speedup > 0.0 ? o.period_s / o.speedup : o.period_s;
   const physics::SwapSearchResult r =
       physics::searchSwapTape(model, options, [](const physics::SwapSearchProgress& p) {
         if (p.generation == 0) {
@@ -113,8 +116,9 @@ int run(const SwapSearchCliOptions& o) {
                                 {"generations", r.generations},
                                 {"suite", o.suite},
                                 {"per_evaluation", options.per_evaluation},
-                                {"evaluated_s", o.period_s * o.periods},
-                                {"validated_s", o.period_s * o.validate_periods},
+                                {"speedup", o.speedup},
+                                {"evaluated_s", played_period_s * o.periods},
+                                {"validated_s", played_period_s * o.validate_periods},
                                 {"validation_runs", r.best.runs},
                                 {"clean_runs", r.best.clean_runs},
                                 {"swaps", r.best.swaps},
@@ -129,8 +133,9 @@ int run(const SwapSearchCliOptions& o) {
   std::fprintf(stderr,
                "swap-search: wrote %s: %d/%d runs clean over %.1f s (nominal + suite %d), %d "
                "swaps in them (fewest %d), %ld evaluations, %.0f s (%.0f s simulated)\n",
-               o.output.c_str(), r.best.clean_runs, r.best.runs, o.period_s * o.validate_periods,
-               o.suite, r.best.swaps, r.best.min_swaps, r.evaluations, r.wall_s, r.simulated_s);
+               o.output.c_str(), r.best.clean_runs, r.best.runs,
+               played_period_s * o.validate_periods, o.suite, r.best.swaps, r.best.min_swaps,
+               r.evaluations, r.wall_s, r.simulated_s);
   return found ? kExitOk : kExitFailed;
 }
 
@@ -190,6 +195,11 @@ const CommandRegistration kRegistration{
       sub.add_option("--sigma", o->sigma0, "CMA-ES initial step, rad")
           ->capture_default_str()
           ->check(CLI::Range(1e-4, 1.0));
+      sub.add_option("--speedup", o->speedup,
+                     "judge each candidate as swap-bench --speedup A plays it (smoothing + "
+                     "kicks, sped up by A) instead of the raw tape looped; periods are then "
+                     "the sped-up tape's")
+          ->check(CLI::Range(0.0, 20.0));
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

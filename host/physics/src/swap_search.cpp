@@ -12,10 +12,12 @@
 namespace skillsynth::host::physics {
 
 ActuatorTape keyframeCandidateTape(const BenchModel& model, const Eigen::VectorXd& x,
-                                   double period_s) {
+                                   double period_s, double speedup) {
   const Recording rec = keyframeTape(x, period_s, model.robot, "swap-search candidate");
   try {
-    return prepareForBench(rec, "swap-search candidate", studyConditions({}).front(), model.robot);
+    const TapeCondition condition =
+        speedup > 0.0 ? preparedCondition(speedup) : studyConditions({}).front();
+    return prepareForBench(rec, "swap-search candidate", condition, model.robot);
   } catch (const std::exception&) {
     return {};
   }
@@ -57,12 +59,14 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.suite = options.suite;
   o.per_evaluation = options.per_evaluation;
   o.validate_every = options.validate_every;
-  o.run_s = options.period_s * options.periods;
-  o.validate_s = options.period_s * options.validate_periods;
+  const double played_period_s =
+      options.speedup > 0.0 ? options.period_s / options.speedup : options.period_s;
+  o.run_s = played_period_s * options.periods;
+  o.validate_s = played_period_s * options.validate_periods;
   SuiteSearchProblem problem;
   problem.tape = [&](const Eigen::VectorXd& x) {
     return keyframeCandidateTape(model, options.wave_family ? waveKeyframes(x) : x,
-                                 options.period_s);
+                                 options.period_s, options.speedup);
   };
   problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s) {
     return scoreSwapRun(c, run_s).f + (r.fault != "none" || r.diverged ? 3.0 : 0.0);
@@ -83,7 +87,8 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
       "found by skillsynth swap-search --seed " + std::to_string(options.seed) + " --budget " +
           std::to_string(options.budget) + " --suite " + std::to_string(options.suite.size()) +
           " --per-eval " + std::to_string(options.per_evaluation) +
-          (options.wave_family ? " --family wave" : ""));
+          (options.wave_family ? " --family wave" : "") +
+          (options.speedup > 0.0 ? " --speedup " + std::to_string(options.speedup) : ""));
   if (options.wave_family) {
     std::ostringstream w;
     w.precision(6);

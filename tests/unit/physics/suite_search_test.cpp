@@ -176,6 +176,21 @@ TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
 }
 
+TEST(SwapSearch, ACandidateJudgedAtASpeedUpPlaysTheBenchsConditionThree) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const Eigen::VectorXd x = physics::initialKeyframes();
+  const physics::ActuatorTape raw = physics::keyframeCandidateTape(model, x, 7.5);
+  const physics::ActuatorTape fast = physics::keyframeCandidateTape(model, x, 7.5, 2.5);
+  EXPECT_NEAR(raw.periodS(), 7.5, 0.1);
+  EXPECT_NEAR(fast.periodS(), 3.0, 0.1);  // 7.5 s / 2.5
+  // The same as swap-bench --speedup 2.5 prepares it.
+  const physics::ActuatorTape bench =
+      physics::prepareForBench(physics::keyframeTape(x, 7.5, model.robot, "t"), "t",
+                               physics::preparedCondition(2.5), model.robot);
+  ASSERT_EQ(bench.samples.size(), fast.samples.size());
+  EXPECT_EQ(bench.samples[10], fast.samples[10]);
+}
+
 TEST(SwapSuite, ACleanRunMustSwapMoreThanHalfWhatTheNominalDoes) {
   EXPECT_EQ(physics::requiredSwaps(0), 1);  // a nominal that never swaps: nothing is clean
   EXPECT_EQ(physics::requiredSwaps(1), 1);

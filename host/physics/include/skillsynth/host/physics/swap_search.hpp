@@ -22,8 +22,13 @@
 namespace skillsynth::host::physics {
 
 struct SwapSearchOptions {
-  double period_s = 7.5;   ///< the tape's loop (one swap in the study's pace)
-  double periods = 2.0;    ///< tape periods played per evaluation
+  double period_s = 7.5;  ///< the tape's loop (one swap in the study's pace)
+  double periods = 2.0;   ///< (played) tape periods per evaluation
+  /// 0: each candidate plays as the bench's condition 1 (the raw tape
+  /// looped); > 0: as `swap-bench --speedup A` plays it (condition 3:
+  /// smoothing + kicks, sped up by A), so the tape is searched for the speed
+  /// it must survive. Periods are then the sped-up tape's (period_s / A).
+  double speedup = 0.0;
   std::uint64_t seed = 1;  ///< CMA-ES's
   long budget = 600;       ///< evaluations (one evaluation plays per_evaluation runs)
   double sigma0 = 0.15;
@@ -66,10 +71,10 @@ struct SwapSearchResult {
 };
 
 /// A keyframe point's tape as the bench plays condition 1 (the raw tape
-/// looped, after prepare's crop and loop blend); empty when prepare refuses
-/// it (idle throughout).
+/// looped, after prepare's crop and loop blend), or condition 3 at
+/// `speedup` when > 0; empty when prepare refuses it (idle throughout).
 [[nodiscard]] ActuatorTape keyframeCandidateTape(const BenchModel& model, const Eigen::VectorXd& x,
-                                                 double period_s);
+                                                 double period_s, double speedup = 0.0);
 
 /// Throws std::invalid_argument as searchOverSuite, or for an x0 that is no
 /// keyframe point.

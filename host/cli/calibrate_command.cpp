@@ -1,7 +1,9 @@
 // `skillsynth calibrate`: fit the human-to-robot fingertip map M from point
-// pairs (H M = G), or apply a fitted M to points.
+// pairs (H M = G), capture the pairs from the live mocap stream first (the
+// calibration session, calibrate_capture.cpp), or apply a fitted M to points.
 //
 //   skillsynth calibrate --pairs pairs.csv [--model affine|rigid] [--scale] -o calib.yaml [--json]
+//   skillsynth calibrate --capture --tip index=Index ... [--auto] [--no-robot] -o calib.yaml
 //   skillsynth calibrate --apply calib.yaml --points points.csv [-o out.csv] [--json]
 
 #include <iostream>
@@ -10,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "calibrate_capture.hpp"
 #include "command_registry.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
@@ -31,6 +34,8 @@ struct CalibrateOptions {
   std::string apply;
   std::string points;
   bool json = false;
+  bool capture = false;
+  CaptureOptions session;
 };
 
 /// Names the offending rows by file line.
@@ -46,10 +51,7 @@ struct CalibrateOptions {
   throw InputError(where + ": " + e.what());
 }
 
-int runFit(const CalibrateOptions& o) {
-  if (o.output.empty()) {
-    throw InputError("calibrate: --pairs needs -o calib.yaml");
-  }
+calib::FitOptions fitOptionsOf(const CalibrateOptions& o) {
   calib::FitOptions options;
   if (o.model == "rigid") {
     options.model = calib::FitModel::kRigid;
@@ -60,6 +62,14 @@ int runFit(const CalibrateOptions& o) {
     throw InputError("--scale applies to --model rigid");
   }
   options.with_scale = o.scale;
+  return options;
+}
+
+int runFit(const CalibrateOptions& o) {
+  if (o.output.empty()) {
+    throw InputError("calibrate: --pairs needs -o calib.yaml");
+  }
+  const calib::FitOptions options = fitOptionsOf(o);
   const calib::PointPairs pairs = calib::readPointPairs(o.pairs);
   calib::FitResult fit;
   try {
@@ -150,7 +160,9 @@ int runApply(const CalibrateOptions& o) {
 }
 
 const CommandRegistration kRegistration{
-    "calibrate", "fit the human-to-robot fingertip map M (H M = G) or apply it",
+    "calibrate",
+    "fit the human-to-robot fingertip map M (H M = G) from pairs or from a session on the live "
+    "mocap stream (--capture), or apply it",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<CalibrateOptions>();
       sub.add_option("--pairs", o->pairs, "CSV with columns hx,hy,hz,gx,gy,gz (mm)");
@@ -161,9 +173,33 @@ const CommandRegistration kRegistration{
       sub.add_option("--apply", o->apply, "calibration YAML to apply");
       sub.add_option("--points", o->points, "CSV with columns hx,hy,hz (mm) to map");
       sub.add_flag("--json", o->json, "print one JSON object on standard output");
+      sub.add_flag("--capture", o->capture,
+                   "the calibration session: capture the pairs from the live mocap stream (the "
+                   "options below), fit, write -o");
+      addCaptureOptions(sub, o->session);
+      sub.footer(
+          "The session (--capture): for each posture (--postures, or flat, spread, claw, grasp) "
+          "the robot is commanded to it over DDS (unless --no-robot), the operator shapes their "
+          "hand like it and holds still; each fingertip's still hold (--still-frames within "
+          "--still-mm) in the hand frame of the three --base markers is h, the robot's fingertip "
+          "by forward kinematics of the commanded posture is g. Press Enter to start each hold, "
+          "or --auto. Exit 1 when a posture times out, no packet comes, or the fit is bad; 2 for "
+          "bad input.");
       return [o]() -> int {
-        if (o->pairs.empty() == o->apply.empty()) {
-          throw InputError("calibrate: give either --pairs FILE.csv or --apply calib.yaml");
+        const int modes =
+            (o->pairs.empty() ? 0 : 1) + (o->apply.empty() ? 0 : 1) + (o->capture ? 1 : 0);
+        if (modes != 1) {
+          throw InputError(
+              "calibrate: give one of --pairs FILE.csv, --capture or --apply calib.yaml");
+        }
+        if (!o->capture && !o->session.markers.tips.empty()) {
+          throw InputError("calibrate: --tip belongs to --capture");
+        }
+        if (o->capture) {
+          if (o->session.markers.tips.empty()) {
+            throw InputError("calibrate --capture: --tip FINGER=MARKER for each fingertip");
+          }
+          return runCapture(o->session, fitOptionsOf(*o), o->output, o->json);
         }
         return o->pairs.empty() ? runApply(*o) : runFit(*o);
       };

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "marker_options.hpp"
 #include "skillsynth/hal/joint_types.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
@@ -57,10 +58,7 @@ using host::InputError;
 struct TeleopOptions {
   std::string description = "config/gifu_hand.yaml";
   std::string calib;
-  std::string listen = "127.0.0.1:22225";
-  std::string labels;
-  std::string base = "Hand top,Hand right,Hand left";
-  std::vector<std::string> tips;
+  MarkerOptions markers;
   std::string record;
   double rate_hz = 30.0;
   int extrapolate = 3;
@@ -76,42 +74,11 @@ struct TeleopOptions {
   bool json = false;
 };
 
-std::vector<std::string> splitComma(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    out.push_back(item);
-  }
-  return out;
-}
-
 tp::TeleopMapConfig mapConfig(const TeleopOptions& o) {
-  std::vector<std::string> names;
-  if (!o.labels.empty()) {
-    names = tp::readMarkerTake(o.labels).names;
-  }
+  const MarkerBindings markers = resolveMarkers(o.markers);
   tp::TeleopMapConfig c;
-  const auto base = splitComma(o.base);
-  if (o.base == "none") {
-    // c.base_ids stay 0: the fingertips are in the hand frame already.
-  } else if (base.size() != 3) {
-    throw InputError("--base: three markers (origin, on the x axis, in the x-y plane), got '" +
-                     o.base + "'");
-  }
-  for (std::size_t i = 0; i < 3 && o.base != "none"; ++i) {
-    c.base_ids[i] = tp::markerIdOf(base[i], names, "--base");
-  }
-  if (o.tips.empty()) {
-    throw InputError("--tip: at least one FINGER=MARKER (e.g. --tip index=Index)");
-  }
-  for (const auto& t : o.tips) {
-    const auto eq = t.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == t.size()) {
-      throw InputError("--tip: expected FINGER=MARKER, got '" + t + "'");
-    }
-    c.fingers.push_back({t.substr(0, eq), tp::markerIdOf(t.substr(eq + 1), names, "--tip")});
-  }
+  c.base_ids = markers.base_ids;
+  c.fingers = markers.fingers;
   c.m = host::calib::readCalibrationYaml(o.calib);
   c.policy.extrapolate_frames = o.extrapolate;
   c.policy.jump_mm = o.jump_mm;
@@ -134,7 +101,7 @@ int runTeleop(const TeleopOptions& o) {
   const hal::RobotConfig hal_config = hal::loadRobotConfig(o.description);
   std::string address;
   std::uint16_t port = 0;
-  tp::parseEndpoint(o.listen, "--listen", address, port);
+  tp::parseEndpoint(o.markers.listen, "--listen", address, port);
   if (o.enable && o.robot.empty()) {
     throw InputError("--enable needs --robot ID (the controller refuses an enable to any robot)");
   }
@@ -344,8 +311,8 @@ int runTeleop(const TeleopOptions& o) {
       break;
     }
     if (!last_frame && t - t_start > wait.count()) {
-      std::cerr << "skillsynth teleop: no marker packet on " << o.listen << " within " << o.wait_s
-                << " s\n";
+      std::cerr << "skillsynth teleop: no marker packet on " << o.markers.listen << " within "
+                << o.wait_s << " s\n";
       failure = dds::StreamFailure{"no_mocap", "no marker packet within --wait"};
       break;
     }
@@ -490,18 +457,7 @@ const CommandRegistration kRegistration{
     [](CLI::App& sub) {
       auto o = std::make_shared<TeleopOptions>();
       sub.add_option("--calib", o->calib, "calibration YAML (skillsynth calibrate)")->required();
-      sub.add_option("--tip", o->tips,
-                     "FINGER=MARKER, repeated: e.g. --tip index=Index (marker name or id)")
-          ->required();
-      sub.add_option("--base", o->base,
-                     "the three base markers: origin, on the x axis, in the x-y plane; none: the "
-                     "fingertips are in the hand frame already (a CSV of fingertip positions)")
-          ->capture_default_str();
-      sub.add_option("--labels", o->labels,
-                     "a take (Qualisys TSV, or a CSV of fingertip positions) whose marker order "
-                     "gives the ids of marker names");
-      sub.add_option("--listen", o->listen, "UDP address to receive marker packets on, ADDR:PORT")
-          ->capture_default_str();
+      addMarkerOptions(sub, o->markers);
       sub.add_option("--description", o->description, "robot description (kinematics and limits)")
           ->capture_default_str();
       sub.add_option("--record", o->record, "write the desired angles as a tape (recording CSV)");

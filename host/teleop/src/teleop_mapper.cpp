@@ -6,8 +6,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "skillsynth/host/calib/hand_frame.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/teleop/hand_fingertips.hpp"
 
 namespace skillsynth::host::teleop {
 
@@ -62,38 +62,18 @@ TeleopMapper::~TeleopMapper() = default;
 
 const std::vector<double>& TeleopMapper::onFrame(const MarkerPacket& packet, double dt_s) {
   ++counters_.frames;
-  const auto find = [&](std::uint32_t id) -> std::optional<Eigen::Vector3d> {
-    for (const MarkerSample& m : packet.markers) {
-      if (m.id == id) {
-        const Eigen::Vector3d p(m.x_mm, m.y_mm, m.z_mm);
-        return p.allFinite() ? std::optional<Eigen::Vector3d>(p) : std::nullopt;
-      }
-    }
-    return std::nullopt;
-  };
-  std::optional<Eigen::Isometry3d> T_world_hand;
-  if (config_.base_ids[0] == 0) {
-    T_world_hand = Eigen::Isometry3d::Identity();  // already in the hand frame
+  std::vector<std::uint32_t> tip_ids;
+  for (const auto& f : fingers_) {
+    tip_ids.push_back(f->tip_id);
   }
-  const auto o = find(config_.base_ids[0]);
-  const auto x = find(config_.base_ids[1]);
-  const auto xy = find(config_.base_ids[2]);
-  if (!T_world_hand && o && x && xy) {
-    try {
-      T_world_hand = calib::handFrameFromMarkers(*o, *x, *xy);
-    } catch (const std::invalid_argument&) {
-      // Collinear or repeated base markers: no frame this time.
-    }
-  }
-  if (!T_world_hand) {
+  const HandFingertips tips = fingertipsInHandFrame(packet, config_.base_ids, tip_ids);
+  if (!tips.hand_frame) {
     ++counters_.base_occluded;
   }
   std::vector<std::optional<Eigen::Vector3d>> targets(fingers_.size());
   for (std::size_t i = 0; i < fingers_.size(); ++i) {
-    const auto tip = find(fingers_[i]->tip_id);
-    if (T_world_hand && tip) {
-      const Eigen::Vector3d h = calib::toHandFrame(*T_world_hand, *tip);
-      const Eigen::RowVector4d g = h.homogeneous().transpose() * config_.m;
+    if (tips.tips_mm[i]) {
+      const Eigen::RowVector4d g = tips.tips_mm[i]->homogeneous().transpose() * config_.m;
       if (std::abs(g[3]) > 1e-12) {
         targets[i] = g.head<3>().transpose() / g[3];
       }

@@ -7,3 +7,16 @@ target_include_directories(teleop_integration_test PRIVATE ${CMAKE_CURRENT_SOURC
 if(TARGET skillsynth-rt)
   add_dependencies(teleop_integration_test skillsynth-rt skillsynth)
 endif()
+
+# `calibrate --capture --auto` against `mocap-operator` (a synthetic operator
+# mimicking the commanded postures with a known map), commanding the real
+# skillsynth-rt --hal mock; the held-out error of the fitted map, and the
+# failures (never still, occluded, no stream, bad fit, bad input).
+skillsynth_add_gtest(calibrate_capture_test LABEL integration THREADS TIMEOUT 120
+  SOURCES calibrate_capture_test.cpp
+  LIBS skillsynth_host_dds skillsynth_host_common skillsynth_host_teleop skillsynth_host_calib
+       skillsynth_host_kinematics skillsynth_hal nlohmann_json::nlohmann_json)
+target_include_directories(calibrate_capture_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dds)
+if(TARGET skillsynth-rt)
+  add_dependencies(calibrate_capture_test skillsynth-rt skillsynth)
+endif()

@@ -1,0 +1,329 @@
+// `skillsynth mocap-operator --to ADDR:PORT`: a synthetic operator for the
+// calibration session (`calibrate --capture`) without a mocap system or a
+// person. It watches the setpoints commanded to the robot over DDS, and
+// after a reaction time shapes its hand like the commanded posture (a first-
+// order lag), so its fingertips in its own hand frame are
+//   h = s R g + t,   g = the robot's fingertip (forward kinematics, mm),
+// i.e. [g 1] = [h 1] M_true with M_true written by --truth-out, plus marker
+// noise, a hand drifting in the room, and on request occluded markers and a
+// hand that never holds still (--wander-mm). It streams marker packets
+// (teleop/marker_packet.hpp) at --rate: ids 1-3 the base markers (Hand top,
+// Hand right, Hand left), then one per finger in --fingers order.
+
+#include <time.h>
+
+#include <Eigen/Geometry>
+#include <cerrno>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "marker_options.hpp"
+#include "skillsynth/base/atomic_file.hpp"
+#include "skillsynth/hal/robot_config_loader.hpp"
+#include "skillsynth/host/calib/calibration_file.hpp"
+#include "skillsynth/host/dds/controller_client.hpp"
+#include "skillsynth/host/dds/interrupt.hpp"
+#include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/kinematics/kinematics_config.hpp"
+#include "skillsynth/host/kinematics/pose.hpp"
+#include "skillsynth/host/teleop/calibration_postures.hpp"
+#include "skillsynth/host/teleop/marker_packet.hpp"
+#include "skillsynth/host/teleop/udp_socket.hpp"
+
+namespace skillsynth::cli {
+namespace {
+
+namespace tp = host::teleop;
+namespace dds = host::dds;
+using host::InputError;
+
+struct OperatorOptions {
+  std::string to = "127.0.0.1:22225";
+  std::string description = "config/gifu_hand.yaml";
+  std::string fingers = "thumb,index,middle,ring";
+  std::string rotation_deg = "0,0,0";
+  std::string offset_mm = "0,0,0";
+  double scale = 1.0;
+  std::string truth_out;
+  double rate_hz = 30.0;
+  double noise_mm = 0.3;
+  double reaction_s = 0.3;
+  double lag_s = 0.15;
+  double wander_mm = 0.0;
+  std::vector<std::string> occlude;
+  double duration_s = 60.0;
+  bool no_robot = false;
+  std::string posture;
+  std::string postures;
+  std::string robot;
+  std::uint32_t domain = 0;
+  std::string security;
+  unsigned seed = 1;
+  bool json = false;
+};
+
+Eigen::Vector3d triple(const std::string& text, const std::string& field) {
+  const auto parts = splitComma(text);
+  Eigen::Vector3d v;
+  try {
+    if (parts.size() != 3) {
+      throw std::invalid_argument("count");
+    }
+    for (int k = 0; k < 3; ++k) {
+      v[k] = std::stod(parts[static_cast<std::size_t>(k)]);
+    }
+  } catch (const std::exception&) {
+    throw InputError(field + ": expected three numbers X,Y,Z, got '" + text + "'");
+  }
+  return v;
+}
+
+struct Occlusion {
+  std::size_t marker = 0;  ///< index into the packet's markers
+  std::uint32_t first = 0, last = 0;
+};
+
+void sleepUntil(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  while (!dds::interrupted() &&
+         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+int runOperator(const OperatorOptions& o) {
+  const auto robot = host::kinematics::loadRobotKinematics(o.description);
+  const hal::RobotConfig config = hal::loadRobotConfig(o.description);
+  std::vector<std::string> names;
+  std::vector<tp::JointLimit> limits;
+  for (const auto& a : config.actuators) {
+    names.push_back(a.name);
+    limits.push_back(
+        {a.limits.position_min_rad, a.limits.position_max_rad, a.limits.velocity_max_rad_s});
+  }
+  const std::vector<std::string> fingers = splitComma(o.fingers);
+  const tp::FingertipKinematics fk(robot, fingers, names);
+  std::vector<std::string> markers = {"Hand top", "Hand right", "Hand left"};
+  for (const auto& f : fingers) {
+    markers.push_back(f);
+  }
+  std::vector<Occlusion> occlusions;
+  for (const auto& text : o.occlude) {
+    const auto at = text.rfind('@');
+    const auto colon = text.rfind(':');
+    Occlusion occ;
+    bool ok = at != std::string::npos && colon != std::string::npos && colon > at;
+    if (ok) {
+      const auto it = std::find(markers.begin(), markers.end(), text.substr(0, at));
+      ok = it != markers.end();
+      occ.marker = static_cast<std::size_t>(it - markers.begin());
+      try {
+        occ.first = static_cast<std::uint32_t>(std::stoul(text.substr(at + 1, colon - at - 1)));
+        occ.last = static_cast<std::uint32_t>(std::stoul(text.substr(colon + 1)));
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) {
+      throw InputError(
+          "--occlude: expected FINGER@FIRST:LAST (frames; a finger of --fingers or "
+          "a base marker), got '" +
+          text + "'");
+    }
+    occlusions.push_back(occ);
+  }
+  // The truth: h = s R g + t, so [g 1] = [h 1] M with M = [R / s, 0; -t' R / s, 1].
+  const Eigen::Vector3d rpy = triple(o.rotation_deg, "--true-rotation-deg") * M_PI / 180.0;
+  const Eigen::Matrix3d r = host::kinematics::poseFromRpy(Eigen::Vector3d::Zero(), rpy).linear();
+  const Eigen::Vector3d t = triple(o.offset_mm, "--true-offset-mm");
+  host::calib::FitResult truth;
+  truth.model = host::calib::FitModel::kRigid;
+  truth.scale = 1.0 / o.scale;
+  truth.m.setZero();
+  truth.m.topLeftCorner<3, 3>() = r / o.scale;
+  truth.m.block<1, 3>(3, 0) = -t.transpose() * r / o.scale;
+  truth.m(3, 3) = 1.0;
+  if (!o.truth_out.empty()) {
+    base::writeFileAtomically(o.truth_out,
+                              host::calib::formatCalibrationYaml(truth, "mocap-operator (truth)"));
+  }
+
+  std::vector<double> q(names.size(), 0.0);
+  if (!o.posture.empty() || o.no_robot) {
+    const auto postures = o.postures.empty() ? tp::defaultCalibrationPostures()
+                                             : tp::readCalibrationPostures(o.postures);
+    const std::string want = o.posture.empty() ? postures.front().name : o.posture;
+    const auto it = std::find_if(postures.begin(), postures.end(),
+                                 [&](const auto& p) { return p.name == want; });
+    if (it == postures.end()) {
+      throw InputError("--posture: no posture '" + want + "'");
+    }
+    q = tp::postureVector(*it, names, limits,
+                          o.postures.empty() ? "built-in postures" : o.postures);
+  }
+  std::string address;
+  std::uint16_t port = 0;
+  tp::parseEndpoint(o.to, "--to", address, port);
+  tp::UdpSender sender(address, port);
+  dds::installInterruptHandler();
+  std::unique_ptr<dds::Domain> domain;
+  std::unique_ptr<dds::Reader<dds::Setpoint>> setpoints;
+  if (!o.no_robot) {
+    domain = std::make_unique<dds::Domain>(o.domain, o.security);
+    setpoints = std::make_unique<dds::Reader<dds::Setpoint>>(*domain);
+  }
+  std::cerr << "mocap-operator: streaming to " << o.to << ", markers 1 Hand top, 2 Hand right, 3 "
+            << "Hand left";
+  for (std::size_t f = 0; f < fingers.size(); ++f) {
+    std::cerr << ", " << f + 4 << " " << fingers[f];
+  }
+  std::cerr << (o.no_robot ? "" : "; following the setpoints on domain " + std::to_string(o.domain))
+            << "\n";
+
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> noise(0.0, o.noise_mm);
+  // (received, commanded) of the setpoints seen: the operator acts on the one
+  // `reaction` old.
+  std::vector<std::pair<std::int64_t, std::vector<double>>> seen;
+  std::vector<double> target = q;
+  std::vector<dds::Setpoint> batch;
+  const double dt = 1.0 / o.rate_hz;
+  const auto period_ns = static_cast<std::int64_t>(1e9 / o.rate_hz);
+  const std::int64_t t0 = dds::monotonicNs();
+  std::uint32_t frame = 0;
+  std::uint64_t setpoints_seen = 0;
+  std::vector<std::uint8_t> bytes;
+  while (!dds::interrupted()) {
+    const std::int64_t now = dds::monotonicNs();
+    const double ts = static_cast<double>(now - t0) * 1e-9;
+    if (ts > o.duration_s) {
+      break;
+    }
+    if (setpoints) {
+      batch.clear();
+      setpoints->takeAll(batch);
+      for (const auto& sp : batch) {
+        if ((o.robot.empty() || dds::robotIdOf(sp.robot_id) == o.robot) &&
+            sp.joint_count == names.size() && sp.mode == skillsynth_proto_SETPOINT_MODE_POSITION) {
+          seen.emplace_back(now,
+                            std::vector<double>(sp.position_rad, sp.position_rad + names.size()));
+          ++setpoints_seen;
+        }
+      }
+      const auto reaction_ns = static_cast<std::int64_t>(o.reaction_s * 1e9);
+      while (!seen.empty() && seen.front().first <= now - reaction_ns) {
+        target = seen.front().second;
+        seen.erase(seen.begin());
+      }
+    }
+    const double a = 1.0 - std::exp(-dt / std::max(o.lag_s, 1e-3));
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      q[j] += a * (target[j] - q[j]);
+    }
+    // The operator's hand in the room: drifting slowly, turned and tilted.
+    const Eigen::Vector3d origin(400.0 + 15.0 * std::sin(2 * M_PI * 0.05 * ts),
+                                 150.0 + 10.0 * std::cos(2 * M_PI * 0.04 * ts), 900.0);
+    const Eigen::Matrix3d hand =
+        (Eigen::AngleAxisd(0.6 + 0.1 * std::sin(2 * M_PI * 0.03 * ts), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+    std::vector<Eigen::Vector3d> h = {{0, 0, 0}, {80.0, 0, 0}, {20.0, 60.0, 0}};
+    const Eigen::Vector3d wander =
+        o.wander_mm *
+        Eigen::Vector3d(std::sin(2 * M_PI * 0.7 * ts), std::cos(2 * M_PI * 0.5 * ts), 0.0);
+    for (const Eigen::Vector3d& g : fk.tipsMm(q)) {
+      h.push_back(o.scale * r * g + t + wander);
+    }
+    ++frame;
+    tp::MarkerPacket packet;
+    packet.frame = frame;
+    packet.capture_us = static_cast<std::uint64_t>(now / 1000);
+    for (std::size_t m = 0; m < h.size(); ++m) {
+      Eigen::Vector3d p = origin + hand * h[m];
+      for (int k = 0; k < 3; ++k) {
+        p[k] += noise(rng);
+      }
+      for (const Occlusion& occ : occlusions) {
+        if (occ.marker == m && frame >= occ.first && frame <= occ.last) {
+          p.setConstant(NAN);
+        }
+      }
+      packet.markers.push_back({static_cast<std::uint32_t>(m + 1), static_cast<float>(p.x()),
+                                static_cast<float>(p.y()), static_cast<float>(p.z())});
+    }
+    bytes = tp::encodeMarkerPacket(packet);
+    (void)sender.send(bytes);
+    sleepUntil(t0 + static_cast<std::int64_t>(frame) * period_ns);
+  }
+  if (o.json) {
+    std::cout << nlohmann::json{{"frames", frame}, {"setpoints_seen", setpoints_seen}}.dump()
+              << "\n";
+  }
+  std::cerr << "mocap-operator: " << frame << " frames sent, " << setpoints_seen
+            << " setpoints seen\n";
+  return kExitOk;
+}
+
+const CommandRegistration kRegistration{
+    "mocap-operator",
+    "a synthetic operator for calibrate --capture: mimics the postures commanded over DDS with a "
+    "known human-to-robot map, noise and occlusions, streamed as marker packets over UDP",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<OperatorOptions>();
+      sub.add_option("--to", o->to, "UDP address to send the marker packets to, ADDR:PORT")
+          ->capture_default_str();
+      sub.add_option("--description", o->description, "robot description (kinematics)")
+          ->capture_default_str();
+      sub.add_option("--fingers", o->fingers, "fingertip markers 4, 5, ... in this order")
+          ->capture_default_str();
+      sub.add_option("--true-rotation-deg", o->rotation_deg,
+                     "R of h = s R g + t: roll,pitch,yaw (deg)")
+          ->capture_default_str();
+      sub.add_option("--true-offset-mm", o->offset_mm, "t of h = s R g + t (mm)")
+          ->capture_default_str();
+      sub.add_option("--true-scale", o->scale, "s of h = s R g + t")
+          ->capture_default_str()
+          ->check(CLI::Range(0.2, 5.0));
+      sub.add_option("--truth-out", o->truth_out,
+                     "write M_true ([g 1] = [h 1] M) as a calibration YAML here");
+      sub.add_option("--rate", o->rate_hz, "frames per second")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0, 1000.0));
+      sub.add_option("--noise-mm", o->noise_mm, "marker noise, standard deviation per axis")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--reaction", o->reaction_s, "seconds before the operator follows a setpoint")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--lag", o->lag_s, "time constant of the operator's hand (s)")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--wander-mm", o->wander_mm,
+                     "fingertips wander this far all the time (a hand that never holds still)")
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--occlude", o->occlude,
+                     "FINGER@FIRST:LAST: the marker is NaN in frames FIRST..LAST (repeatable)");
+      sub.add_option("--duration", o->duration_s, "stop after S seconds (or on SIGINT/SIGTERM)")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber);
+      sub.add_flag("--no-robot", o->no_robot, "no DDS: hold --posture (default the first)");
+      sub.add_option("--posture", o->posture, "the posture held until a setpoint comes");
+      sub.add_option("--postures", o->postures, "postures YAML (as calibrate --postures)");
+      sub.add_option("--robot", o->robot, "follow this robot id's setpoints (default: any)");
+      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
+      sub.add_option("--security", o->security, "DDS Security folder");
+      sub.add_option("--seed", o->seed, "noise seed")->capture_default_str();
+      sub.add_flag("--json", o->json, "print a JSON summary on stdout");
+      return [o] { return runOperator(*o); };
+    }};
+
+}  // namespace
+}  // namespace skillsynth::cli

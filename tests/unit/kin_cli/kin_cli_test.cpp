@@ -377,9 +377,31 @@ TEST_F(KinCliTest, HelpListsTheOptions) {
   }
   const CliRun calibrate = run("calibrate --help");
   EXPECT_EQ(calibrate.exit_code, 0) << calibrate.err;
-  for (const char* option : {"--pairs", "--apply", "--points", "--model", "--output"}) {
+  for (const char* option : {"--pairs", "--apply", "--points", "--model", "--output", "--capture",
+                             "--tip", "--base", "--listen", "--postures", "--pairs-out", "--auto",
+                             "--no-robot", "--still-mm", "--still-frames", "--timeout",
+                             "--max-residual-mm"}) {
     EXPECT_NE(calibrate.out.find(option), std::string::npos) << option;
   }
+  const CliRun op = run("mocap-operator --help");
+  EXPECT_EQ(op.exit_code, 0) << op.err;
+  for (const char* option : {"--to", "--true-rotation-deg", "--true-offset-mm", "--true-scale",
+                             "--truth-out", "--occlude", "--wander-mm", "--domain"}) {
+    EXPECT_NE(op.out.find(option), std::string::npos) << option;
+  }
+}
+
+TEST_F(KinCliTest, CalibrateTakesOneModeAndTipOnlyWithCapture) {
+  const CliRun none = run("calibrate -o x.yaml");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("give one of --pairs FILE.csv, --capture or --apply calib.yaml"),
+            std::string::npos)
+      << none.err;
+  const CliRun both = run("calibrate --capture --pairs p.csv -o x.yaml");
+  EXPECT_EQ(both.exit_code, 2);
+  const CliRun tip = run("calibrate --pairs p.csv --tip index=5 -o x.yaml");
+  EXPECT_EQ(tip.exit_code, 2);
+  EXPECT_NE(tip.err.find("--tip belongs to --capture"), std::string::npos) << tip.err;
 }
 
 }  // namespace

@@ -272,6 +272,7 @@ class Console {
           const std::string id = dds::robotIdOf(s.robot_id);
           if (o_.robot.empty() || id.empty() || id == o_.robot) {
             latest_teleop_ = s;
+            latest_teleop_ns_ = now;
           }
         }
         if (stop_stream_) {
@@ -375,6 +376,13 @@ class Console {
     }
     if (latest_teleop_) {
       j["teleop"] = dds::teleopStatusToJson(*latest_teleop_);
+      // Teleop streaming (it reports 5 times a second) owns the setpoint
+      // stream: the page says so instead of "nobody steers". Judged by when
+      // this host received the report (the two hosts' clocks differ).
+      if (latest_teleop_->phase == skillsynth_proto_TELEOP_STREAMING &&
+          dds::monotonicNs() - latest_teleop_ns_ < 1'000'000'000) {
+        j["stream_owner"] = "teleop";
+      }
     }
     j["tape"] = std::move(tape);
     return j.dump();
@@ -520,6 +528,7 @@ class Console {
   std::optional<dds::State> latest_state_;
   std::optional<dds::Status> latest_status_;
   std::optional<dds::TeleopStatus> latest_teleop_;
+  std::int64_t latest_teleop_ns_ = 0;  ///< when latest_teleop_ was received (this host)
   bool streaming_ = false;
   bool stop_stream_ = false;
   std::unique_ptr<hc::TapeSession> tape_;

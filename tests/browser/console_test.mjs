@@ -167,6 +167,7 @@ try {
   check(mid.tip_occluded > 0 && mid.extrapolated + mid.held > 0, `occluded ${mid.tip_occluded}, extrapolated ${mid.extrapolated}, held ${mid.held}`);
   check(mid.received_to_applied.p50_us > 0, `received -> applied p50 ${mid.received_to_applied.p50_us.toFixed(0)} us on the page`);
   check((await a.textContent('#teleop-phase')).startsWith('streaming'), `teleop panel: ${await a.textContent('#teleop-phase')}`);
+  check((await a.textContent('#owner')) === 'teleop steers (you watch)', `owner while teleop streams: ${await a.textContent('#owner')}`);
   await a.waitForFunction(() => window.consoleStats.teleop.jumps > 0, null, { timeout: 10000 });
   await sleep(500);
   await a.screenshot({ path: path.join(shots, 'console_teleop.png'), fullPage: true });

@@ -222,7 +222,8 @@ function onSnapshot(s) {
   view.state = st;
   const steering = s.owner !== 0 && s.owner === view.client;
   document.getElementById('owner').textContent =
-    steering ? 'you steer' : s.owner ? `client ${s.owner} steers (you watch)` : 'nobody steers';
+    steering ? 'you steer' : s.owner ? `client ${s.owner} steers (you watch)` :
+    s.stream_owner ? `${s.stream_owner} steers (you watch)` : 'nobody steers';
   for (const id of ['btn-enable', 'btn-hold', 'btn-reset', 'btn-release']) document.getElementById(id).disabled = !steering;
   document.getElementById('btn-take').disabled = steering || s.owner !== 0;
   if (s.status) {

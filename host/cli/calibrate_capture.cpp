@@ -209,8 +209,9 @@ std::vector<tp::JointLimit> limitsOf(const hal::RobotConfig& config) {
 
 /// Reads a line from standard input when one is there: 1 a line, 0 none yet, -1 closed.
 int pollEnter() {
+  // A line already in std::cin's buffer (two Enters read at once) first.
   pollfd p{STDIN_FILENO, POLLIN, 0};
-  if (::poll(&p, 1, 0) <= 0) {
+  if (std::cin.rdbuf()->in_avail() <= 0 && ::poll(&p, 1, 0) <= 0) {
     return 0;
   }
   std::string line;

@@ -2,7 +2,8 @@
 // [--trace FILE.csv] [--json]`: the study's experiments on the physics bench
 // (host/physics/swap_suite.hpp). Without --speedup: the raw tape looped,
 // smoothed without kicks, smoothed with kicks and the speed-up sweep, each
-// over the suite; with --speedup A only condition 3 (smoothing + kicks) at A.
+// over the suite; with --speedup A only condition 3 (smoothing + kicks) at A
+// (--ablate-kicks adds the same without kicks: what the kicks are worth at A).
 
 #include <algorithm>
 #include <cstdio>
@@ -31,6 +32,7 @@ struct SwapBenchOptions {
   std::string tape;
   std::string robot = "config/gifu_hand.yaml";
   double speedup = 0.0;  // 0: the whole study
+  bool ablate_kicks = false;
   double seconds = 60.0;
   int suite = 14;
   bool nominal = false;
@@ -114,6 +116,12 @@ int run(const SwapBenchOptions& o) {
     conditions = o.speedup > 0.0
                      ? std::vector<physics::TapeCondition>{physics::preparedCondition(o.speedup)}
                      : physics::studyConditions(o.alphas);
+    if (o.speedup > 0.0 && o.ablate_kicks) {
+      physics::TapeCondition no_kicks = physics::preparedCondition(o.speedup);
+      no_kicks.name += "_no_kicks";
+      no_kicks.prepare.kicks = false;
+      conditions.push_back(no_kicks);
+    }
     suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-bench: " << e.what() << "\n";
@@ -188,8 +196,8 @@ int run(const SwapBenchOptions& o) {
       const std::string name = c.at("condition");
       // smooth_kicks is the sweep's alpha = 1 (the same preparation).
       const bool at_one = name == "smooth_kicks";
-      if (name.rfind("speedup_", 0) != 0 && !at_one) {
-        continue;
+      if ((name.rfind("speedup_", 0) != 0 && !at_one) || name.ends_with("_no_kicks")) {
+        continue;  // the sweep's points only
       }
       const double alpha = at_one ? 1.0 : std::stod(name.substr(8));
       if (at_one && std::find(o.alphas.begin(), o.alphas.end(), 1.0) != o.alphas.end()) {
@@ -227,9 +235,14 @@ const CommandRegistration kRegistration{
       sub.add_option("tape", o->tape, "recording CSV of the swap (a 30 Hz operator-like tape)")
           ->required();
       sub.add_option("--robot", o->robot, "robot description with physics:")->capture_default_str();
-      sub.add_option("--speedup", o->speedup,
-                     "run only condition 3 (smoothing + kicks) at this speed-up alpha")
-          ->check(CLI::Range(0.05, 20.0));
+      auto* speedup_option =
+          sub.add_option("--speedup", o->speedup,
+                         "run only condition 3 (smoothing + kicks) at this speed-up alpha")
+              ->check(CLI::Range(0.05, 20.0));
+      sub.add_flag("--ablate-kicks", o->ablate_kicks,
+                   "with --speedup: also run the same preparation without kicks "
+                   "(speedup_A_no_kicks), the kick ablation at that speed")
+          ->needs(speedup_option);
       sub.add_option("--seconds", o->seconds, "simulated seconds per run")
           ->capture_default_str()
           ->check(CLI::Range(0.5, 3600.0));

@@ -108,6 +108,19 @@ TEST_F(PhysicsCli, SwapBenchShortFormJsonAndTrace) {
   EXPECT_GT(std::hypot(v[0] - v[3], v[1] - v[4], v[2] - v[5]), 0.024);
 }
 
+TEST_F(PhysicsCli, SwapBenchAblatesTheKicksAtASpeedUp) {
+  ASSERT_EQ(run("synth-demo -o " + path("demo.csv")).status, 0);
+  const CommandResult r = run("swap-bench " + path("demo.csv") +
+                              " --speedup 2.5 --ablate-kicks --nominal --seconds 2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("conditions").size(), 2U);
+  EXPECT_EQ(j.at("conditions").at(0).at("condition"), "speedup_2.5");
+  EXPECT_EQ(j.at("conditions").at(1).at("condition"), "speedup_2.5_no_kicks");
+  EXPECT_EQ(run("swap-bench " + path("demo.csv") + " --ablate-kicks --nominal --seconds 2").status,
+            2);  // needs --speedup
+}
+
 TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {
   const std::string tape =
       std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;

@@ -59,7 +59,11 @@ int runRecord(const RecordOptions& o) {
   // the wake-up jitter of the RT thread).
   const double period_s =
       status->period_ns > 0 ? static_cast<double>(status->period_ns) * 1e-9 : 0.0;
-  host::GridResampler grid(o.rate_hz);
+  // A setpoint holds until the next (a kick stays one step); the reference
+  // and the measured angle move between cycles.
+  host::GridResampler grid(o.rate_hz, o.signal == "setpoint"
+                                          ? host::GridResampler::Between::kHold
+                                          : host::GridResampler::Between::kInterpolate);
   bool started = false;
   std::uint64_t first_cycle = 0;
   std::int64_t first_ns = 0;
@@ -153,8 +157,8 @@ const CommandRegistration kRegistration{
           ->required()
           ->check(CLI::PositiveNumber);
       sub.add_option("--rate", o->rate_hz,
-                     "samples on the exact grid k / rate, interpolated (default: every state "
-                     "sample)")
+                     "samples on the exact grid k / rate: the setpoint in force at each, the "
+                     "reference or measured angle interpolated (default: every state sample)")
           ->check(CLI::Range(0.1, 100000.0));
       sub.add_option("--signal", o->signal,
                      "setpoint: the desired angles streamed (a motor tape); reference: after the "

@@ -18,6 +18,8 @@ void GridResampler::add(double t_s, const std::vector<double>& values) {
       }
       if (!have_last_ || t_k >= t_s - 1e-12) {
         rows_.push_back(values);
+      } else if (between_ == Between::kHold) {
+        rows_.push_back(last_);
       } else {
         const double w = (t_k - last_t_) / (t_s - last_t_);
         std::vector<double> row(values.size());

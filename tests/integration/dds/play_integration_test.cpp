@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "dds_fixture.hpp"
+#include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::test {
@@ -68,6 +69,12 @@ class PlayFixture : public DdsFixture {
     ChildProcess p(argv, logPath(name));
     const auto rc = p.wait(std::chrono::seconds(30));
     return rc.value_or(-1);
+  }
+
+  /// The controller's status as `skillsynth status` prints it (owner, writers).
+  std::string controllerText() {
+    const auto s = waitStatus([](const dds::Status&) { return true; }, std::chrono::seconds(5));
+    return s ? "\ncontroller status:\n" + dds::statusToText(*s) : "\nno controller status\n";
   }
 
   std::uint64_t setpointsReceived() {
@@ -264,9 +271,15 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   // not followed (exit 1); after an enable it owns the stream and plays.
   // (A new writer's samples are also not the latched owner's: rejected.)
   ASSERT_EQ(play("play_held", {fast}), 1) << slurp(logPath("play_held"));
-  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  // Judged in HOLD, so it opens the stream (an enable in ENABLED is
+  // acknowledged as already there and keeps the owner).
+  const dds::CommandResult reenable = command(skillsynth_proto_COMMAND_ENABLE);
+  ASSERT_TRUE(reenable.acknowledged);
+  ASSERT_TRUE(reenable.accepted) << reenable.reason;
+  EXPECT_EQ(reenable.judged_in_state, skillsynth_proto_SAFETY_STATE_HOLD);
   const std::size_t before = states().size();
-  ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast"));
+  // On failure the controller's owner and per-writer table say whose stream won.
+  ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast")) << controllerText();
   const std::string play_log = slurp(logPath("play_fast"));
   const auto playj = nlohmann::json::parse(play_log.substr(play_log.rfind("\n{") + 1));
   EXPECT_GT(playj["tracking_samples"].get<int>(), 100);

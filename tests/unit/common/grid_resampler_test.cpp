@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace skillsynth::host {
@@ -27,6 +28,37 @@ TEST(GridResampler, ExactGridFromJitteryArrivals) {
   }
   const double span = grid.times().back() - grid.times().front();
   EXPECT_DOUBLE_EQ(static_cast<double>(grid.times().size() - 1) / span, 30.0);
+}
+
+// A setpoint stream at 30 Hz seen in 500 Hz state samples: each grid sample
+// holds the setpoint in force, so a step comes out whole on one sample
+// wherever the grid falls between the two cycles around it. Interpolated, the
+// same arrivals split it.
+TEST(GridResampler, HeldStepsStayWhole) {
+  const auto setpoint = [](double t) { return t >= 0.1 ? 8.0 : 0.0; };  // the kick
+  for (const double offset_s : {0.0, 0.0005, 0.001, 0.0015}) {
+    GridResampler held(30.0, GridResampler::Between::kHold);
+    GridResampler lerp(30.0);
+    for (int c = 0; c <= 100; ++c) {
+      const double t = offset_s + c * 0.002;
+      held.add(t, {setpoint(t)});
+      lerp.add(t, {setpoint(t)});
+    }
+    ASSERT_EQ(held.times().size(), lerp.times().size());
+    double largest_held = 0.0;
+    double largest_lerp = 0.0;
+    for (std::size_t k = 1; k < held.rows().size(); ++k) {
+      largest_held = std::max(largest_held, held.rows()[k][0] - held.rows()[k - 1][0]);
+      largest_lerp = std::max(largest_lerp, lerp.rows()[k][0] - lerp.rows()[k - 1][0]);
+      // Each held sample is a value the stream had at or before t_k.
+      EXPECT_TRUE(held.rows()[k][0] == 0.0 || held.rows()[k][0] == 8.0);
+    }
+    EXPECT_EQ(largest_held, 8.0) << "offset " << offset_s;
+    // Grid time 3/30 = 0.1 s lies between two cycles unless a cycle lands on it.
+    if (offset_s != 0.0) {
+      EXPECT_LT(largest_lerp, 8.0) << "offset " << offset_s;
+    }
+  }
 }
 
 TEST(GridResampler, WithoutARateEverySamplePasses) {

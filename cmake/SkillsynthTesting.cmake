@@ -40,6 +40,29 @@ function(skillsynth_add_gtest name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# SKILLSYNTH_TESTS_BUILD_CLI (default ON): the process tests depend on the
+# host program `skillsynth` they spawn. The ThreadSanitizer checker turns it
+# off and points SKILLSYNTH_TEST_CLI (environment, read by the DDS fixture) at
+# the ci build's program: TSan is about the RT process and the threaded
+# libraries (their own unit tests cover host/dds, teleop and the console), and
+# compiling the whole host CLI (learning, physics, kinematics) a third time
+# cost more than the rest of the TSan build.
+option(SKILLSYNTH_TESTS_BUILD_CLI "process tests build the skillsynth host program they spawn" ON)
+
+# skillsynth_test_spawns(<test> <program>...)
+# The test runs these programs as processes: build them first (the host
+# program `skillsynth` only with SKILLSYNTH_TESTS_BUILD_CLI).
+function(skillsynth_test_spawns name)
+  foreach(program ${ARGN})
+    if(program STREQUAL "skillsynth" AND NOT SKILLSYNTH_TESTS_BUILD_CLI)
+      continue()
+    endif()
+    if(TARGET ${program})
+      add_dependencies(${name} ${program})
+    endif()
+  endforeach()
+endfunction()
+
 # skillsynth_add_benchmark(<name> SOURCES <src...> LIBS <lib...>)
 # A Google Benchmark program under tests/perf. ctest runs it once, briefly,
 # under the label `perf` so it cannot rot; the figures come from running it by

@@ -12,19 +12,15 @@ skillsynth_add_gtest(dds_flood_test LABEL integration THREADS TIMEOUT 120 SERIAL
 target_include_directories(dds_flood_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dds_flood_test PRIVATE SKILLSYNTH_DDS_FLOOD_TEST=1)
 # The tests spawn these binaries.
-if(TARGET skillsynth-rt)
-  add_dependencies(dds_integration_test skillsynth-rt skillsynth)
-  add_dependencies(dds_flood_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(dds_integration_test skillsynth-rt skillsynth)
+skillsynth_test_spawns(dds_flood_test skillsynth-rt skillsynth)
 
 # `skillsynth play` against skillsynth-rt (issue 9): refusals, --hold-missing, stops.
 skillsynth_add_gtest(play_integration_test LABEL integration THREADS TIMEOUT 180
   SOURCES play_integration_test.cpp
   LIBS skillsynth_host_dds skillsynth_host_common skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(play_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-if(TARGET skillsynth-rt)
-  add_dependencies(play_integration_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(play_integration_test skillsynth-rt skillsynth)
 
 # DDS Security (issue 18): a test PKI made by toolchain/security/make-pki into
 # a temporary directory, the controller with --security, attackers as
@@ -36,10 +32,7 @@ skillsynth_add_gtest(dds_security_test LABEL integration THREADS TIMEOUT 300
   SOURCES security_test.cpp
   LIBS skillsynth_host_dds skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(dds_security_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(dds_security_test dds_secure_peer)
-if(TARGET skillsynth-rt)
-  add_dependencies(dds_security_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(dds_security_test dds_secure_peer skillsynth-rt skillsynth)
 # The secure flood (100 000 setpoints/s from a host without certificate and
 # from a permitted non-owner) loads both cores: alone, like dds_flood_test.
 skillsynth_add_gtest(dds_security_flood_test LABEL integration THREADS TIMEOUT 180 SERIAL
@@ -47,7 +40,4 @@ skillsynth_add_gtest(dds_security_flood_test LABEL integration THREADS TIMEOUT 1
   LIBS skillsynth_host_dds skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(dds_security_flood_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dds_security_flood_test PRIVATE SKILLSYNTH_DDS_SECURITY_FLOOD_TEST=1)
-add_dependencies(dds_security_flood_test dds_secure_peer)
-if(TARGET skillsynth-rt)
-  add_dependencies(dds_security_flood_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(dds_security_flood_test dds_secure_peer skillsynth-rt skillsynth)

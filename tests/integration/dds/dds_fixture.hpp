@@ -49,6 +49,13 @@ inline std::string binaryDir() {
   return exe.parent_path().parent_path().parent_path().parent_path().string();
 }
 
+/// The host program the tests spawn: SKILLSYNTH_TEST_CLI (the TSan checker
+/// runs the ci build's, cmake/SkillsynthTesting.cmake says why), or else this
+/// build's.
+inline std::string hostCli() {
+  return envOr("SKILLSYNTH_TEST_CLI", binaryDir() + "/host/cli/skillsynth");
+}
+
 class DdsFixture : public ::testing::Test {
  protected:
   /// Each test passes its own domain id, so parallel ctest runs never meet.
@@ -66,7 +73,7 @@ class DdsFixture : public ::testing::Test {
     }
     config_ = hal::loadRobotConfig(robot_file);
     rt_binary_ = binary_dir_ + "/rt/app/skillsynth-rt";
-    cli_binary_ = binary_dir_ + "/host/cli/skillsynth";
+    cli_binary_ = hostCli();
     ASSERT_TRUE(std::filesystem::exists(rt_binary_)) << rt_binary_ << " not built";
     ASSERT_TRUE(std::filesystem::exists(cli_binary_)) << cli_binary_ << " not built";
 

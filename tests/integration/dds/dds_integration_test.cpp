@@ -332,7 +332,7 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
       "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   ChildProcess status(
-      {binary_dir_ + "/host/cli/skillsynth", "status", "--domain", "116", "--timeout", "0.5"},
+      {hostCli(), "status", "--domain", "116", "--timeout", "0.5"},
       logPath("status"));
   const auto rc = status.wait(std::chrono::seconds(20));
   ASSERT_TRUE(rc.has_value());

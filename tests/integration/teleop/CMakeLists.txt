@@ -4,9 +4,7 @@ skillsynth_add_gtest(teleop_integration_test LABEL integration THREADS TIMEOUT 1
   SOURCES teleop_integration_test.cpp
   LIBS skillsynth_host_dds skillsynth_host_common skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(teleop_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dds)
-if(TARGET skillsynth-rt)
-  add_dependencies(teleop_integration_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(teleop_integration_test skillsynth-rt skillsynth)
 
 # `calibrate --capture --auto` against `mocap-operator` (a synthetic operator
 # mimicking the commanded postures with a known map), commanding the real
@@ -17,6 +15,4 @@ skillsynth_add_gtest(calibrate_capture_test LABEL integration THREADS TIMEOUT 12
   LIBS skillsynth_host_dds skillsynth_host_common skillsynth_host_teleop skillsynth_host_calib
        skillsynth_host_kinematics skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(calibrate_capture_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dds)
-if(TARGET skillsynth-rt)
-  add_dependencies(calibrate_capture_test skillsynth-rt skillsynth)
-endif()
+skillsynth_test_spawns(calibrate_capture_test skillsynth-rt skillsynth)

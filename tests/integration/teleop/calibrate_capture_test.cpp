@@ -54,7 +54,7 @@ class CaptureFixture : public DdsFixture {
   void withoutController() {
     source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
     binary_dir_ = binaryDir();
-    cli_binary_ = binary_dir_ + "/host/cli/skillsynth";
+    cli_binary_ = hostCli();
     ASSERT_TRUE(std::filesystem::exists(cli_binary_)) << cli_binary_ << " not built";
   }
   /// The mock with the description's 0.2 s setpoint watchdog widened to

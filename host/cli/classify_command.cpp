@@ -192,7 +192,7 @@ int runLabelling(const ClassifyCliOptions& o) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(host::locate(o.segments, 0, "run " + std::to_string(r) + ": " + e.what()));
     }
-    const learn::MocapRecording rec = learn::readMocapTsv(source);
+    const host::MocapRecording rec = host::readMocapTsv(source);
     const Eigen::MatrixXd track = learn::bodyFrameTrack(rec, fo);
     for (const auto& [first, last] : segs) {
       const auto m = learn::nearestNeighbour(

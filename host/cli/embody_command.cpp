@@ -16,7 +16,7 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"
 #include "skillsynth/host/learn/embodiment_plot.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/learn/hand_pose_trajectory.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::cli {
@@ -46,7 +46,7 @@ struct EmbodyCliOptions {
 learn::PoseTrajectory readSegment(const EmbodyCliOptions& o, bool& has_orientation) {
   const bool tsv = o.segment.size() > 4 && o.segment.substr(o.segment.size() - 4) == ".tsv";
   if (tsv) {
-    const auto rec = learn::readMocapTsv(o.segment);
+    const auto rec = host::readMocapTsv(o.segment);
     int first = rec.frames.front();
     int last = rec.frames.back();
     if (!o.frames.empty()) {

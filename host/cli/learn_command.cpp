@@ -27,8 +27,8 @@
 #include "skillsynth/host/learn/dtw.hpp"
 #include "skillsynth/host/learn/embodiment.hpp"
 #include "skillsynth/host/learn/embodiment_plot.hpp"
+#include "skillsynth/host/learn/hand_pose_trajectory.hpp"
 #include "skillsynth/host/learn/manual_segmentation.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::cli {
@@ -107,7 +107,7 @@ int run(const LearnCliOptions& o) {
   }
   fs::create_directories(o.output);
   // Recordings and their segments.
-  std::map<std::string, learn::MocapRecording> recordings;
+  std::map<std::string, host::MocapRecording> recordings;
   std::vector<Segment> segments;
   for (const auto& path : runs) {
     const std::string stem = path.stem().string();
@@ -118,7 +118,7 @@ int run(const LearnCliOptions& o) {
                    "`classify` cut and label a recording automatically)\n";
       continue;
     }
-    recordings.emplace(stem, learn::readMocapTsv(path.string()));
+    recordings.emplace(stem, host::readMocapTsv(path.string()));
     int index = 0;
     for (const auto& s : learn::readManualSegmentation(seg_path.string())) {
       Segment seg;

@@ -82,7 +82,7 @@ int run(const SegmentCliOptions& o) {
   learn::ChangePointScore inner_total;
   double seconds = 0.0;
   for (const auto& file : o.files) {
-    const learn::MocapRecording rec = learn::readMocapTsv(file);
+    const host::MocapRecording rec = host::readMocapTsv(file);
     const learn::Demonstration demo = learn::makeDemonstration(rec, dopt);
     std::vector<int> manual;
     if (o.score || !o.plot.empty()) {

@@ -1,7 +1,8 @@
-# skillsynth_host_common: input errors, the recording CSV format (atomic output files: skillsynth_base).
+# skillsynth_host_common: input errors, the recording CSV format, Qualisys TSV (atomic output files: skillsynth_base).
 add_library(skillsynth_host_common STATIC
   src/gnuplot_png.cpp
   src/grid_resampler.cpp
+  src/mocap_tsv.cpp
   src/recording.cpp
   src/streaming_file.cpp
 )

@@ -16,7 +16,7 @@ add_library(skillsynth_host_learn STATIC
   src/embodiment_target.cpp
   src/manual_segmentation.cpp
   src/marker_frame.cpp
-  src/mocap_tsv.cpp
+  src/hand_pose_trajectory.cpp
   src/nearest_neighbour.cpp
   src/segment_evidence.cpp
   src/segment_features.cpp

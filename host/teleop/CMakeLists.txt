@@ -17,7 +17,7 @@ add_library(skillsynth_host_teleop STATIC
 )
 target_include_directories(skillsynth_host_teleop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_host_teleop PUBLIC skillsynth_host_common skillsynth_host_calib
-                      skillsynth_host_kinematics skillsynth_host_learn skillsynth_base
+                      skillsynth_host_kinematics skillsynth_base
                       nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE yaml-cpp)
 skillsynth_target(skillsynth_host_teleop)

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "skillsynth/host/input_error.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/mocap_tsv.hpp"
 
 namespace skillsynth::host::teleop {
 
@@ -174,7 +174,7 @@ MarkerTake readMarkerTake(const std::string& path) {
   if (endsWith(path, ".csv")) {
     return readFingertipCsv(path);
   }
-  const learn::MocapRecording rec = learn::readMocapTsv(path);
+  const host::MocapRecording rec = host::readMocapTsv(path);
   MarkerTake take;
   take.source = path;
   take.frequency_hz = rec.frequency_hz;

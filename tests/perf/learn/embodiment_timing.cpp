@@ -20,8 +20,9 @@
 #include <vector>
 
 #include "skillsynth/host/learn/embodiment.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/learn/hand_pose_trajectory.hpp"
 
+namespace host = skillsynth::host;
 namespace learn = skillsynth::host::learn;
 
 namespace {
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   const char* src = std::getenv("SKILLSYNTH_SOURCE_DIR");
   const std::string root = src != nullptr ? src : ".";
   const std::string data = root + "/tests/data/pick_and_place_mocap/subject1_run1";
-  const auto rec = learn::readMocapTsv(data + ".tsv");
+  const auto rec = host::readMocapTsv(data + ".tsv");
   std::ifstream seg_file(data + "_manually_segmented.json");
   const auto segments = nlohmann::json::parse(seg_file);
   nlohmann::json out;

@@ -20,10 +20,11 @@
 #include <vector>
 
 #include "skillsynth/host/learn/demonstration.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/learn/vmci.hpp"
 #include "skillsynth/host/learn/vmci_preprocessing.hpp"
+#include "skillsynth/host/mocap_tsv.hpp"
 
+namespace host = skillsynth::host;
 namespace learn = skillsynth::host::learn;
 
 namespace {
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
               "cpu_med_ms", "wall_med_ms");
   double total_cpu = 0.0;
   for (const auto& file : files) {
-    const learn::Demonstration d = learn::makeDemonstration(learn::readMocapTsv(file));
+    const learn::Demonstration d = learn::makeDemonstration(host::readMocapTsv(file));
     std::vector<double> cpu;
     std::vector<double> wall;
     std::size_t borders = 0;

@@ -13,7 +13,7 @@
 
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/capsule_model.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/learn/hand_pose_trajectory.hpp"
 
 namespace skillsynth::host::learn {
 namespace {

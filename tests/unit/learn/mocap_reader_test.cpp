@@ -13,7 +13,7 @@
 #include "skillsynth/host/learn/demonstration.hpp"
 #include "skillsynth/host/learn/manual_segmentation.hpp"
 #include "skillsynth/host/learn/marker_frame.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/mocap_tsv.hpp"
 
 namespace skillsynth::host::learn {
 namespace {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -12,12 +13,12 @@
 
 #include "skillsynth/host/learn/change_point_score.hpp"
 #include "skillsynth/host/learn/demonstration.hpp"
-#include "skillsynth/host/learn/mocap_tsv.hpp"
 #include "skillsynth/host/learn/mt_uniform.hpp"
 #include "skillsynth/host/learn/segment_evidence.hpp"
 #include "skillsynth/host/learn/speed_minima.hpp"
 #include "skillsynth/host/learn/vmci.hpp"
 #include "skillsynth/host/learn/vmci_preprocessing.hpp"
+#include "skillsynth/host/mocap_tsv.hpp"
 
 namespace skillsynth::host::learn {
 namespace {

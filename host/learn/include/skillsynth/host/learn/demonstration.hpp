@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "skillsynth/host/learn/mocap_tsv.hpp"
+#include "skillsynth/host/mocap_tsv.hpp"
 
 namespace skillsynth::host::learn {
 

@@ -2,7 +2,7 @@
 // A recorded mocap take as the replay source streams it: per frame the frame
 // number, the capture time and every marker's position (mm, NaN when the
 // cameras lost it). Read from a Qualisys TSV export (the project's reader,
-// learn/mocap_tsv.hpp) or from a CSV of fingertip positions; marker ids are
+// host/mocap_tsv.hpp) or from a CSV of fingertip positions; marker ids are
 // the 1-based order of MARKER_NAMES (or of the CSV's columns), as the
 // labels' order in QTM's 3D parameters. Non-RT host code.
 

@@ -7,15 +7,14 @@
 // frame is exported as `null` or an empty field (QTM's TSV export), or as
 // 0.000 0.000 0.000 (older QTM exports): such a sample is marked missing and
 // its position is NaN, never a real zero; callers fill or refuse it
-// (markerTrack). Non-RT host code.
+// (markerTrack). Read by the learning pipeline (segmentation, embodiment) and
+// by teleop's replay source. Non-RT host code.
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "skillsynth/host/learn/embodiment_map.hpp"
-
-namespace skillsynth::host::learn {
+namespace skillsynth::host {
 
 struct MocapRecording {
   std::string source;
@@ -45,12 +44,4 @@ struct MocapRecording {
 [[nodiscard]] Eigen::MatrixXd markerTrack(const MocapRecording& recording, const std::string& name,
                                           int max_gap_samples = 0);
 
-/// The hand's pose trajectory over frames [first_frame, last_frame]: position
-/// the centroid of the markers `Hand top`, `Hand left`, `Hand right`;
-/// orientation x from left to right, z normal to the plane of the three
-/// markers (towards the back of the hand: x cross (top - mid(left, right))),
-/// y = z cross x. Times start at 0. A missing hand sample throws InputError.
-[[nodiscard]] PoseTrajectory handPoseTrajectory(const MocapRecording& recording, int first_frame,
-                                                int last_frame);
-
-}  // namespace skillsynth::host::learn
+}  // namespace skillsynth::host

@@ -13,6 +13,12 @@ include(GoogleTest)
 # learning, trajectories) are left to the AddressSanitizer checker: TSan would
 # only make them slower. Not a second ctest label: gtest_discover_tests (CMake
 # 3.25) splits a label list into separate property arguments.
+# SKILLSYNTH_TEST_TIMEOUT_SCALE: every test's ctest timeout times this. The
+# sanitizer presets set 3: Eigen-heavy tests at -O1 with ASan run 20-40x
+# slower than at -O2 (the iiwa 7 embodiment test: 4 s in ci, over 120 s under
+# ASan at load 7), which is time, not a finding.
+set(SKILLSYNTH_TEST_TIMEOUT_SCALE 1 CACHE STRING "multiplies every test's timeout")
+
 function(skillsynth_add_gtest name)
   cmake_parse_arguments(ARG "SERIAL;THREADS" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   set(_serial)
@@ -28,6 +34,7 @@ function(skillsynth_add_gtest name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
+  math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${SKILLSYNTH_TEST_TIMEOUT_SCALE}")
   add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/test_environment.cpp)
   target_compile_definitions(${name} PRIVATE
     SKILLSYNTH_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SKILLSYNTH_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -109,7 +109,9 @@ TEST(ControllerAllocationTest, NoAllocationInAnyStateOrTransition) {
 TEST(ControllerAllocationTest, TheCounterCounts) {
   g_allocations = 0;
   g_armed = true;
-  auto* p = new int(3);
+  // Through a volatile pointer: a new/delete pair whose pointer goes nowhere
+  // may be elided (C++14), and the TSan build's -O1 did elide it.
+  int* volatile p = new int(3);
   delete p;
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 2);

@@ -139,7 +139,11 @@ struct DdsComms::Impl {
   void createEntities();
   void run() noexcept;
   void runSetpointThread() noexcept;
-  void takeSetpoints() noexcept;
+  /// `reader`: the setpoint reader's handle, passed in rather than read from
+  /// setpoint_reader, so a listener call never touches the Entity that
+  /// stop() resets (its deletion waits for the call, but inside Cyclone,
+  /// where ThreadSanitizer cannot see it).
+  void takeSetpoints(dds_entity_t reader) noexcept;
   void takeCommands() noexcept;
   void drainStates() noexcept;
   void maybePublishStatus(std::int64_t now_ns) noexcept;
@@ -246,8 +250,8 @@ void DdsComms::Impl::createEntities() {
       // Called on Cyclone's delivery thread for each sample that passed the
       // topic filter; takeSetpoints is bounded and allocation-free.
       listener = dds_create_listener(this);
-      dds_lset_data_available(listener, [](dds_entity_t, void* arg) {
-        static_cast<DdsComms::Impl*>(arg)->takeSetpoints();
+      dds_lset_data_available(listener, [](dds_entity_t reader, void* arg) {
+        static_cast<DdsComms::Impl*>(arg)->takeSetpoints(reader);
       });
     }
     setpoint_reader = Entity(dds_create_reader(pp, setpoint_topic, qos.get(), listener),
@@ -310,7 +314,7 @@ void DdsComms::Impl::run() noexcept {
     // Take unconditionally: cheap when empty, and no trigger can be missed.
     followLoop();
     if (options.setpoint_take == SetpointTake::kCommsThread) {
-      takeSetpoints();
+      takeSetpoints(setpoint_reader.get());
     }
     takeCommands();
     drainStates();
@@ -332,7 +336,7 @@ void DdsComms::Impl::runSetpointThread() noexcept {
     std::array<dds_attach_t, 2> triggered{};
     (void)dds_waitset_wait(setpoint_waitset.get(), triggered.data(), triggered.size(),
                            DDS_INFINITY);
-    takeSetpoints();
+    takeSetpoints(setpoint_reader.get());
   }
 }
 
@@ -367,15 +371,14 @@ void DdsComms::Impl::followLoop() noexcept {
   seen_loop_results = loop.total;
 }
 
-void DdsComms::Impl::takeSetpoints() noexcept {
+void DdsComms::Impl::takeSetpoints(dds_entity_t reader) noexcept {
   for (std::size_t take = 0; take < kTakesPerWake; ++take) {
     std::array<void*, kTakeBatch> ptrs{};
     std::array<dds_sample_info_t, kTakeBatch> infos{};
     for (std::size_t i = 0; i < kTakeBatch; ++i) {
       ptrs[i] = &setpoint_buf[i];
     }
-    const dds_return_t n =
-        dds_take(setpoint_reader.get(), ptrs.data(), infos.data(), kTakeBatch, kTakeBatch);
+    const dds_return_t n = dds_take(reader, ptrs.data(), infos.data(), kTakeBatch, kTakeBatch);
     if (n <= 0) {
       return;
     }

@@ -19,6 +19,7 @@
 // Measured, never asserted. docs/latency.md.
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -32,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -71,7 +73,8 @@ constexpr const char* kUsage =
     "ddsperf ping/pong (listener) in the same round. Set CYCLONEDDS_URI (default:\n"
     "the project's config/dds/loopback.xml). Pin it with taskset (its children\n"
     "and ddsperf inherit the mask).\n"
-    "  --variants LIST  comma-separated (default all; --list prints them)\n"
+    "  --variants LIST  comma-separated (default all but shm, which needs iox-roudi\n"
+    "                   running; --list prints them)\n"
     "  --count N        samples measured per variant (default 2000)\n"
     "  --rate HZ        publish rate, also ddsperf's ping rate (default 500)\n"
     "  --rounds N       rounds; figures are medians over rounds (default 1)\n"
@@ -98,6 +101,7 @@ struct Variant {
   bool loan = false;        // dds_take with loaned samples (Cyclone's buffers)
   bool host_writer = true;  // host::dds::Domain + Writer, vs a bare participant + dds_write
   std::size_t payload = 0;  // opaque types: octets of payload (0: JointSetpoint's size)
+  bool shm = false;         // Cyclone's iceoryx transport (needs iox-roudi running)
 };
 
 std::vector<Variant> allVariants() {
@@ -197,6 +201,14 @@ std::vector<Variant> allVariants() {
   }
   {
     Variant x;
+    x.name = "shm";
+    x.change = "as no-deadline (iceoryx refuses a deadline), over iceoryx shared memory";
+    x.deadline = false;
+    x.shm = true;
+    v.push_back(x);
+  }
+  {
+    Variant x;
     x.name = "ddsperf-like";
     x.change = "all at once: KS shape, reliable, depth 1, no deadline, no filter/gate, bare write";
     x.type = Type::kOpaqueKeyed;
@@ -286,6 +298,22 @@ void fillSetpoint(skillsynth_proto_JointSetpoint& sp, std::uint64_t seq, std::in
   }
 }
 
+/// For a shared-memory variant: this process's domain, the project's
+/// configuration plus Cyclone's SharedMemory switch (0.10.2 also wants
+/// volatile or transient-local, KEEP_LAST, no deadline, automatic liveliness,
+/// ignore-local none on both ends, else it falls back to the network).
+Entity shmDomain(const Variant& v, std::uint32_t domain) {
+  if (!v.shm) {
+    return {};
+  }
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  std::string config = uri != nullptr ? std::string(uri) + "," : std::string();
+  config +=
+      "<CycloneDDS><Domain Id=\"any\"><SharedMemory><Enable>true</Enable>"
+      "<LogLevel>warn</LogLevel></SharedMemory></Domain></CycloneDDS>";
+  return Entity(dds_create_domain(domain, config.c_str()), "dds_create_domain(SharedMemory)");
+}
+
 // ---------------------------------------------------------------- subscriber
 
 /// The subscriber's per-sample stamps (ns after the publish stamp).
@@ -300,6 +328,7 @@ struct Sub {
   std::atomic<std::int64_t> filter_stamp{0};  // the stamp of the sample the filter saw
   std::atomic<std::int64_t> filter_ns{0};     // and when
   std::int64_t wake_ns = 0;
+  std::array<char, 16> taker{};  // the name of the thread that took (recvUC, shm monitor, ...)
   Stages st;
   std::size_t wanted = 0;
   std::size_t seen = 0;
@@ -365,6 +394,9 @@ void takeAll(Sub& s) {
       return;
     }
     const std::int64_t taken = monotonicNs();
+    if (s.taker[0] == '\0') {
+      (void)pthread_getname_np(pthread_self(), s.taker.data(), s.taker.size());
+    }
     if (info.valid_data) {
       const skillsynth_proto_JointSetpoint* sp = nullptr;
       const std::int64_t stamp = stampOf(s, ptr, &sp);
@@ -422,6 +454,7 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
   auto s = std::make_unique<Sub>();
   s->v = v;
   s->wanted = count;
+  const Entity shm = shmDomain(v, domain);
   const Entity pp(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
   const dds_entity_t topic = checkDds(
       dds_create_topic(pp.get(), descriptorOf(v.type), "ablation", nullptr, nullptr), "topic");
@@ -481,7 +514,8 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
            {"take", fig(s->st.take)},
            {"gate", fig(s->st.gate)},
            {"rejected", std::count(s->st.gate.begin(), s->st.gate.end(), -1)},
-           {"security_loaded", securityLoaded()}};
+           {"security_loaded", securityLoaded()},
+           {"taker_thread", std::string(s->taker.data())}};
   std::printf("%s\n", out.dump().c_str());
   return s->st.take.size() >= count ? 0 : 1;
 }
@@ -552,6 +586,18 @@ int waitFor(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+/// Whether iceoryx's RouDi daemon runs on this machine.
+bool roudiRunning() {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream comm(entry.path() / "comm");
+    std::string name;
+    if (comm && std::getline(comm, name) && name == "iox-roudi") {
+      return true;
+    }
+  }
+  return false;
+}
+
 double load1() {
   std::ifstream f("/proc/loadavg");
   double l = 0.0;
@@ -562,7 +608,8 @@ double load1() {
 /// The publisher's samples, one type per variant.
 class Publisher {
  public:
-  Publisher(const Variant& v, std::uint32_t domain) : v_(v), payload_(payloadOf(v)) {
+  Publisher(const Variant& v, std::uint32_t domain)
+      : v_(v), payload_(payloadOf(v)), shm_(shmDomain(v, domain)) {
     const Qos qos(qosOf(v, false));
     if (v.host_writer && v.type == Type::kSetpoint) {
       // The host tools' own path: Domain (the shared participant and topics)
@@ -638,6 +685,7 @@ class Publisher {
  private:
   Variant v_;
   std::size_t payload_;
+  Entity shm_;  // before the participants: deleted after them
   std::optional<hd::Domain> domain_;
   Entity bare_;
   dds_entity_t pp_ = 0;
@@ -802,6 +850,8 @@ int runAll(const char* self, const Options& o) {
                    f["wake"]["p50_us"].get<double>(), f["filter"]["p50_us"].get<double>(),
                    f["gate"]["p50_us"].get<double>(), f.value("ratio", 0.0),
                    f["load"][0].get<double>());
+      std::fprintf(stderr, "round %d: %-18s taken on thread '%s'\n", r, v.name.c_str(),
+                   f.value("taker_thread", std::string()).c_str());
       if (f.value("security_loaded", false)) {
         std::fprintf(stderr, "setpoint_ablation: %s: the security plugins were loaded\n",
                      v.name.c_str());
@@ -966,7 +1016,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (names.empty()) {
-    o.variants = every;
+    // Not shm: it needs iox-roudi (Debian iceoryx), and without it Cyclone
+    // waits for it forever.
+    for (const auto& v : every) {
+      if (!v.shm) {
+        o.variants.push_back(v);
+      }
+    }
   } else {
     std::stringstream ss(names);
     std::string n;
@@ -977,6 +1033,13 @@ int main(int argc, char** argv) {
         return bad("--variants: unknown variant '" + n + "' (see --list)");
       }
       o.variants.push_back(*it);
+    }
+  }
+  for (const auto& v : o.variants) {
+    if (v.shm && role == "pub" && !roudiRunning()) {
+      std::fprintf(stderr,
+                   "setpoint_ablation: variant shm needs iox-roudi running (Debian iceoryx)\n");
+      return 2;
     }
   }
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {

@@ -78,7 +78,7 @@ constexpr const char* kUsage =
     "  --count N        samples measured per variant (default 2000)\n"
     "  --rate HZ        publish rate, also ddsperf's ping rate (default 500)\n"
     "  --rounds N       rounds; figures are medians over rounds (default 1)\n"
-    "  --domain N       DDS domain id of the runs (default random in 100..199)\n"
+    "  --domain N       DDS domain id of the runs, shm the next (default random in 100..199)\n"
     "  --no-ddsperf     skip the ddsperf reference (ratios are then not printed)\n"
     "  --markdown FILE  write the table as Markdown\n"
     "  --json FILE      write every figure as JSON\n"
@@ -302,16 +302,24 @@ void fillSetpoint(skillsynth_proto_JointSetpoint& sp, std::uint64_t seq, std::in
 /// configuration plus Cyclone's SharedMemory switch (0.10.2 also wants
 /// volatile or transient-local, KEEP_LAST, no deadline, automatic liveliness,
 /// ignore-local none on both ends, else it falls back to the network).
-Entity shmDomain(const Variant& v, std::uint32_t domain) {
+/// iceoryx registers a process with RouDi once: a second shared-memory
+/// domain in the same process waits for RouDi forever. So the publisher's is
+/// made once and kept, on a domain id of its own (domain + 1), which no
+/// network-only variant uses.
+dds_entity_t shmDomain(const Variant& v, std::uint32_t domain) {
   if (!v.shm) {
-    return {};
+    return 0;
   }
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  std::string config = uri != nullptr ? std::string(uri) + "," : std::string();
-  config +=
-      "<CycloneDDS><Domain Id=\"any\"><SharedMemory><Enable>true</Enable>"
-      "<LogLevel>warn</LogLevel></SharedMemory></Domain></CycloneDDS>";
-  return Entity(dds_create_domain(domain, config.c_str()), "dds_create_domain(SharedMemory)");
+  static dds_entity_t made = 0;
+  if (made == 0) {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    std::string config = uri != nullptr ? std::string(uri) + "," : std::string();
+    config +=
+        "<CycloneDDS><Domain Id=\"any\"><SharedMemory><Enable>true</Enable>"
+        "<LogLevel>warn</LogLevel></SharedMemory></Domain></CycloneDDS>";
+    made = checkDds(dds_create_domain(domain, config.c_str()), "dds_create_domain(SharedMemory)");
+  }
+  return made;
 }
 
 // ---------------------------------------------------------------- subscriber
@@ -454,7 +462,7 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
   auto s = std::make_unique<Sub>();
   s->v = v;
   s->wanted = count;
-  const Entity shm = shmDomain(v, domain);
+  (void)shmDomain(v, domain);
   const Entity pp(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
   const dds_entity_t topic = checkDds(
       dds_create_topic(pp.get(), descriptorOf(v.type), "ablation", nullptr, nullptr), "topic");
@@ -608,8 +616,8 @@ double load1() {
 /// The publisher's samples, one type per variant.
 class Publisher {
  public:
-  Publisher(const Variant& v, std::uint32_t domain)
-      : v_(v), payload_(payloadOf(v)), shm_(shmDomain(v, domain)) {
+  Publisher(const Variant& v, std::uint32_t domain) : v_(v), payload_(payloadOf(v)) {
+    (void)shmDomain(v, domain);
     const Qos qos(qosOf(v, false));
     if (v.host_writer && v.type == Type::kSetpoint) {
       // The host tools' own path: Domain (the shared participant and topics)
@@ -685,7 +693,6 @@ class Publisher {
  private:
   Variant v_;
   std::size_t payload_;
-  Entity shm_;  // before the participants: deleted after them
   std::optional<hd::Domain> domain_;
   Entity bare_;
   dds_entity_t pp_ = 0;
@@ -705,7 +712,11 @@ struct Options {
 };
 
 /// One variant's run: its figures as JSON (empty on failure).
-json runVariant(const char* self, const Options& o, const Variant& v) {
+json runVariant(const char* self, const Options& base, const Variant& v) {
+  Options o = base;
+  if (v.shm) {
+    o.domain = base.domain + 1;  // see shmDomain
+  }
   const double timeout_s = static_cast<double>(o.count + 200) / o.rate_hz + 10.0;
   Child sub =
       spawn({self, "--role", "sub", "--variants", v.name, "--domain", std::to_string(o.domain),
@@ -998,7 +1009,7 @@ int main(int argc, char** argv) {
       if (!(x = number(1, 100))) return bad("--rounds: 1..100");
       o.rounds = static_cast<int>(*x);
     } else if (a == "--domain") {
-      if (!(x = number(0, 232))) return bad("--domain: 0..232");
+      if (!(x = number(0, 231))) return bad("--domain: 0..231 (shm uses the next id)");
       o.domain = static_cast<std::uint32_t>(*x);
       domain_set = true;
     } else if (a == "--timeout") {

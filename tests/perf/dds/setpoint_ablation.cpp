@@ -844,7 +844,12 @@ int runAll(const char* self, const Options& o) {
           stderr, "round %d: ddsperf ping/pong listener one-way p50 %.1f p99 %.1f us (load %.2f)\n",
           r, got ? got->p50_us : -1.0, got ? got->p99_us : -1.0, l);
     }
-    for (const Variant& v : o.variants) {
+    // Each round starts at another row: the load drifts within a round, and
+    // a fixed order would charge the drift to the same rows every time.
+    const std::size_t shift =
+        (static_cast<std::size_t>(r - 1) * o.variants.size()) / static_cast<std::size_t>(o.rounds);
+    for (std::size_t k = 0; k < o.variants.size(); ++k) {
+      const Variant& v = o.variants[(k + shift) % o.variants.size()];
       json f = runVariant(self, o, v);
       if (f.is_null()) {
         continue;

@@ -11,28 +11,11 @@
 #include <string>
 
 #include "dds_fixture.hpp"
+#include "process_log.hpp"
 #include "skillsynth/hal/stored_offsets.hpp"
 
 namespace skillsynth::test {
 namespace {
-
-/// The last line of `path` that is a JSON object.
-nlohmann::json lastJson(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  nlohmann::json j;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.front() == '{') {
-      j = nlohmann::json::parse(line);
-    }
-  }
-  return j;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 TEST_F(DdsFixture, HomeReferencesTheUnreferencedMockAndOnlyThenEnableIsAccepted) {
   mock_referenced_ = false;

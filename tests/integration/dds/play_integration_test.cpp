@@ -12,18 +12,12 @@
 #include <sstream>
 
 #include "dds_fixture.hpp"
+#include "process_log.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::test {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class PlayFixture : public DdsFixture {
  protected:

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "dds_fixture.hpp"
+#include "process_log.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/proto/participant.hpp"
@@ -27,13 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr auto kWait = std::chrono::seconds(10);
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The test PKI, made once per test program: the main one (controller,
 /// operator, monitor), an operator of another CA, an operator whose

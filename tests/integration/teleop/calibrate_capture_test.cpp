@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "dds_fixture.hpp"
+#include "process_log.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
@@ -25,25 +26,6 @@
 
 namespace skillsynth::test {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json lastJson(const std::string& path) {
-  std::istringstream in(slurp(path));
-  std::string line;
-  nlohmann::json j;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.front() == '{') {
-      j = nlohmann::json::parse(line, nullptr, false);
-    }
-  }
-  return j;
-}
 
 const std::vector<std::string> kTips = {"--tip",    "thumb=4", "--tip",  "index=5", "--tip",
                                         "middle=6", "--tip",   "ring=7", "--base",  "1,2,3"};

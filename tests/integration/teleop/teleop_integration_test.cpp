@@ -12,30 +12,11 @@
 #include <sstream>
 
 #include "dds_fixture.hpp"
+#include "process_log.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::test {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The last line of a log that is a JSON object.
-nlohmann::json lastJson(const std::string& path) {
-  std::istringstream in(slurp(path));
-  std::string line;
-  nlohmann::json j;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.front() == '{') {
-      j = nlohmann::json::parse(line, nullptr, false);
-    }
-  }
-  return j;
-}
 
 class TeleopFixture : public DdsFixture {
  protected:

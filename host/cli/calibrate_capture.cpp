@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration_fit_json.hpp"
 #include "command_registry.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
@@ -426,7 +427,8 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
         why.precision(3);
         why << "posture " << k + 1 << " '" << posture.name << "': ";
         if (!last_frame || now - last_packet_ns > 1'000'000'000) {
-          why << "no marker packets for " << static_cast<double>(now - last_packet_ns) * 1e-9 << " s";
+          why << "no marker packets for " << static_cast<double>(now - last_packet_ns) * 1e-9
+              << " s";
         } else if (still.frames() < o.still.window_frames) {
           why << "the fingertips were not all seen for " << o.still.window_frames
               << " frames within " << o.timeout_s << " s (occluded:";
@@ -583,19 +585,9 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
          << "or raise --max-residual-mm)\n";
   }
   if (json) {
-    nlohmann::json j;
+    nlohmann::json j = calibrationFitJson(fit);
     j["result"] = good ? "done" : "bad_fit";
-    j["model"] = calib::modelName(fit.model);
-    j["m"] = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) {
-      j["m"].push_back({fit.m(r, 0), fit.m(r, 1), fit.m(r, 2), fit.m(r, 3)});
-    }
-    j["scale"] = fit.scale;
-    j["points"] = fit.residuals_mm.size();
     j["labels"] = pairs.labels;
-    j["residuals_mm"] = fit.residuals_mm;
-    j["rms_mm"] = fit.rms_mm;
-    j["max_mm"] = fit.max_mm;
     j["bad_pairs"] = bad;
     j["postures"] = posture_report;
     j["frames"] = frames;

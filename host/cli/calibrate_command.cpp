@@ -13,6 +13,7 @@
 #include <string>
 
 #include "calibrate_capture.hpp"
+#include "calibration_fit_json.hpp"
 #include "command_registry.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
@@ -82,17 +83,7 @@ int runFit(const CalibrateOptions& o) {
   }
   base::writeFileAtomically(o.output, calib::formatCalibrationYaml(fit, o.pairs));
   if (o.json) {
-    nlohmann::json j;
-    j["model"] = calib::modelName(fit.model);
-    j["m"] = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) {
-      j["m"].push_back({fit.m(r, 0), fit.m(r, 1), fit.m(r, 2), fit.m(r, 3)});
-    }
-    j["scale"] = fit.scale;
-    j["points"] = fit.residuals_mm.size();
-    j["rms_mm"] = fit.rms_mm;
-    j["max_mm"] = fit.max_mm;
-    j["residuals_mm"] = fit.residuals_mm;
+    nlohmann::json j = calibrationFitJson(fit);
     j["condition_h"] = fit.condition_h;
     j["warnings"] = fit.warnings;
     j["output"] = o.output;

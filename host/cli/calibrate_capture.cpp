@@ -28,6 +28,7 @@
 
 #include "calibration_fit_json.hpp"
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
@@ -240,11 +241,9 @@ void addCaptureOptions(CLI::App& sub, CaptureOptions& o) {
                "unattended: start each posture's hold after --settle instead of on Enter");
   sub.add_flag("--no-robot", o.no_robot,
                "do not command the robot (the operator knows the postures); no DDS");
-  sub.add_option("--robot", o.robot, "robot id (default: any controller)");
+  addRobotOption(sub, o.robot);
   sub.add_flag("--enable", o.enable, "send enable (needs --robot) before the first posture");
-  sub.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
-  sub.add_option("--security", o.security,
-                 "DDS Security: this host's folder from toolchain/security/make-pki");
+  addDomainOptions(sub, o.domain, o.security);
   sub.add_option("--wait", o.wait_s, "seconds to wait for the controller and the first packet")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 
@@ -115,10 +116,8 @@ const CommandRegistration kRegistration{
       sub.add_option("kind", o->kind, "enable, disable, hold, estop or reset")
           ->required()
           ->check(CLI::IsMember({"enable", "disable", "hold", "estop", "reset"}));
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot,
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot,
                      "robot id; required for enable and reset (default: any controller)");
       sub.add_option("--timeout", o->timeout_s, "seconds to wait for the acknowledgement")
           ->capture_default_str()

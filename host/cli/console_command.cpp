@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/console/control_arbiter.hpp"
 #include "skillsynth/host/console/slider_stream.hpp"
@@ -595,10 +596,8 @@ const CommandRegistration kRegistration{
           ->capture_default_str();
       sub.add_option("--token", o->token,
                      "secret the page and its socket need (?token=...); required off loopback");
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot, "robot id (default: the first controller seen)");
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot, "robot id (default: the first controller seen)");
       sub.add_option("--description", o->description, "robot description (slider limits)")
           ->capture_default_str();
       sub.add_option("--slider-rate", o->slider_rate_rad_s,

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
@@ -263,9 +264,7 @@ const CommandRegistration kRegistration{
       sub.add_option("--joints", o->joints,
                      "joints to home, by name (default: every joint with a homing method)")
           ->delimiter(',');
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
+      addDomainOptions(sub, o->domain, o->security);
       sub.add_option("--timeout", o->timeout_s, "seconds to wait for the homing to end")
           ->capture_default_str()
           ->check(CLI::PositiveNumber);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "marker_options.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
@@ -317,9 +318,8 @@ const CommandRegistration kRegistration{
       sub.add_flag("--no-robot", o->no_robot, "no DDS: hold --posture (default the first)");
       sub.add_option("--posture", o->posture, "the posture held until a setpoint comes");
       sub.add_option("--postures", o->postures, "postures YAML (as calibrate --postures)");
-      sub.add_option("--robot", o->robot, "follow this robot id's setpoints (default: any)");
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security, "DDS Security folder");
+      addRobotOption(sub, o->robot, "follow this robot id's setpoints (default: any)");
+      addDomainOptions(sub, o->domain, o->security);
       sub.add_option("--seed", o->seed, "noise seed")->capture_default_str();
       sub.add_flag("--json", o->json, "print a JSON summary on stdout");
       return [o] { return runOperator(*o); };

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
@@ -210,10 +211,8 @@ const CommandRegistration kRegistration{
       sub.add_option("--refresh", o->refresh_hz, "table refreshes per second")
           ->capture_default_str()
           ->check(CLI::PositiveNumber);
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot, "robot id (default: any controller)");
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot);
       sub.add_flag("--json", o->json,
                    "print a JSON summary (status, tracking error, setpoint latency) at the end");
       return [o] { return runMonitor(*o); };

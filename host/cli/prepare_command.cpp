@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/base/atomic_file.hpp"
+#include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
@@ -171,10 +172,8 @@ const CommandRegistration kRegistration{
       sub.add_option("--wait", o->wait_s, "seconds to wait for the controller")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot, "robot id (default: any controller)");
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot);
       sub.add_flag("--json", o->json, "print a JSON summary on stdout");
       return [o] { return runRecord(*o); };
     }};

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 
@@ -48,10 +49,8 @@ const CommandRegistration kRegistration{
     "status", "print the controller's current status once (exit 1 when none answers)",
     [](CLI::App& sub) {
       auto o = std::make_shared<StatusOptions>();
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot, "robot id (default: any controller)");
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot);
       sub.add_option("--timeout", o->timeout_s, "seconds to wait for a controller")
           ->capture_default_str()
           ->check(CLI::PositiveNumber);

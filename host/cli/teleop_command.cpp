@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "domain_options.hpp"
 #include "marker_options.hpp"
 #include "skillsynth/hal/joint_types.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
@@ -482,10 +483,8 @@ const CommandRegistration kRegistration{
       sub.add_option("--wait", o->wait_s, "seconds to wait for the controller and the first packet")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-      sub.add_option("--security", o->security,
-                     "DDS Security: this host's folder from toolchain/security/make-pki");
-      sub.add_option("--robot", o->robot, "robot id (default: any controller)");
+      addDomainOptions(sub, o->domain, o->security);
+      addRobotOption(sub, o->robot);
       sub.add_flag("--enable", o->enable, "send enable (needs --robot) before streaming");
       sub.add_flag("--json", o->json, "print a JSON summary on stdout");
       return [o] { return runTeleop(*o); };

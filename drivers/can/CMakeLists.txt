@@ -19,6 +19,8 @@ add_library(skillsynth_can STATIC
   src/virtual/virtual_can_network.cpp
 )
 target_include_directories(skillsynth_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The loader reuses the HAL's private file and YAML document readers (hal/src/yaml_fields.hpp).
+target_include_directories(skillsynth_can PRIVATE ${PROJECT_SOURCE_DIR}/hal/src)
 target_link_libraries(skillsynth_can PUBLIC skillsynth_hal PRIVATE yaml-cpp)
 skillsynth_target(skillsynth_can)
 

@@ -4,11 +4,7 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -526,13 +522,7 @@ RobotConfig parse(const YamlContext& ctx, const YAML::Node& document) {
 
 RobotConfig loadRobotConfigFromString(std::string_view text, const std::string& name_for_messages) {
   const YamlContext ctx(name_for_messages);
-  YAML::Node document;
-  try {
-    document = YAML::Load(std::string(text));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1, "",
-                      "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node document = detail::parseDocument(text, name_for_messages);
   try {
     return parse(ctx, document);
   } catch (const YAML::Exception& e) {  // not expected: every access is checked first
@@ -541,22 +531,7 @@ RobotConfig loadRobotConfigFromString(std::string_view text, const std::string& 
 }
 
 RobotConfig loadRobotConfig(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw ConfigError(
-        name, 0, "",
-        std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open: no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    throw ConfigError(name, 0, "", std::string("cannot read: ") + std::strerror(errno));
-  }
-  return loadRobotConfigFromString(text, name);
+  return loadRobotConfigFromString(detail::readConfigFile(path), path.string());
 }
 
 }  // namespace skillsynth::hal

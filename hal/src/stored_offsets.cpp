@@ -2,11 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <string_view>
 
 #include "skillsynth/hal/config_error.hpp"
@@ -22,13 +18,7 @@ StoredOffsets loadStoredOffsetsFromString(const std::string& text,
                                           const std::string& name_for_messages,
                                           const RobotConfig& config) {
   const YamlContext ctx(name_for_messages);
-  YAML::Node document;
-  try {
-    document = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1, "",
-                      "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node document = detail::parseDocument(text, name_for_messages);
   const MapView root(ctx, Field{document, ""}, {"robot", "offsets_rad"});
   const Field robot = root.require("robot");
   if (const std::string id = ctx.identifier(robot); id != config.name) {
@@ -50,13 +40,7 @@ StoredOffsets loadStoredOffsetsFromString(const std::string& text,
 }
 
 StoredOffsets loadStoredOffsets(const std::filesystem::path& path, const RobotConfig& config) {
-  const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return loadStoredOffsetsFromString(text, name, config);
+  return loadStoredOffsetsFromString(detail::readConfigFile(path), path.string(), config);
 }
 
 std::string formatStoredOffsets(const std::string& robot, const std::vector<std::string>& names,

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <system_error>
 
 #include "skillsynth/hal/config_error.hpp"
@@ -246,6 +250,34 @@ Field MapView::require(std::string_view key) const {
 
 std::string MapView::childPath(std::string_view key) const {
   return joinPath(path_, key);
+}
+
+std::string readConfigFile(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw ConfigError(
+        name, 0, "",
+        std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open: no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    throw ConfigError(name, 0, "", std::string("cannot read: ") + std::strerror(errno));
+  }
+  return text;
+}
+
+YAML::Node parseDocument(std::string_view text, const std::string& name) {
+  try {
+    return YAML::Load(std::string(text));
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                      "YAML syntax error: " + e.msg);
+  }
 }
 
 }  // namespace skillsynth::hal::detail

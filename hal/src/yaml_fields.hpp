@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -92,6 +93,13 @@ class MapView {
   };
   std::vector<Entry> entries_;
 };
+
+/// The whole of a config file. Fails with a ConfigError naming the file when
+/// it is missing, not a regular file, or cannot be opened or read.
+[[nodiscard]] std::string readConfigFile(const std::filesystem::path& path);
+
+/// The YAML document in `text`; a syntax error fails at its line of `name`.
+[[nodiscard]] YAML::Node parseDocument(std::string_view text, const std::string& name);
 
 /// Dotted path `parent.key` (just `key` at the top level).
 [[nodiscard]] std::string joinPath(const std::string& parent, std::string_view key);

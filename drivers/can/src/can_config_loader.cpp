@@ -5,8 +5,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -15,6 +13,7 @@
 #include "skillsynth/can/bus_load_report.hpp"
 #include "skillsynth/can/cia301.hpp"
 #include "skillsynth/hal/joint_types.hpp"
+#include "yaml_fields.hpp"
 
 namespace skillsynth::can {
 namespace {
@@ -344,13 +343,7 @@ CanConfig parse(const std::string& file, const YAML::Node& document,
 
 CanConfig loadCanConfigFromString(std::string_view text, const std::string& name,
                                   const hal::RobotConfig& robot) {
-  YAML::Node document;
-  try {
-    document = YAML::Load(std::string(text));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name, e.mark.is_null() ? 0 : e.mark.line + 1, "",
-                      "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node document = hal::detail::parseDocument(text, name);
   try {
     return parse(name, document, robot);
   } catch (const YAML::Exception& e) {
@@ -359,13 +352,7 @@ CanConfig loadCanConfigFromString(std::string_view text, const std::string& name
 }
 
 CanConfig loadCanConfig(const std::filesystem::path& path, const hal::RobotConfig& robot) {
-  const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(name, 0, "", "cannot open");
-  }
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return loadCanConfigFromString(text, name, robot);
+  return loadCanConfigFromString(hal::detail::readConfigFile(path), path.string(), robot);
 }
 
 }  // namespace skillsynth::can

@@ -3,11 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 
 // The HAL's typed YAML reads (file:line: field: problem, unknown keys refused),
@@ -263,30 +259,6 @@ DaqConfig parse(const YamlContext& ctx, const Field& section, const hal::RobotCo
   return c;
 }
 
-YAML::Node loadDocument(std::string_view text, const std::string& name) {
-  try {
-    return YAML::Load(std::string(text));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name, e.mark.is_null() ? 0 : e.mark.line + 1, "",
-                      "YAML syntax error: " + e.msg);
-  }
-}
-
-std::string readFile(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw ConfigError(
-        name, 0, "",
-        std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open: no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(name, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 DaqConfig parseGuarded(const YamlContext& ctx, const Field& section,
                        const hal::RobotConfig& robot) {
   try {
@@ -301,13 +273,14 @@ DaqConfig parseGuarded(const YamlContext& ctx, const Field& section,
 DaqConfig loadDaqConfigFromString(std::string_view text, const std::string& name_for_messages,
                                   const hal::RobotConfig& robot) {
   const YamlContext ctx(name_for_messages);
-  return parseGuarded(ctx, Field{loadDocument(text, name_for_messages), ""}, robot);
+  return parseGuarded(ctx, Field{hal::detail::parseDocument(text, name_for_messages), ""}, robot);
 }
 
 DaqConfig loadDaqConfig(const hal::RobotConfig& robot) {
   const std::filesystem::path robot_file = robot.source_file;
   const YamlContext robot_ctx(robot_file.string());
-  const YAML::Node document = loadDocument(readFile(robot_file), robot_file.string());
+  const YAML::Node document =
+      hal::detail::parseDocument(hal::detail::readConfigFile(robot_file), robot_file.string());
   const YAML::Node section = document.IsMap() ? document["daq"] : YAML::Node();
   if (!section.IsDefined() || section.IsNull()) {
     throw ConfigError(robot_file.string(), 0, "daq",
@@ -316,7 +289,7 @@ DaqConfig loadDaqConfig(const hal::RobotConfig& robot) {
   }
   if (section.IsScalar()) {
     const std::filesystem::path included = robot_file.parent_path() / section.Scalar();
-    return loadDaqConfigFromString(readFile(included), included.string(), robot);
+    return loadDaqConfigFromString(hal::detail::readConfigFile(included), included.string(), robot);
   }
   return parseGuarded(robot_ctx, Field{section, "daq", YamlContext::lineOf(section)}, robot);
 }

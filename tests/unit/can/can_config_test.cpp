@@ -157,5 +157,20 @@ TEST(CanConfig, DescriptionWithoutCanSectionIsAnError) {
   }
 }
 
+TEST(CanConfig, AMissingOrNonRegularFileIsNamedWithTheReason) {
+  const hal::RobotConfig robot = hal::loadRobotConfig(configPath("ur5.yaml"));
+  const auto errorFor = [&](const std::filesystem::path& p) -> std::string {
+    try {
+      (void)loadCanConfig(p, robot);
+    } catch (const hal::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(errorFor("no/such/ur5.yaml"), "no/such/ur5.yaml: cannot open: no such file");
+  const std::filesystem::path dir = configPath("");
+  EXPECT_EQ(errorFor(dir), dir.string() + ": not a regular file");
+}
+
 }  // namespace
 }  // namespace skillsynth::can

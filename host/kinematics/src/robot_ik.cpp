@@ -1,6 +1,7 @@
 #include "skillsynth/host/kinematics/robot_ik.hpp"
 
 #include <optional>
+#include <stdexcept>
 
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/kinematics/ur_ik.hpp"
@@ -25,13 +26,14 @@ struct RobotIk::Impl {
   std::unique_ptr<ChainIkSolver> position_solver;
   std::unique_ptr<ChainIkSolver> local_pose_solver;      // no restarts
   std::unique_ptr<ChainIkSolver> local_position_solver;  // no restarts
-  std::unique_ptr<FingerIkTable> table;                  // finger
+  const FingerGeometry* finger = nullptr;                // finger
+  std::unique_ptr<FingerIkTable> table;                  // finger, unless Use::kForwardOnly
   Pose T_hand_finger = Pose::Identity();
   Pose T_finger_hand = Pose::Identity();
   bool position_only_part = false;  // finger or thumb
 };
 
-RobotIk::RobotIk(const RobotKinematics& robot, const std::string& part)
+RobotIk::RobotIk(const RobotKinematics& robot, const std::string& part, Use use)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.robot = &robot;
@@ -65,9 +67,12 @@ RobotIk::RobotIk(const RobotKinematics& robot, const std::string& part)
       }
       s.T_hand_finger = found->T_hand_finger;
       s.T_finger_hand = found->T_hand_finger.inverse();
-      FingerRefineOptions refine;
-      refine.reachable_tolerance_m = kPositionTolerance_m;
-      s.table = std::make_unique<FingerIkTable>(robot.hand.finger, robot.hand.table, refine);
+      s.finger = &robot.hand.finger;
+      if (use == Use::kSolve) {
+        FingerRefineOptions refine;
+        refine.reachable_tolerance_m = kPositionTolerance_m;
+        s.table = std::make_unique<FingerIkTable>(robot.hand.finger, robot.hand.table, refine);
+      }
       names_ = fingerActuatorNames(part);
     }
   } else {
@@ -99,9 +104,9 @@ RobotIk::~RobotIk() = default;
 Eigen::VectorXd RobotIk::defaultSeed() const {
   Eigen::VectorXd lo;
   Eigen::VectorXd hi;
-  if (impl_->table) {
-    lo = impl_->table->geometry().lower_rad;
-    hi = impl_->table->geometry().upper_rad;
+  if (impl_->finger != nullptr) {
+    lo = impl_->finger->lower_rad;
+    hi = impl_->finger->upper_rad;
   } else {
     lo = impl_->chain->lower();
     hi = impl_->chain->upper();
@@ -123,9 +128,9 @@ std::size_t RobotIk::tableMemoryBytes() const {
 }
 
 Pose RobotIk::forward(const Eigen::VectorXd& q_rad) const {
-  if (impl_->table) {
+  if (impl_->finger != nullptr) {
     Pose tip = Pose::Identity();
-    tip.translation() = impl_->T_hand_finger * fingerTip(impl_->table->geometry(), q_rad);
+    tip.translation() = impl_->T_hand_finger * fingerTip(*impl_->finger, q_rad);
     return tip;
   }
   return impl_->chain->forward(toJoint(q_rad));
@@ -148,6 +153,9 @@ IkAnswer RobotIk::solveWith(const Target& target, const Eigen::VectorXd* seed,
   }
   if (target.has_orientation && s.position_only_part) {
     throw InputError("--target: a Gifu finger or thumb takes a position x,y,z only");
+  }
+  if (s.finger != nullptr && !s.table) {
+    throw std::logic_error("RobotIk: built for forward kinematics only (Use::kForwardOnly)");
   }
   IkAnswer answer;
   if (s.table) {

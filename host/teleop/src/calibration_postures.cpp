@@ -164,7 +164,9 @@ FingertipKinematics::FingertipKinematics(const kinematics::RobotKinematics& robo
                                          const std::vector<std::string>& fingers,
                                          const std::vector<std::string>& joint_names) {
   for (const std::string& f : fingers) {
-    parts_.push_back(std::make_unique<kinematics::RobotIk>(robot, f));
+    // Forward only: the IK tables (0.2 s and 12 MB a finger) would go unused.
+    parts_.push_back(
+        std::make_unique<kinematics::RobotIk>(robot, f, kinematics::RobotIk::Use::kForwardOnly));
     std::vector<std::size_t> idx;
     for (const std::string& j : parts_.back()->jointNames()) {
       const auto it = std::find(joint_names.begin(), joint_names.end(), j);

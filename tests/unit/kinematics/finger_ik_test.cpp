@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "skillsynth/host/kinematics/chain_ik.hpp"
 #include "skillsynth/host/kinematics/finger_ik_table.hpp"
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
+#include "skillsynth/host/kinematics/robot_ik.hpp"
 
 namespace skillsynth::host::kinematics {
 namespace {
@@ -161,6 +163,24 @@ TEST(FingerTable, HandFingersShareTheTableThroughTheirBases) {
     ASSERT_TRUE(result.reachable) << finger.name;
     EXPECT_LT((finger.T_hand_finger * fingerTip(h.finger, result.q_rad) - tip_hand).norm(), 1e-6);
   }
+}
+
+TEST(FingerTable, AForwardOnlyFingerAgreesWithTheSolvingOneAndBuildsNoTable) {
+  static const RobotKinematics robot = loadRobotKinematics("config/gifu_hand.yaml");
+  const RobotIk solving(robot, "ring");
+  const RobotIk forward_only(robot, "ring", RobotIk::Use::kForwardOnly);
+  EXPECT_GT(solving.tableMemoryBytes(), 0U);
+  EXPECT_EQ(forward_only.tableMemoryBytes(), 0U);
+  EXPECT_EQ(forward_only.jointNames(), solving.jointNames());
+  EXPECT_EQ(forward_only.defaultSeed(), solving.defaultSeed());
+  std::mt19937 rng(3);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd q = randomAngles(robot.hand.finger, rng);
+    EXPECT_EQ(forward_only.forward(q).translation(), solving.forward(q).translation());
+  }
+  Target target;
+  target.pose.translation() = solving.forward(solving.defaultSeed()).translation();
+  EXPECT_THROW((void)forward_only.solve(target, nullptr), std::logic_error);
 }
 
 TEST(Thumb, DlsWithLimitsRoundTrip) {

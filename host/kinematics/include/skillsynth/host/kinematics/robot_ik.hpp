@@ -33,7 +33,12 @@ class RobotIk {
   /// `part`: for a Gifu hand, the finger name (index, middle, ring, little,
   /// thumb); empty for an arm. Throws InputError for an unknown finger, a
   /// finger on an arm or no finger on a hand.
-  RobotIk(const RobotKinematics& robot, const std::string& part);
+  /// What the part is built for: kForwardOnly skips a finger's IK table
+  /// (0.2 s and 12 MB per finger), for callers that only need forward();
+  /// solve() then throws std::logic_error.
+  enum class Use { kSolve, kForwardOnly };
+
+  RobotIk(const RobotKinematics& robot, const std::string& part, Use use = Use::kSolve);
   ~RobotIk();
   RobotIk(const RobotIk&) = delete;
   RobotIk& operator=(const RobotIk&) = delete;

@@ -59,9 +59,18 @@ TEST(MailboxStressTest, TripleBufferNeverTearsNorGoesBackwards) {
   constexpr std::uint64_t kWrites = 200'000;
   TripleBuffer<Payload> box;
   std::atomic<bool> writer_done{false};
+  std::atomic<bool> reader_has_read{false};
+  const auto deadline = std::chrono::steady_clock::now() + kBound;
   std::thread writer([&] {
     for (std::uint64_t seq = 1; seq <= kWrites; ++seq) {
       box.write(makePayload(seq));
+      // Halfway, wait for the reader: on a loaded box the writer could
+      // otherwise finish before the reader first runs, and one read proves
+      // nothing about reading while writes go on.
+      while (seq == kWrites / 2 && !reader_has_read.load(std::memory_order_acquire) &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::yield();
+      }
     }
     writer_done.store(true, std::memory_order_release);
   });
@@ -70,10 +79,10 @@ TEST(MailboxStressTest, TripleBufferNeverTearsNorGoesBackwards) {
   std::uint64_t reads = 0;
   std::uint64_t torn = 0;
   std::uint64_t backwards = 0;
-  const auto deadline = std::chrono::steady_clock::now() + kBound;
   Payload got;
   const auto take = [&] {
     ++reads;
+    reader_has_read.store(true, std::memory_order_release);
     torn += intact(got) ? 0 : 1;
     backwards += got.sequence <= last ? 1 : 0;  // each fresh read is newer
     last = got.sequence;
@@ -92,7 +101,7 @@ TEST(MailboxStressTest, TripleBufferNeverTearsNorGoesBackwards) {
   EXPECT_EQ(torn, 0U);
   EXPECT_EQ(backwards, 0U);
   EXPECT_EQ(last, kWrites);  // the last value written always arrives
-  EXPECT_GT(reads, 1U);
+  EXPECT_GT(reads, 1U);      // at least one read before the halfway point and the last value
 }
 
 TEST(MailboxStressTest, SpscRingDeliversEveryValueOnceInOrder) {

@@ -237,9 +237,12 @@ int runOperator(const OperatorOptions& o) {
          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
     std::vector<Eigen::Vector3d> h = {{0, 0, 0}, {80.0, 0, 0}, {20.0, 60.0, 0}};
+    // A circle at constant speed (2 pi 0.7 Hz x wander_mm): two sinusoids of
+    // different frequencies would turn back together now and then, and the
+    // hand would hold still for a moment it must not have.
     const Eigen::Vector3d wander =
         o.wander_mm *
-        Eigen::Vector3d(std::sin(2 * M_PI * 0.7 * ts), std::cos(2 * M_PI * 0.5 * ts), 0.0);
+        Eigen::Vector3d(std::sin(2 * M_PI * 0.7 * ts), std::cos(2 * M_PI * 0.7 * ts), 0.0);
     for (const Eigen::Vector3d& g : fk.tipsMm(q)) {
       h.push_back(o.scale * r * g + t + wander);
     }
@@ -307,8 +310,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--lag", o->lag_s, "time constant of the operator's hand (s)")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--wander-mm", o->wander_mm,
-                     "fingertips wander this far all the time (a hand that never holds still)")
+      sub.add_option(
+             "--wander-mm", o->wander_mm,
+             "fingertips circle with this radius all the time (a hand that never holds still)")
           ->check(CLI::NonNegativeNumber);
       sub.add_option("--occlude", o->occlude,
                      "FINGER@FIRST:LAST: the marker is NaN in frames FIRST..LAST (repeatable)");

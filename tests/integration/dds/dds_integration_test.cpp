@@ -252,6 +252,12 @@ TEST_F(DdsFixture, KillingTheHostPutsTheControllerInHoldWithinTheWatchdogTimeout
       [](const dds::Status& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_HOLD; },
       std::chrono::seconds(5));
   ASSERT_TRUE(hold) << "no HOLD after the host died";
+  // The status can arrive before the state of the same cycle (two topics):
+  // wait until the collector has a HOLD state too.
+  ASSERT_TRUE(waitState(
+      [](const dds::State& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_HOLD; },
+      std::chrono::seconds(5)))
+      << "the status says HOLD, but no state does";
 
   // In the state stream: the first HOLD cycle and the last setpoint applied before it.
   const auto st = states();
@@ -331,9 +337,8 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   const std::string uri =
       "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-  ChildProcess status(
-      {hostCli(), "status", "--domain", "116", "--timeout", "0.5"},
-      logPath("status"));
+  ChildProcess status({hostCli(), "status", "--domain", "116", "--timeout", "0.5"},
+                      logPath("status"));
   const auto rc = status.wait(std::chrono::seconds(20));
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 1);

@@ -8,6 +8,7 @@
 #include "skillsynth/proto/JointSetpoint.h"
 #include "skillsynth/proto/JointState.h"
 #include "skillsynth/proto/TeleopStatus.h"
+#include "skillsynth/proto/setpoint_partition.hpp"
 #include "skillsynth/proto/topics.h"
 
 namespace skillsynth::host::dds {
@@ -33,6 +34,9 @@ dds_entity_t Domain::topic(dds_entity_t handle, const char* what) {
 
 Domain::Domain(std::uint32_t domain_id, const std::string& security_dir)
     : domain_id_(domain_id), participant_(domain_id, security_dir) {
+  if (participant_.secure()) {
+    setpoint_partition_ = proto::setpointPartitionOf(participant_.files().grant);
+  }
   const dds_entity_t pp = participant_.get();
   setpoint_topic_ = createTopic(pp, &skillsynth_proto_JointSetpoint_desc, SKILLSYNTH_TOPIC_SETPOINT,
                                 "dds_create_topic(" SKILLSYNTH_TOPIC_SETPOINT ")");

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <thread>
+#include <type_traits>
 
 #include "skillsynth/hal/joint_types.hpp"
 #include "skillsynth/proto/topics.h"
@@ -55,6 +56,22 @@ constexpr std::size_t kTakeBatch = 16;
 template <typename T>
 Writer<T>::Writer(const Domain& domain) {
   const proto::Qos qos(skillsynth_create_qos(TopicTraits<T>::kWriterQos));
+  if constexpr (std::is_same_v<T, Setpoint>) {
+    // Secure: this host's own setpoint partition, the only one its grant
+    // lets it publish setpoints in (proto/setpoint_partition.hpp). A folder
+    // whose grant names no partition (made before them) is refused there:
+    // it then publishes in the default partition, as before.
+    if (!domain.setpointPartition().empty()) {
+      dds_qset_partition1(qos.get(), domain.setpointPartition().c_str());
+      const dds_entity_t w =
+          dds_create_writer(domain.participant(), domain.setpointTopic(), qos.get(), nullptr);
+      if (w > 0) {
+        writer_ = proto::Entity(w, "dds_create_writer");
+        return;
+      }
+      dds_qset_partition(qos.get(), 0, nullptr);
+    }
+  }
   writer_ = proto::Entity(
       dds_create_writer(domain.participant(), TopicTraits<T>::topic(domain), qos.get(), nullptr),
       "dds_create_writer");

@@ -6,8 +6,10 @@
 
 #include <array>
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -17,6 +19,7 @@
 #include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/proto/entity.hpp"
 #include "skillsynth/proto/participant.hpp"
+#include "skillsynth/proto/setpoint_partition.hpp"
 #include "skillsynth/proto/topics.h"
 #include "skillsynth/rt/setpoint_validator.hpp"
 #include "wire.hpp"
@@ -40,6 +43,11 @@ constexpr std::size_t kTakesPerWake = 2;
 constexpr std::int64_t kCounterStatusIntervalNs = 20'000'000;
 /// Accepted setpoints remembered to stamp JointState.setpoint_received_ns.
 constexpr std::size_t kReceivedHistory = 64;
+/// A reader being replaced is kept at most this long after its successor
+/// exists, waiting for the successor to match the writer it serves.
+constexpr std::int64_t kReaderHandoverNs = 2'000'000'000;
+/// Tries to learn the partition of a new owner's writer (one per wake-up).
+constexpr int kPartitionLookups = 50;
 
 /// The status fields whose change triggers an immediate publication.
 struct Significant {
@@ -72,6 +80,37 @@ bool setpointFilter(const void* sample, const dds_sample_info_t* info, void* arg
   return static_cast<comms::IngressGate*>(arg)->admitSetpoint(
       *static_cast<const skillsynth_proto_JointSetpoint*>(sample), info->publication_handle,
       monotonicNs());
+}
+
+/// True when `reader` matches the writer with publication handle `writer`.
+bool matches(dds_entity_t reader, std::uint64_t writer) noexcept {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  if (ep == nullptr) {
+    return false;
+  }
+  dds_builtintopic_free_endpoint(ep);
+  return true;
+}
+
+/// The one partition of a writer `reader` matches; "" when it has none, more
+/// than one, or is not matched.
+std::string partitionOf(dds_entity_t reader, std::uint64_t writer) {
+  std::string partition;
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  if (ep == nullptr) {
+    return partition;
+  }
+  std::uint32_t n = 0;
+  char** names = nullptr;
+  if (dds_qget_partition(ep->qos, &n, &names) && n == 1 && names != nullptr) {
+    partition = names[0];
+  }
+  for (std::uint32_t i = 0; names != nullptr && i < n; ++i) {
+    dds_free(names[i]);
+  }
+  dds_free(names);
+  dds_builtintopic_free_endpoint(ep);
+  return partition;
 }
 
 bool commandFilter(const void* sample, const dds_sample_info_t* info, void* arg) {
@@ -137,6 +176,16 @@ struct DdsComms::Impl {
   }
 
   void createEntities();
+  /// A setpoint reader (with the listener in kListener), in `partition`
+  /// (nullptr: the default one); the handle or a negative DDS error.
+  [[nodiscard]] dds_entity_t newSetpointReader(const char* partition) noexcept;
+  /// Comms thread: a secure controller's setpoint reader follows the stream
+  /// owner (proto/setpoint_partition.hpp): the open partition wildcard while
+  /// nobody owns the stream, the owner's partition once a writer owns it.
+  /// The new reader is created first and the old one deleted once the new
+  /// one matches the writer it served (or after kReaderHandoverNs), so the
+  /// owner's stream has no gap; meanwhile the filter drops the copies.
+  void followOwner(std::int64_t now_ns) noexcept;
   void run() noexcept;
   void runSetpointThread() noexcept;
   /// `reader`: the setpoint reader's handle, passed in rather than read from
@@ -166,6 +215,17 @@ struct DdsComms::Impl {
   std::unique_ptr<proto::Participant> participant;  // plain or secure (options.security_dir)
   Entity setpoint_reader;
   Entity command_reader;
+  // followOwner's (comms thread only).
+  dds_entity_t setpoint_topic = 0;
+  bool narrowing = false;          // secure, with per-host partitions, listener take
+  std::string reader_partition;    // setpoint_reader's partition
+  std::uint64_t narrowed_for = 0;  // the owner setpoint_reader was chosen for
+  int partition_lookups = 0;       // tries for the current owner's partition
+  Entity retiring_reader;          // the previous reader, until handed over
+  std::uint64_t retire_writer = 0;
+  std::int64_t retire_by_ns = 0;
+  // Two readers' listeners may run at once while one retires: one taker.
+  std::mutex take_mutex;
   Entity state_writer;
   Entity status_writer;
   Entity waitset;
@@ -214,10 +274,9 @@ struct DdsComms::Impl {
 void DdsComms::Impl::createEntities() {
   participant = std::make_unique<proto::Participant>(options.domain_id, options.security_dir);
   const dds_entity_t pp = participant->get();
-  const dds_entity_t setpoint_topic =
-      proto::checkDds(dds_create_topic(pp, &skillsynth_proto_JointSetpoint_desc,
-                                       SKILLSYNTH_TOPIC_SETPOINT, nullptr, nullptr),
-                      "dds_create_topic(" SKILLSYNTH_TOPIC_SETPOINT ")");
+  setpoint_topic = proto::checkDds(dds_create_topic(pp, &skillsynth_proto_JointSetpoint_desc,
+                                                    SKILLSYNTH_TOPIC_SETPOINT, nullptr, nullptr),
+                                   "dds_create_topic(" SKILLSYNTH_TOPIC_SETPOINT ")");
   const dds_entity_t command_topic =
       proto::checkDds(dds_create_topic(pp, &skillsynth_proto_ControllerCommand_desc,
                                        SKILLSYNTH_TOPIC_COMMAND, nullptr, nullptr),
@@ -243,22 +302,23 @@ void DdsComms::Impl::createEntities() {
                                        SKILLSYNTH_TOPIC_STATUS, nullptr, nullptr),
                       "dds_create_topic(" SKILLSYNTH_TOPIC_STATUS ")");
 
-  {
-    const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_SETPOINT_READER));
-    dds_listener_t* listener = nullptr;
-    if (options.setpoint_take == SetpointTake::kListener) {
-      // Called on Cyclone's delivery thread for each sample that passed the
-      // topic filter; takeSetpoints is bounded and allocation-free.
-      listener = dds_create_listener(this);
-      dds_lset_data_available(listener, [](dds_entity_t reader, void* arg) {
-        static_cast<DdsComms::Impl*>(arg)->takeSetpoints(reader);
-      });
+  if (participant->secure() && options.setpoint_take == SetpointTake::kListener) {
+    const dds_entity_t r = newSetpointReader(proto::kSetpointPartitionAny);
+    if (r > 0) {
+      setpoint_reader = Entity(r, "dds_create_reader(setpoint)");
+      reader_partition = proto::kSetpointPartitionAny;
+      narrowing = true;
+    } else {
+      std::fprintf(stderr,
+                   "skillsynth-rt: warning: %s: the controller's grant names no setpoint "
+                   "partition (%s, a folder made before them): setpoints are read in the "
+                   "default partition, where a permitted host that does not own the stream "
+                   "still reaches the controller (docs/security.md, Flood)\n",
+                   participant->files().permissions.c_str(), dds_strretcode(r));
     }
-    setpoint_reader = Entity(dds_create_reader(pp, setpoint_topic, qos.get(), listener),
-                             "dds_create_reader(setpoint)");
-    if (listener != nullptr) {
-      dds_delete_listener(listener);  // the reader keeps its own copy
-    }
+  }
+  if (setpoint_reader.get() == 0) {
+    setpoint_reader = Entity(newSetpointReader(nullptr), "dds_create_reader(setpoint)");
   }
   {
     const proto::Qos qos(skillsynth_create_qos(SKILLSYNTH_QOS_COMMAND));
@@ -299,6 +359,82 @@ void DdsComms::Impl::createEntities() {
                   "dds_waitset_attach");
 }
 
+dds_entity_t DdsComms::Impl::newSetpointReader(const char* partition) noexcept {
+  dds_qos_t* qos = skillsynth_create_qos(SKILLSYNTH_QOS_SETPOINT_READER);
+  if (qos == nullptr) {
+    return DDS_RETCODE_OUT_OF_RESOURCES;
+  }
+  if (partition != nullptr) {
+    dds_qset_partition1(qos, partition);
+  }
+  dds_listener_t* listener = nullptr;
+  if (options.setpoint_take == SetpointTake::kListener) {
+    // Called on Cyclone's delivery thread for each sample that passed the
+    // topic filter; takeSetpoints is bounded and allocation-free.
+    listener = dds_create_listener(this);
+    dds_lset_data_available(listener, [](dds_entity_t reader, void* arg) {
+      static_cast<DdsComms::Impl*>(arg)->takeSetpoints(reader);
+    });
+  }
+  const dds_entity_t reader = dds_create_reader(participant->get(), setpoint_topic, qos, listener);
+  if (listener != nullptr) {
+    dds_delete_listener(listener);  // the reader keeps its own copy
+  }
+  dds_delete_qos(qos);
+  return reader;
+}
+
+void DdsComms::Impl::followOwner(std::int64_t now_ns) noexcept {
+  if (!narrowing) {
+    return;
+  }
+  if (retiring_reader.get() != 0) {
+    if (now_ns < retire_by_ns && !matches(setpoint_reader.get(), retire_writer) &&
+        matches(retiring_reader.get(), retire_writer)) {
+      return;  // the new reader does not serve that writer yet
+    }
+    retiring_reader.reset();  // waits for a listener call in progress
+    gate.setDuplicateReaders(false);
+  }
+  const std::uint64_t owner = gate.owner();
+  if (owner == narrowed_for) {
+    return;
+  }
+  std::string want = proto::kSetpointPartitionAny;
+  if (owner != 0) {
+    want = partitionOf(setpoint_reader.get(), owner);
+    if (!proto::isHostSetpointPartition(want)) {
+      // Not (yet) known, or a writer without a host partition: keep the reader.
+      if (want.empty() && ++partition_lookups < kPartitionLookups) {
+        return;
+      }
+      narrowed_for = owner;
+      partition_lookups = 0;
+      return;
+    }
+  }
+  partition_lookups = 0;
+  if (want == reader_partition) {
+    narrowed_for = owner;
+    return;
+  }
+  const dds_entity_t reader = newSetpointReader(want.c_str());
+  if (reader <= 0) {
+    std::fprintf(stderr, "skillsynth-rt: setpoint reader for partition %s: %s (keeping %s)\n",
+                 want.c_str(), dds_strretcode(reader), reader_partition.c_str());
+    narrowed_for = owner;
+    return;
+  }
+  gate.setDuplicateReaders(true);
+  retire_writer = owner != 0 ? owner : narrowed_for;
+  retire_by_ns = now_ns + kReaderHandoverNs;
+  retiring_reader = std::move(setpoint_reader);
+  setpoint_reader = Entity(reader, "dds_create_reader(setpoint)");
+  reader_partition = want;
+  narrowed_for = owner;
+  std::fprintf(stderr, "skillsynth-rt: setpoints read in partition %s\n", want.c_str());
+}
+
 void DdsComms::Impl::run() noexcept {
   // The comms thread must never compete with the RT loop: force SCHED_OTHER
   // even when the creating thread was already real-time.
@@ -313,6 +449,7 @@ void DdsComms::Impl::run() noexcept {
                            static_cast<dds_duration_t>(options.poll_period_ns));
     // Take unconditionally: cheap when empty, and no trigger can be missed.
     followLoop();
+    followOwner(monotonicNs());
     if (options.setpoint_take == SetpointTake::kCommsThread) {
       takeSetpoints(setpoint_reader.get());
     }
@@ -372,6 +509,7 @@ void DdsComms::Impl::followLoop() noexcept {
 }
 
 void DdsComms::Impl::takeSetpoints(dds_entity_t reader) noexcept {
+  const std::lock_guard<std::mutex> lock(take_mutex);
   for (std::size_t take = 0; take < kTakesPerWake; ++take) {
     std::array<void*, kTakeBatch> ptrs{};
     std::array<dds_sample_info_t, kTakeBatch> infos{};
@@ -708,7 +846,8 @@ void DdsComms::stop() noexcept {
     (void)dds_set_guardcondition(impl_->setpoint_guard.get(), true);
     impl_->setpoint_thread.join();
   }
-  // The reader first: its deletion waits for a listener call in progress.
+  // The readers first: their deletion waits for a listener call in progress.
+  impl_->retiring_reader.reset();
   impl_->setpoint_reader.reset();
   impl_->setpoint_guard.reset();
   impl_->setpoint_waitset.reset();

@@ -74,6 +74,17 @@ bool IngressGate::admitSetpoint(const skillsynth_proto_JointSetpoint& sample, st
   if (!addresses(sample.robot_id)) {
     return false;  // another controller's stream: not ours to count
   }
+  // Cyclone runs the filter once per matching reader, one after the other
+  // on the delivering thread: with two readers, the second copy follows the
+  // first.
+  const std::uint64_t previous_writer =
+      filtered_writer_.exchange(writer, std::memory_order_relaxed);
+  const std::uint64_t previous_sequence =
+      filtered_sequence_.exchange(sample.sequence_number, std::memory_order_relaxed);
+  if (duplicate_readers_.load(std::memory_order_relaxed) && previous_writer == writer &&
+      previous_sequence == sample.sequence_number) {
+    return false;
+  }
   counters_.received.fetch_add(1, std::memory_order_relaxed);
   WriterSlot* slot = writers_.slotFor(writer, WriterTopic::kSetpoint);
   const std::uint64_t owner = owner_.load(std::memory_order_acquire);

@@ -91,6 +91,14 @@ class IngressGate {
   /// sequence is forgotten by the taking thread at its next take.
   void openStream() noexcept;
 
+  /// The comms thread, while two setpoint readers match the same writers (a
+  /// secure controller moving its reader between the open and the owner's
+  /// partition): the filter then drops the second copy of a sample (same
+  /// writer, same sequence as the sample before it) without counting it.
+  void setDuplicateReaders(bool on) noexcept {
+    duplicate_readers_.store(on, std::memory_order_relaxed);
+  }
+
   /// Publication handle of the owner; 0: open to the next stream.
   [[nodiscard]] std::uint64_t owner() const noexcept {
     return owner_.load(std::memory_order_acquire);
@@ -118,7 +126,11 @@ class IngressGate {
   std::atomic<std::uint64_t> owner_{0};
   std::atomic<std::uint32_t> owner_changes_{0};
   std::atomic<bool> reopened_{false};  // openStream -> the taking thread
-  std::uint64_t last_sequence_ = 0;    // the taking thread only
+  std::atomic<bool> duplicate_readers_{false};
+  // The filter's last sample (Cyclone's delivery threads), for the copies.
+  std::atomic<std::uint64_t> filtered_writer_{0};
+  std::atomic<std::uint64_t> filtered_sequence_{0};
+  std::uint64_t last_sequence_ = 0;  // the taking thread only
 };
 
 }  // namespace skillsynth::rt::comms

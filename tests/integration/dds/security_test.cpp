@@ -30,9 +30,9 @@ namespace fs = std::filesystem;
 constexpr auto kWait = std::chrono::seconds(10);
 
 /// The test PKI, made once per test program: the main one (controller,
-/// operator, monitor), an operator of another CA, an operator whose
-/// certificate (same CA) expired in 2021, and a monitor whose permissions
-/// were edited after signing to let it publish.
+/// two operator hosts, operator and operator2, and monitor), an operator of another CA, an operator
+/// whose certificate (same CA) expired in 2021, and a monitor whose permissions were edited after
+/// signing to let it publish.
 struct TestPki {
   TestPki() = default;
   std::string root;
@@ -67,7 +67,7 @@ struct TestPki {
     p.pki = p.root + "/pki";
     p.other = p.root + "/other";
     p.expired = p.root + "/expired";
-    run(make_pki + " " + p.pki);
+    run(make_pki + " " + p.pki + " --operator operator --operator operator2");
     run(make_pki + " " + p.other + " --only operator");
     run(make_pki + " " + p.expired + " --only operator --identity-ca " + p.pki +
         "/ca/identity_ca.pem " + p.pki + "/ca/identity_ca.key --permissions-ca " + p.pki +
@@ -333,6 +333,62 @@ TEST_F(SecurityTest, ForeignCaExpiredCertificateAndTamperedPermissionsAreRefused
   (void)dds_delete(raw_domain);
 }
 
+// Stream ownership keeps its semantics with per-host setpoint partitions:
+// once the operator owns the stream the controller reads its partition alone
+// (operator2's writer matches nothing), and after operator2's disable and
+// enable the stream is open again: the controller reads every host's
+// partition, operator2's setpoints are accepted, it owns the stream and the
+// controller then reads operator2's partition alone.
+TEST_F(SecurityTest, AnotherPermittedHostTakesOverThroughDisableEnable) {
+  ASSERT_NO_FATAL_FAILURE(startSecureController(208));
+  ASSERT_EQ(cli("enable", {"command", "enable", "--robot", config_.name, "--security",
+                           pki_.pki + "/operator", "--timeout", "20"}),
+            0)
+      << slurp(logPath("enable"));
+  startStreaming(50.0);
+  const std::string narrowed = "setpoints read in partition skillsynth.setpoints.";
+  const auto logged = [&](const std::string& what) {
+    for (int i = 0; i < 100; ++i) {
+      if (slurp(logPath("rt")).find(what) != std::string::npos) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a log file
+    }
+    return false;
+  };
+  ASSERT_TRUE(logged(narrowed + "operator\n")) << slurp(logPath("rt"));
+  const auto blocked = peer("operator2_blocked", {"--security", pki_.pki + "/operator2",
+                                                  "--setpoints", "20", "--wait-match", "2"});
+  EXPECT_EQ(blocked.value("setpoint_readers_matched", -1), 0) << blocked;
+  stopStreaming();
+  const dds::Status owned = latest();
+  EXPECT_EQ(owned.rejected_not_owner, 0U) << "operator2's setpoints reached the controller";
+
+  ASSERT_EQ(cli("disable", {"command", "disable", "--security", pki_.pki + "/operator2"}), 0)
+      << slurp(logPath("disable"));
+  ASSERT_EQ(cli("enable2", {"command", "enable", "--robot", config_.name, "--security",
+                            pki_.pki + "/operator2", "--timeout", "20"}),
+            0)
+      << slurp(logPath("enable2"));
+  const auto takeover = peer("operator2_stream", {"--security", pki_.pki + "/operator2",
+                                                  "--setpoints", "100", "--wait-match", "10"});
+  EXPECT_EQ(takeover.value("setpoint_readers_matched", -1), 1) << takeover;
+  EXPECT_TRUE(logged(narrowed + "operator2\n")) << slurp(logPath("rt"));
+  const dds::Status after = latest();
+  std::uint64_t owner_accepted = 0;
+  for (const auto& w : after.writers) {
+    if (w.topic == skillsynth_proto_WRITER_TOPIC_SETPOINT && w.owner) {
+      owner_accepted = w.accepted;
+    }
+  }
+  // The peer's 100 setpoints at 100 Hz, all accepted (none lost at the
+  // reader's move; a few may still be on their way when it exits).
+  EXPECT_GE(owner_accepted, 95U) << "operator2 does not own the stream";
+  EXPECT_EQ(after.stream_owner_changes, owned.stream_owner_changes + 1);
+  EXPECT_EQ(after.setpoints_rejected, owned.setpoints_rejected);
+  EXPECT_EQ(after.safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+}
+
 // The RT side starts only with valid security files (exit 2 naming the file
 // and the problem), and not plain beyond loopback without --allow-insecure.
 TEST_F(SecurityTest, ControllerRefusesBadSecurityFilesAndInsecureNetworks) {
@@ -390,11 +446,15 @@ dds::LatencyFigures ownerLatency(const std::vector<dds::State>& states, std::int
   return dds::latencyFigures(ns);
 }
 
-// A flood of 100 000 setpoints/s from a host without certificate, then from
-// a permitted operator that does not own the stream, while the owner streams
-// at 50 Hz: none of the flood reaches the loop and the owner keeps its
-// latency (measured and printed; the figures go in docs/security.md, not in
-// an assert).
+// A flood of 100 000 setpoints/s from a host without certificate, from a
+// permitted host that does not own the stream (operator2), and from a second
+// writer of the owner's own host (operator, same grant), while the owner
+// streams at 50 Hz. None of the flood reaches the loop. The first two match
+// no reader of the controller (no certificate; operator2's partition is not
+// the owner's, which the controller reads alone once the stream is owned),
+// so none of their samples is even received; the third matches and is
+// rejected not_owner. The owner's latency in each phase is printed for
+// docs/security.md, not asserted.
 TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) {
   // SKILLSYNTH_FLOOD_RT_CPU=1: the RT thread on the last CPU, as deployed
   // (skillsynth-rt then keeps the comms thread and Cyclone's receive
@@ -426,17 +486,29 @@ TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) 
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the quiet phase: pacing the experiment
   const std::int64_t quiet_to = dds::monotonicNs();
   const dds::Status quiet = latest();
+  // The controller reads the owner's partition alone by now.
+  const std::string narrowed = "setpoints read in partition skillsynth.setpoints.operator\n";
+  ASSERT_NE(slurp(logPath("rt")).find(narrowed), std::string::npos) << slurp(logPath("rt"));
   const auto unauthorised = peer("plain_flood", {"--flood", "100000", "--seconds", "3"});
-  const auto non_owner = peer("operator_flood", {"--security", pki_.pki + "/operator", "--flood",
+  const dds::Status after_unauthorised = latest();
+  const auto other_host =
+      peer("operator2_flood", {"--security", pki_.pki + "/operator2", "--flood", "100000",
+                               "--seconds", "3", "--wait-match", "3"});
+  const dds::Status after_other_host = latest();
+  const auto same_host = peer("operator_flood", {"--security", pki_.pki + "/operator", "--flood",
                                                  "100000", "--seconds", "3", "--wait-match", "15"});
-  const dds::Status after_operator = latest();
+  const dds::Status after_same_host = latest();
   stopStreaming();
   ASSERT_EQ(unauthorised.value("setpoint_readers_matched", -1), 0) << unauthorised;
-  ASSERT_EQ(non_owner.value("setpoint_readers_matched", -1), 1) << non_owner;
+  ASSERT_EQ(other_host.value("setpoint_readers_matched", -1), 0) << other_host;
+  ASSERT_EQ(same_host.value("setpoint_readers_matched", -1), 1) << same_host;
+  EXPECT_GT(unauthorised.value("setpoints_sent", 0), 10000) << unauthorised;
+  EXPECT_GT(other_host.value("setpoints_sent", 0), 10000) << other_host;
 
-  // Every setpoint the controller received is the owner's or the permitted
-  // flooder's: none of the unauthorised flood reached it (counted once the
-  // counters settle: a sample counted at the filter is taken a moment later).
+  // Every setpoint the controller received is the owner's or the same-host
+  // flooder's: none of the unauthorised nor of operator2's floods reached it
+  // (counted once the counters settle: a sample counted at the filter is
+  // taken a moment later).
   const auto setpointRows = [](const dds::Status& st) {
     std::vector<skillsynth_proto_WriterCounters> rows;
     for (const auto& w : st.writers) {
@@ -469,12 +541,19 @@ TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) 
     sum += rowTotal(w);
   }
   // Up to a take batch may be counted at the filter and not yet per writer
-  // (or rejected before a writer slot is known); the unauthorised flood sent
-  // some 300 000, so any share of it would show.
+  // (or rejected before a writer slot is known); the two non-matching floods
+  // sent some 300 000 each, so any share of them would show.
   EXPECT_LE(last.setpoints_received - before.setpoints_received, sum + 16)
-      << "setpoints received from writers other than the owner and the permitted flooder";
-  EXPECT_GT(unauthorised.value("setpoints_sent", 0), 10000) << unauthorised;
-  ASSERT_EQ(rows.size(), 2U) << "writers other than the owner and the permitted flooder";
+      << "setpoints received from writers other than the owner and the same-host flooder";
+  // While operator2 flooded, the controller received the owner's 50 Hz
+  // stream only (some 300 samples in its 6 s; its 300 000 would show).
+  const std::uint64_t received_other_host =
+      after_other_host.setpoints_received - after_unauthorised.setpoints_received;
+  const std::uint64_t rejected_other_host =
+      after_other_host.setpoints_rejected - after_unauthorised.setpoints_rejected;
+  EXPECT_LT(received_other_host, 1000U) << "operator2's flood reached the controller";
+  EXPECT_EQ(rejected_other_host, 0U) << "operator2's flood reached the controller";
+  ASSERT_EQ(rows.size(), 2U) << "writers other than the owner and the same-host flooder";
   const auto& flooder = rows[0].owner ? rows[1] : rows[0];
   EXPECT_FALSE(flooder.owner);
   EXPECT_EQ(flooder.accepted, 0U);
@@ -483,16 +562,19 @@ TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) 
     ASSERT_LT(s.setpoint_sequence, 1'000'000'000'000ULL) << "the flood drove cycle " << s.cycle;
   }
   // A stalled owner stream may put the loop in HOLD (its watchdog); never FAULT.
-  EXPECT_NE(after_operator.safety_state, skillsynth_proto_SAFETY_STATE_FAULT);
-  EXPECT_NE(after_operator.safety_state, skillsynth_proto_SAFETY_STATE_ESTOP);
+  EXPECT_NE(after_same_host.safety_state, skillsynth_proto_SAFETY_STATE_FAULT);
+  EXPECT_NE(after_same_host.safety_state, skillsynth_proto_SAFETY_STATE_ESTOP);
 
   const auto st = states();
   std::set<std::uint64_t> seen;
+  const auto window = [&](const nlohmann::json& j) {
+    return ownerLatency(st, j.value("first_ns", std::int64_t{0}),
+                        j.value("last_ns", std::int64_t{0}), seen);
+  };
   const auto q = ownerLatency(st, quiet_from, quiet_to, seen);
-  const auto u = ownerLatency(st, unauthorised.value("first_ns", std::int64_t{0}),
-                              unauthorised.value("last_ns", std::int64_t{0}), seen);
-  const auto n = ownerLatency(st, non_owner.value("first_ns", std::int64_t{0}),
-                              non_owner.value("last_ns", std::int64_t{0}), seen);
+  const auto u = window(unauthorised);
+  const auto o = window(other_host);
+  const auto n = window(same_host);
   const auto rate = [](const nlohmann::json& j) {
     return j.value("setpoints_sent", 0.0) / std::max(1e-9, j.value("setpoint_seconds", 0.0));
   };
@@ -501,18 +583,30 @@ TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) 
   // printed for the notes.
   EXPECT_GT(q.count, 0U);
   EXPECT_GT(u.count, 0U) << "the owner's stream stalled under the unauthorised flood";
-  EXPECT_GT(n.count, 0U) << "the owner's stream stalled under the non-owner's flood";
+  EXPECT_GT(o.count, 0U) << "the owner's stream stalled under operator2's flood";
+  EXPECT_GT(n.count, 0U) << "the owner's stream stalled under the same-host flood";
+  const auto line = [](const char* what, double r, const dds::LatencyFigures& f,
+                       std::uint64_t overruns) {
+    std::ostringstream os;
+    os << "  " << what;
+    if (r > 0) {
+      os << " " << static_cast<long>(r) << "/s";
+    }
+    os << ": n " << f.count << " p50 " << f.p50_us << " p99 " << f.p99_us << " max " << f.max_us
+       << " (loop overruns " << overruns << ")\n";
+    return os.str();
+  };
   std::cerr << "secure owner publish->apply (us), 50 Hz stream:\n"
-            << "  quiet:                 n " << q.count << " p50 " << q.p50_us << " p99 "
-            << q.p99_us << " max " << q.max_us << "\n"
-            << "  unauthorised flood " << rate(unauthorised) << "/s: n " << u.count << " p50 "
-            << u.p50_us << " p99 " << u.p99_us << " max " << u.max_us << "\n"
-            << "  non-owner flood " << rate(non_owner) << "/s: n " << n.count << " p50 " << n.p50_us
-            << " p99 " << n.p99_us << " max " << n.max_us << "\n"
-            << "  non-owner rejected not_owner " << flooder.rejected_not_owner << ", rate_limited "
-            << flooder.rejected_rate_limited << "; overruns quiet "
-            << quiet.overruns - before.overruns << ", floods "
-            << after_operator.overruns - quiet.overruns << "\n";
+            << line("quiet", 0, q, quiet.overruns - before.overruns)
+            << line("unauthorised flood", rate(unauthorised), u,
+                    after_unauthorised.overruns - quiet.overruns)
+            << line("operator2 (permitted, other host) flood", rate(other_host), o,
+                    after_other_host.overruns - after_unauthorised.overruns)
+            << line("operator (owner's host, other writer) flood", rate(same_host), n,
+                    after_same_host.overruns - after_other_host.overruns)
+            << "  controller received during operator2's flood " << received_other_host
+            << "; same-host flooder rejected not_owner " << flooder.rejected_not_owner
+            << ", rate_limited " << flooder.rejected_rate_limited << "\n";
 }
 
 #endif

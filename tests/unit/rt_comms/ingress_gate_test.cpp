@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <thread>
 
 namespace skillsynth::rt::comms {
@@ -117,6 +118,37 @@ TEST(IngressGate, OpensRacingTakesCountEveryTakeOnce) {
   EXPECT_EQ(c.accepted.load(), accepted);
   EXPECT_EQ(c.accepted.load() + c.rejected.load(), kTakes);
   EXPECT_GT(accepted, 0U);
+}
+
+skillsynth_proto_JointSetpoint wireSetpoint(std::uint64_t sequence) {
+  skillsynth_proto_JointSetpoint w{};
+  std::memcpy(w.robot_id, "hand", 5);
+  w.sequence_number = sequence;
+  w.stamp_ns = 1'000;
+  w.mode = skillsynth_proto_SETPOINT_MODE_POSITION;
+  w.joint_count = 2;
+  return w;
+}
+
+// While the comms thread moves the setpoint reader between partitions, two
+// readers match the owner and the filter sees each sample twice in a row:
+// the copy is dropped uncounted. Outside that window a repeated sample is
+// counted and left to the taking thread (stale sequence), as before.
+TEST(IngressGate, WithTwoReadersTheSecondCopyIsDroppedUncounted) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  ASSERT_TRUE(gate.admitSetpoint(wireSetpoint(1), kWriterA, 0));
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(1), kWriterA, 1));  // one reader: counted
+  EXPECT_EQ(gate.setpoints().received.load(), 2U);
+  gate.setDuplicateReaders(true);
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterA, 2));
+  EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(2), kWriterA, 2));  // the copy
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterB, 2));   // another writer's
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 3));
+  EXPECT_EQ(gate.setpoints().received.load(), 5U);
+  EXPECT_EQ(gate.setpoints().rejected.load(), 0U);
+  gate.setDuplicateReaders(false);
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 4));
+  EXPECT_EQ(gate.setpoints().received.load(), 6U);
 }
 
 }  // namespace

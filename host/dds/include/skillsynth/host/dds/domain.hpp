@@ -41,12 +41,19 @@ class Domain {
   [[nodiscard]] std::uint32_t domainId() const noexcept { return domain_id_; }
   /// True when the participant runs with the DDS Security plugins.
   [[nodiscard]] bool secure() const noexcept { return participant_.secure(); }
+  /// The partition this host's setpoint writers use: its own
+  /// (proto/setpoint_partition.hpp, from its permissions grant's name) when
+  /// secure, empty (the default partition) when plain.
+  [[nodiscard]] const std::string& setpointPartition() const noexcept {
+    return setpoint_partition_;
+  }
 
  private:
   static dds_entity_t topic(dds_entity_t handle, const char* what);
 
   std::uint32_t domain_id_;
   proto::Participant participant_;
+  std::string setpoint_partition_;
   dds_entity_t setpoint_topic_ = 0;
   dds_entity_t state_topic_ = 0;
   dds_entity_t status_topic_ = 0;

@@ -57,7 +57,6 @@ struct Row {
   After after = After::kSafe;
   std::function<int(const hal::RobotConfig&)> bound;  // cycles
   std::string bound_rule;
-  std::string pending;  // non-empty: not run, with the reason
   // Homing row: the rig starts unreferenced in DISABLED (no stream), `inject`
   // sends `home` (after its fault, or followed by it), and the fault must
   // name kHomingJoint.
@@ -271,8 +270,7 @@ std::vector<Row> matrix() {
                   FaultCode::kNone,
                   After::kHold,
                   timeout,
-                  "setpoint_timeout_s / T + 1",
-                  ""});
+                  "setpoint_timeout_s / T + 1"});
   rows.push_back({"NaN/inf setpoint",
                   {},
                   {},
@@ -282,8 +280,7 @@ std::vector<Row> matrix() {
                   FaultCode::kNone,
                   After::kHold,
                   timeout,
-                  "rejected before the loop; then setpoint_timeout_s / T + 1",
-                  ""});
+                  "rejected before the loop; then setpoint_timeout_s / T + 1"});
   rows.push_back({"out-of-limit setpoint",
                   {},
                   {},
@@ -293,8 +290,7 @@ std::vector<Row> matrix() {
                   FaultCode::kNone,
                   After::kHold,
                   timeout,
-                  "rejected before the loop; then setpoint_timeout_s / T + 1",
-                  ""});
+                  "rejected before the loop; then setpoint_timeout_s / T + 1"});
   rows.push_back({"too-fast reference (0.03 rad step in one sample)",
                   {},
                   {},
@@ -305,8 +301,7 @@ std::vector<Row> matrix() {
                   After::kTracking,
                   [](const hal::RobotConfig& c) { return cyclesOf(1.0 / 30.0, c) + 1; },
                   "limited in the cycle the sample applies (it arrives within one 30 Hz "
-                  "interval: 1/30 s / T + 1)",
-                  ""});
+                  "interval: 1/30 s / T + 1)"});
   // A second publisher never reaches the loop: the comms thread's ingress
   // gate drops its samples (a DDS property, tested between real processes by
   // StreamOwnerTest.SecondPublisherIsRejectedAndCountedPerWriter; its row in
@@ -327,8 +322,7 @@ std::vector<Row> matrix() {
                   FaultCode::kEncoderJump,
                   After::kSafe,
                   one,
-                  "1 (the cycle of the jump)",
-                  ""});
+                  "1 (the cycle of the jump)"});
   rows.push_back(
       {"encoder stuck while driven",
        [](BenchRig& rig) { rig.hardware().injectStuckEncoder(kJoint); },
@@ -340,8 +334,7 @@ std::vector<Row> matrix() {
        After::kSafe,
        [](const hal::RobotConfig& c) { return cyclesOf(c.safety.stuck_encoder_time_s, c) + 60; },
        "stuck_encoder_time_s / T + 60 (the limited reference needs up to 60 "
-       "cycles to command more than stuck_encoder_current_a)",
-       ""});
+       "cycles to command more than stuck_encoder_current_a)"});
   rows.push_back({"ADC saturation",
                   [](BenchRig& rig) { rig.hardware().injectAdcSaturation(kJoint); },
                   {},
@@ -351,8 +344,7 @@ std::vector<Row> matrix() {
                   FaultCode::kAdcSaturation,
                   After::kSafe,
                   one,
-                  "1",
-                  ""});
+                  "1"});
   rows.push_back({"overcurrent (0.85 A measured)",
                   [](BenchRig& rig) { rig.hardware().injectCurrentOffset(kJoint, 0.85); },
                   {},
@@ -368,8 +360,7 @@ std::vector<Row> matrix() {
                                                       std::log(0.85 / (0.85 - fault_a)))) +
                            1;
                   },
-                  "ceil(current_filter_s / T ln(I / (I - current_fault_a))) + 1",
-                  ""});
+                  "ceil(current_filter_s / T ln(I / (I - current_fault_a))) + 1"});
   rows.push_back({"I2t (0.6 A measured)",
                   [](BenchRig& rig) { rig.hardware().injectCurrentOffset(kJoint, 0.6); },
                   {},
@@ -386,8 +377,7 @@ std::vector<Row> matrix() {
                     return cyclesOf(budget / (0.6 * 0.6 - cont * cont), c) + 10;
                   },
                   "(current_max_a^2 - i2t_continuous_a^2) i2t_peak_time_s / (I^2 - "
-                  "i2t_continuous_a^2) / T + 10 (filter lag)",
-                  ""});
+                  "i2t_continuous_a^2) / T + 10 (filter lag)"});
   rows.push_back(
       {"HAL read error",
        [](BenchRig& rig) { rig.hardware().injectReadError(hal::HalStatus::kDeviceError, 1); },
@@ -398,8 +388,7 @@ std::vector<Row> matrix() {
        FaultCode::kHalError,
        After::kSafe,
        one,
-       "1",
-       ""});
+       "1"});
   rows.push_back({"HAL write error",
                   [](BenchRig& rig) { rig.hardware().injectWriteError(1); },
                   {},
@@ -409,8 +398,7 @@ std::vector<Row> matrix() {
                   FaultCode::kHalError,
                   After::kSafe,
                   [](const hal::RobotConfig&) { return 2; },
-                  "2 (the failed write is known after it returns)",
-                  ""});
+                  "2 (the failed write is known after it returns)"});
   rows.push_back({"lost frames below the tolerance",
                   [](BenchRig& rig) {
                     rig.hardware().injectLostFrames(kJoint,
@@ -423,8 +411,7 @@ std::vector<Row> matrix() {
                   FaultCode::kNone,
                   After::kTracking,
                   one,
-                  "ridden through: stays ENABLED",
-                  ""});
+                  "ridden through: stays ENABLED"});
   rows.push_back({"lost frames above the tolerance",
                   [](BenchRig& rig) { rig.hardware().injectLostFrames(kJoint, 1000); },
                   {},
@@ -436,8 +423,7 @@ std::vector<Row> matrix() {
                   [](const hal::RobotConfig& c) {
                     return static_cast<int>(c.safety.lost_frame_tolerance) + 1;
                   },
-                  "lost_frame_tolerance + 1",
-                  ""});
+                  "lost_frame_tolerance + 1"});
   rows.push_back({"one long stall (2 x stall_fault_s)",
                   [](BenchRig& rig) {
                     rig.hardware().injectLateCycle(
@@ -450,8 +436,7 @@ std::vector<Row> matrix() {
                   FaultCode::kStall,
                   After::kSafe,
                   [](const hal::RobotConfig&) { return 2; },
-                  "2 (the stalled cycle, then the next one starts late)",
-                  ""});
+                  "2 (the stalled cycle, then the next one starts late)"});
   rows.push_back(
       {"repeated overruns (1.5 T each)",
        {},
@@ -462,8 +447,7 @@ std::vector<Row> matrix() {
        FaultCode::kOverruns,
        After::kSafe,
        [](const hal::RobotConfig& c) { return static_cast<int>(c.safety.overrun_fault_limit) + 2; },
-       "overrun_fault_limit + 2",
-       ""});
+       "overrun_fault_limit + 2"});
   rows.push_back({"host killed (stream stops)",
                   {},
                   {},
@@ -473,8 +457,7 @@ std::vector<Row> matrix() {
                   FaultCode::kNone,
                   After::kHold,
                   timeout,
-                  "setpoint_timeout_s / T + 1",
-                  ""});
+                  "setpoint_timeout_s / T + 1"});
   rows.push_back({"estop",
                   [](BenchRig& rig) { rig.command(CommandKind::kEstop); },
                   {},
@@ -484,15 +467,14 @@ std::vector<Row> matrix() {
                   FaultCode::kEstopCommand,
                   After::kSafe,
                   one,
-                  "1 (the cycle the command arrives)",
-                  ""});
+                  "1 (the cycle the command arrives)"});
   // Homing (issue 20): from DISABLED, unreferenced, the stream silent.
   const auto homing_row = [](std::string fault, std::function<void(BenchRig&)> inject,
                              SafetyState state, FaultCode code,
                              std::function<int(const hal::RobotConfig&)> bound, std::string rule) {
     Row row{
         std::move(fault), std::move(inject), {}, Stream::kSilent, 0.1, state, code, After::kSafe,
-        std::move(bound), std::move(rule),   ""};
+        std::move(bound), std::move(rule)};
     row.homing = true;
     return row;
   };
@@ -551,10 +533,6 @@ TEST(FaultMatrix, EveryFaultReachesItsStateWithinItsBoundAndStaysSafe) {
     std::string expected(rt::toString(row.expected_state));
     if (row.expected_fault != FaultCode::kNone) {
       expected += " (" + std::string(rt::toString(row.expected_fault)) + ")";
-    }
-    if (!row.pending.empty()) {
-      std::printf("| %s | - | - | - | - | %s |\n", row.fault.c_str(), row.pending.c_str());
-      continue;
     }
     const Result r = runRow(row);
     const int bound = row.bound(BenchRig{}.config());

@@ -33,6 +33,37 @@ std::uint32_t maskToSize(std::uint32_t value, std::uint8_t size) noexcept {
   return size >= 4 ? value : value & ((1U << (8U * size)) - 1U);
 }
 
+/// An expedited transfer of `size` bytes (1 to 4; anything else sends 4):
+/// CiA 301, SDO download/upload initiate protocols: the n bits of the command count the unused data
+/// bytes.
+CanFrame expeditedFrame(std::uint32_t base, std::uint8_t node, std::uint8_t command_specifier,
+                        SdoAddress at, std::uint32_t value, std::uint8_t size) noexcept {
+  const std::uint8_t n = size >= 1 && size <= 4 ? size : 4;
+  const auto command = static_cast<std::uint8_t>(command_specifier | ((4 - n) << 2) |
+                                                 kSdoExpedited | kSdoSizeIndicated);
+  CanFrame f = sdoFrame(base, node, command, at);
+  putU32(&f.data[4], maskToSize(value, n));
+  return f;
+}
+
+/// The node and object address of an 8-byte SDO frame on `base`, the kind
+/// and value left for the caller to decode from the command byte.
+std::optional<SdoMessage> sdoHeader(const CanFrame& frame, std::uint32_t base) noexcept {
+  const std::optional<std::uint8_t> node = nodeOf(frame, base);
+  if (!node || frame.len != 8) {
+    return std::nullopt;
+  }
+  SdoMessage m;
+  m.node = *node;
+  m.at = SdoAddress{getU16(&frame.data[1]), frame.data[3]};
+  return m;
+}
+
+void takeExpeditedValue(SdoMessage& m, const CanFrame& frame) noexcept {
+  m.size = expeditedSize(frame.data[0]);
+  m.value = maskToSize(getU32(&frame.data[4]), m.size);
+}
+
 }  // namespace
 
 CanFrame makeNmt(NmtCommand command, std::uint8_t node) noexcept {
@@ -118,12 +149,7 @@ std::optional<Emergency> decodeEmergency(const CanFrame& frame) noexcept {
 
 CanFrame makeSdoDownload(std::uint8_t node, SdoAddress at, std::uint32_t value,
                          std::uint8_t size) noexcept {
-  const std::uint8_t n = size >= 1 && size <= 4 ? size : 4;
-  const auto command = static_cast<std::uint8_t>(kSdoCcsDownloadInitiate | ((4 - n) << 2) |
-                                                 kSdoExpedited | kSdoSizeIndicated);
-  CanFrame f = sdoFrame(kSdoRequestBase, node, command, at);
-  putU32(&f.data[4], maskToSize(value, n));
-  return f;
+  return expeditedFrame(kSdoRequestBase, node, kSdoCcsDownloadInitiate, at, value, size);
 }
 
 CanFrame makeSdoUpload(std::uint8_t node, SdoAddress at) noexcept {
@@ -131,13 +157,11 @@ CanFrame makeSdoUpload(std::uint8_t node, SdoAddress at) noexcept {
 }
 
 std::optional<SdoMessage> decodeSdoRequest(const CanFrame& frame) noexcept {
-  const std::optional<std::uint8_t> node = nodeOf(frame, kSdoRequestBase);
-  if (!node || frame.len != 8) {
+  std::optional<SdoMessage> header = sdoHeader(frame, kSdoRequestBase);
+  if (!header) {
     return std::nullopt;
   }
-  SdoMessage m;
-  m.node = *node;
-  m.at = SdoAddress{getU16(&frame.data[1]), frame.data[3]};
+  SdoMessage& m = *header;
   const std::uint8_t command = frame.data[0];
   const std::uint8_t cs = command & 0xE0U;
   if (cs == kSdoCcsDownloadInitiate) {
@@ -145,8 +169,7 @@ std::optional<SdoMessage> decodeSdoRequest(const CanFrame& frame) noexcept {
       return std::nullopt;  // segmented transfers are not part of this profile
     }
     m.kind = SdoKind::kDownload;
-    m.size = expeditedSize(command);
-    m.value = maskToSize(getU32(&frame.data[4]), m.size);
+    takeExpeditedValue(m, frame);
     return m;
   }
   if (cs == kSdoCcsUploadInitiate && (command & 0x1FU) == 0) {
@@ -162,13 +185,11 @@ std::optional<SdoMessage> decodeSdoRequest(const CanFrame& frame) noexcept {
 }
 
 std::optional<SdoMessage> decodeSdoResponse(const CanFrame& frame) noexcept {
-  const std::optional<std::uint8_t> node = nodeOf(frame, kSdoResponseBase);
-  if (!node || frame.len != 8) {
+  std::optional<SdoMessage> header = sdoHeader(frame, kSdoResponseBase);
+  if (!header) {
     return std::nullopt;
   }
-  SdoMessage m;
-  m.node = *node;
-  m.at = SdoAddress{getU16(&frame.data[1]), frame.data[3]};
+  SdoMessage& m = *header;
   const std::uint8_t command = frame.data[0];
   if (command == kSdoScsDownloadInitiate) {
     m.kind = SdoKind::kDownload;
@@ -177,8 +198,7 @@ std::optional<SdoMessage> decodeSdoResponse(const CanFrame& frame) noexcept {
   if ((command & 0xE0U) == kSdoScsUploadInitiate && (command & kSdoExpedited) != 0 &&
       (command & 0x10U) == 0) {
     m.kind = SdoKind::kUpload;
-    m.size = expeditedSize(command);
-    m.value = maskToSize(getU32(&frame.data[4]), m.size);
+    takeExpeditedValue(m, frame);
     return m;
   }
   if (command == kSdoAbort) {
@@ -195,12 +215,7 @@ CanFrame makeSdoDownloadAck(std::uint8_t node, SdoAddress at) noexcept {
 
 CanFrame makeSdoUploadReply(std::uint8_t node, SdoAddress at, std::uint32_t value,
                             std::uint8_t size) noexcept {
-  const std::uint8_t n = size >= 1 && size <= 4 ? size : 4;
-  const auto command = static_cast<std::uint8_t>(kSdoScsUploadInitiate | ((4 - n) << 2) |
-                                                 kSdoExpedited | kSdoSizeIndicated);
-  CanFrame f = sdoFrame(kSdoResponseBase, node, command, at);
-  putU32(&f.data[4], maskToSize(value, n));
-  return f;
+  return expeditedFrame(kSdoResponseBase, node, kSdoScsUploadInitiate, at, value, size);
 }
 
 CanFrame makeSdoAbort(std::uint32_t cob_base, std::uint8_t node, SdoAddress at,

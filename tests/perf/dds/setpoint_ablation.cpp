@@ -102,6 +102,19 @@ struct Variant {
   bool host_writer = true;  // host::dds::Domain + Writer, vs a bare participant + dds_write
   std::size_t payload = 0;  // opaque types: octets of payload (0: JointSetpoint's size)
   bool shm = false;         // Cyclone's iceoryx transport (needs iox-roudi running)
+  // Set-up rows (Cyclone's configuration, its threads' scheduling, where the
+  // processes run): they change what ddsperf would run under too, so each
+  // such row gets a ddsperf run of its own with the same set-up (see
+  // ownReference), beside the plain reference of the round.
+  std::string config{};  // inside <Domain>: added to CYCLONEDDS_URI for pub, sub and ddsperf
+  int recv_fifo = 0;     // >0: SCHED_FIFO priority this tool gives every receive thread
+                         // (recv, recvUC, recvMC) of pub, sub and ddsperf ping and pong
+  int sub_cpu = -1;      // >=0: the subscriber's (and ddsperf pong's) CPU
+  // The subscriber writes each sample back from its take (on topic
+  // "ablation_echo"), and the publisher's listener times the round trip:
+  // RTT/2, what ddsperf prints, of our own path, beside the one-way time.
+  bool echo = false;
+  bool ownReference() const { return !config.empty() || recv_fifo > 0 || sub_cpu >= 0; }
 };
 
 std::vector<Variant> allVariants() {
@@ -209,6 +222,64 @@ std::vector<Variant> allVariants() {
   }
   {
     Variant x;
+    x.name = "single-recv";
+    x.change = "one receive thread (recv, through a socket waitset), not recvUC for unicast data";
+    x.config = "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>";
+    v.push_back(x);
+  }
+  {
+    // Cyclone 0.10.2's configuration names only "recv" among the receive
+    // threads (q_init.c check_thread_properties rejects recvUC and recvMC as
+    // unknown), so the XML reaches the data's thread only with one of them.
+    Variant x;
+    x.name = "recv-fifo-xml";
+    x.change = "single-recv with recv at SCHED_FIFO 70 by the XML (Threads/Thread/Scheduling)";
+    x.config =
+        "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
+        "<Threads><Thread Name=\"recv\"><Scheduling><Class>realtime</Class>"
+        "<Priority>70</Priority></Scheduling></Thread></Threads>";
+    v.push_back(x);
+  }
+  {
+    Variant x;
+    x.name = "recvuc-fifo";
+    x.change = "recvUC (and recv) at SCHED_FIFO 70, set by this tool on the named threads";
+    x.recv_fifo = 70;
+    v.push_back(x);
+  }
+  {
+    Variant x;
+    x.name = "async-delivery";
+    x.change = "delivery through the dq.user thread (SynchronousDeliveryPriorityThreshold 1)";
+    x.config =
+        "<Internal><SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>"
+        "</Internal>";
+    v.push_back(x);
+  }
+  {
+    Variant x;
+    x.name = "split-cpus";
+    x.change = "the subscriber (and ddsperf's pong) on CPU 0, the publisher (ping) where pinned";
+    x.sub_cpu = 0;
+    v.push_back(x);
+  }
+  {
+    Variant x;
+    x.name = "split-recvuc-fifo";
+    x.change = "split-cpus and recvuc-fifo at once";
+    x.sub_cpu = 0;
+    x.recv_fifo = 70;
+    v.push_back(x);
+  }
+  {
+    Variant x;
+    x.name = "ours-rtt";
+    x.change = "ours, also timed as ddsperf times itself: echoed back, RTT/2";
+    x.echo = true;
+    v.push_back(x);
+  }
+  {
+    Variant x;
     x.name = "ddsperf-like";
     x.change = "all at once: KS shape, reliable, depth 1, no deadline, no filter/gate, bare write";
     x.type = Type::kOpaqueKeyed;
@@ -218,6 +289,10 @@ std::vector<Variant> allVariants() {
     x.reader_depth = 1;
     x.reliable = true;
     x.host_writer = false;
+    v.push_back(x);
+    x.name = "ddsperf-like-rtt";
+    x.change = "ddsperf-like, echoed back and timed as RTT/2";
+    x.echo = true;
     v.push_back(x);
   }
   return v;
@@ -322,6 +397,77 @@ dds_entity_t shmDomain(const Variant& v, std::uint32_t domain) {
   return made;
 }
 
+/// CYCLONEDDS_URI with a row's configuration added, while it lives: Cyclone
+/// reads the variable when a participant makes its domain (this process's
+/// publisher) and every child spawned meanwhile inherits it (the subscriber,
+/// ddsperf).
+class RowConfig {
+ public:
+  explicit RowConfig(const Variant& v) {
+    if (v.config.empty()) {
+      return;
+    }
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    saved_ = uri != nullptr ? uri : "";
+    const std::string added =
+        "<CycloneDDS><Domain Id=\"any\">" + v.config + "</Domain></CycloneDDS>";
+    ::setenv("CYCLONEDDS_URI", (saved_.empty() ? added : saved_ + "," + added).c_str(), 1);
+    active_ = true;
+  }
+  ~RowConfig() {
+    if (active_) {
+      ::setenv("CYCLONEDDS_URI", saved_.c_str(), 1);
+    }
+  }
+  RowConfig(const RowConfig&) = delete;
+  RowConfig& operator=(const RowConfig&) = delete;
+
+ private:
+  std::string saved_;
+  bool active_ = false;
+};
+
+/// Gives every Cyclone receive thread of process `pid` (recv, recvUC,
+/// recvMC, found by name in /proc) SCHED_FIFO `prio`; how many it found.
+/// Cyclone 0.10.2's XML cannot name recvUC or recvMC, so this is the only way
+/// to raise them (and the same way for ddsperf's, which are not ours).
+int fifoReceiveThreads(pid_t pid, int prio) {
+  int n = 0;
+  std::error_code ec;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  for (const auto& t : std::filesystem::directory_iterator(tasks, ec)) {
+    std::ifstream comm(t.path() / "comm");
+    std::string name;
+    if (!comm || !std::getline(comm, name) ||
+        (name != "recv" && name != "recvUC" && name != "recvMC")) {
+      continue;
+    }
+    sched_param sp{};
+    sp.sched_priority = prio;
+    const pid_t tid = static_cast<pid_t>(std::stol(t.path().filename().string()));
+    if (::sched_setscheduler(tid, SCHED_FIFO, &sp) != 0) {
+      throw std::runtime_error("sched_setscheduler(" + name + ", SCHED_FIFO " +
+                               std::to_string(prio) + "): " + std::strerror(errno));
+    }
+    ++n;
+  }
+  return n;
+}
+
+/// As fifoReceiveThreads once the receive threads have named themselves: a
+/// thread Cyclone started takes its name ("recvUC") when it first runs, which
+/// on a shared CPU can be after the participant is made, and a child may still
+/// be making its domain. Waits up to 3 s for the first, then 20 ms for the
+/// others (started one after the other).
+int fifoReceiveThreadsOnceMade(pid_t pid, int prio) {
+  const std::int64_t give_up = monotonicNs() + 3'000'000'000;
+  while (fifoReceiveThreads(pid, prio) == 0 && monotonicNs() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return fifoReceiveThreads(pid, prio);
+}
+
 // ---------------------------------------------------------------- subscriber
 
 /// The subscriber's per-sample stamps (ns after the publish stamp).
@@ -333,10 +479,12 @@ struct Sub {
   Variant v;
   comms::IngressGate gate{kRobot, limits(), comms::IngressRates{}};
   Entity reader;
+  Entity echo_writer;                         // Variant::echo
   std::atomic<std::int64_t> filter_stamp{0};  // the stamp of the sample the filter saw
   std::atomic<std::int64_t> filter_ns{0};     // and when
   std::int64_t wake_ns = 0;
   std::array<char, 16> taker{};  // the name of the thread that took (recvUC, shm monitor, ...)
+  int taker_policy = -1;         // and its scheduling policy (SCHED_OTHER, SCHED_FIFO)
   Stages st;
   std::size_t wanted = 0;
   std::size_t seen = 0;
@@ -346,9 +494,9 @@ struct Sub {
 };
 
 /// The publish stamp and (for setpoint types) the setpoint in `sample`.
-std::int64_t stampOf(const Sub& s, const void* sample, const skillsynth_proto_JointSetpoint** sp) {
+std::int64_t stampIn(Type type, const void* sample, const skillsynth_proto_JointSetpoint** sp) {
   *sp = nullptr;
-  switch (s.v.type) {
+  switch (type) {
     case Type::kSetpoint:
       *sp = static_cast<const skillsynth_proto_JointSetpoint*>(sample);
       return (*sp)->stamp_ns;
@@ -364,6 +512,9 @@ std::int64_t stampOf(const Sub& s, const void* sample, const skillsynth_proto_Jo
       return static_cast<const skillsynth_perf_Opaque*>(sample)->stamp_ns;
   }
   return 0;
+}
+std::int64_t stampOf(const Sub& s, const void* sample, const skillsynth_proto_JointSetpoint** sp) {
+  return stampIn(s.v.type, sample, sp);
 }
 static_assert(sizeof(skillsynth_perf_SetpointKeyless) == sizeof(skillsynth_proto_JointSetpoint));
 static_assert(offsetof(skillsynth_perf_SetpointKeyless, stamp_ns) ==
@@ -404,6 +555,7 @@ void takeAll(Sub& s) {
     const std::int64_t taken = monotonicNs();
     if (s.taker[0] == '\0') {
       (void)pthread_getname_np(pthread_self(), s.taker.data(), s.taker.size());
+      s.taker_policy = ::sched_getscheduler(0);
     }
     if (info.valid_data) {
       const skillsynth_proto_JointSetpoint* sp = nullptr;
@@ -438,6 +590,11 @@ void takeAll(Sub& s) {
         if (s.st.take.size() >= s.wanted) {
           s.done.store(true, std::memory_order_release);
         }
+      }
+      if (s.v.echo) {
+        // Back to the publisher, from the take, as ddsperf's pong answers
+        // from its listener.
+        (void)dds_write(s.echo_writer.get(), ptr);
       }
     }
     if (s.v.loan) {
@@ -474,6 +631,14 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
     checkDds(dds_set_topic_filter_extended(topic, &f), "dds_set_topic_filter_extended");
   }
   const Qos qos(qosOf(v, true));
+  if (v.echo) {
+    const dds_entity_t echo_topic = checkDds(
+        dds_create_topic(pp.get(), descriptorOf(v.type), "ablation_echo", nullptr, nullptr),
+        "topic(echo)");
+    const Qos wq(qosOf(v, false));
+    s->echo_writer = Entity(dds_create_writer(pp.get(), echo_topic, wq.get(), nullptr),
+                            "dds_create_writer(echo)");
+  }
   dds_listener_t* listener = nullptr;
   if (v.take == Take::kListener) {
     listener = dds_create_listener(s.get());
@@ -487,6 +652,10 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
   if (listener != nullptr) {
     dds_delete_listener(listener);
   }
+  // The participant made the domain and its threads: raise them before any
+  // sample can arrive (the publisher waits for "ready").
+  const int fifo_threads =
+      v.recv_fifo > 0 ? fifoReceiveThreadsOnceMade(::getpid(), v.recv_fifo) : 0;
   std::printf("ready\n");
   std::fflush(stdout);
   const std::int64_t give_up = monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
@@ -523,7 +692,9 @@ int runSub(const Variant& v, std::uint32_t domain, std::size_t count, double tim
            {"gate", fig(s->st.gate)},
            {"rejected", std::count(s->st.gate.begin(), s->st.gate.end(), -1)},
            {"security_loaded", securityLoaded()},
-           {"taker_thread", std::string(s->taker.data())}};
+           {"taker_thread", std::string(s->taker.data())},
+           {"taker_fifo", s->taker_policy == SCHED_FIFO},
+           {"fifo_threads", fifo_threads}};
   std::printf("%s\n", out.dump().c_str());
   return s->st.take.size() >= count ? 0 : 1;
 }
@@ -536,7 +707,8 @@ struct Child {
   int out = -1;
 };
 
-Child spawn(const std::vector<std::string>& args, bool capture) {
+/// `cpu` >= 0: the child runs on that CPU alone (else it inherits our mask).
+Child spawn(const std::vector<std::string>& args, bool capture, int cpu = -1) {
   int fds[2] = {-1, -1};
   if (capture && ::pipe(fds) != 0) {
     throw std::runtime_error("pipe failed");
@@ -546,6 +718,15 @@ Child spawn(const std::vector<std::string>& args, bool capture) {
     throw std::runtime_error("fork failed");
   }
   if (pid == 0) {
+    if (cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu, &set);
+      if (::sched_setaffinity(0, sizeof(set), &set) != 0) {
+        std::perror("sched_setaffinity");
+        ::_exit(127);
+      }
+    }
     if (capture) {
       ::dup2(fds[1], STDOUT_FILENO);
       ::close(fds[0]);
@@ -635,6 +816,8 @@ class Publisher {
     payload_buf_.assign(payload_, 0x5a);
   }
 
+  dds_entity_t participant() const { return pp_; }
+
   bool waitMatched(std::chrono::milliseconds timeout) const {
     const std::int64_t end = monotonicNs() + timeout.count() * 1'000'000;
     while (monotonicNs() < end) {
@@ -701,6 +884,66 @@ class Publisher {
   std::vector<std::uint8_t> payload_buf_;
 };
 
+/// The publisher's side of an echo row: a reader of "ablation_echo" whose
+/// listener records (now - stamp) / 2 per echoed sample, as ddsperf's ping
+/// does (process_pong).
+class EchoSink {
+ public:
+  EchoSink(dds_entity_t pp, const Variant& v) : type_(v.type) {
+    const dds_entity_t topic = checkDds(
+        dds_create_topic(pp, descriptorOf(v.type), "ablation_echo", nullptr, nullptr), "topic");
+    const Qos qos(qosOf(v, true));
+    dds_listener_t* l = dds_create_listener(this);
+    dds_lset_data_available(l, [](dds_entity_t reader, void* arg) {
+      auto& self = *static_cast<EchoSink*>(arg);
+      for (;;) {
+        void* ptr = self.buf_.data();
+        dds_sample_info_t info{};
+        if (dds_take(reader, &ptr, &info, 1, 1) <= 0) {
+          return;
+        }
+        const std::int64_t now = monotonicNs();
+        const skillsynth_proto_JointSetpoint* sp = nullptr;
+        if (info.valid_data && self.half_rtt_.size() < self.half_rtt_.capacity()) {
+          self.half_rtt_.push_back((now - stampIn(self.type_, ptr, &sp)) / 2);
+        }
+      }
+    });
+    half_rtt_.reserve(1 << 16);
+    reader_ = Entity(dds_create_reader(pp, topic, qos.get(), l), "dds_create_reader(echo)");
+    dds_delete_listener(l);
+  }
+
+  bool waitMatched(std::chrono::milliseconds timeout) const {
+    const std::int64_t end = monotonicNs() + timeout.count() * 1'000'000;
+    while (monotonicNs() < end) {
+      dds_subscription_matched_status_t st{};
+      (void)dds_get_subscription_matched_status(reader_.get(), &st);
+      if (st.current_count > 0) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  /// Stops the listener (dds_delete waits for a call in progress) and
+  /// returns the half round trips, the first 20 (the match) dropped.
+  std::vector<std::int64_t> finish() {
+    reader_.reset();
+    if (half_rtt_.size() > 20) {
+      half_rtt_.erase(half_rtt_.begin(), half_rtt_.begin() + 20);
+    }
+    return half_rtt_;
+  }
+
+ private:
+  Type type_;
+  Entity reader_;
+  std::vector<std::int64_t> half_rtt_;
+  std::array<std::uint8_t, 4096> buf_{};
+};
+
 struct Options {
   std::vector<Variant> variants;
   std::size_t count = 2000;
@@ -718,19 +961,33 @@ json runVariant(const char* self, const Options& base, const Variant& v) {
     o.domain = base.domain + 1;  // see shmDomain
   }
   const double timeout_s = static_cast<double>(o.count + 200) / o.rate_hz + 10.0;
+  const RowConfig config(v);
   Child sub =
       spawn({self, "--role", "sub", "--variants", v.name, "--domain", std::to_string(o.domain),
              "--count", std::to_string(o.count), "--timeout", std::to_string(timeout_s)},
-            true);
+            true, v.sub_cpu);
   if (readLine(sub.out) != "ready") {
     waitFor(sub.pid);
     return {};
   }
   Publisher pub(v, o.domain);
+  if (v.recv_fifo > 0) {
+    (void)fifoReceiveThreadsOnceMade(::getpid(), v.recv_fifo);
+  }
+  std::optional<EchoSink> echo;
+  if (v.echo) {
+    echo.emplace(pub.participant(), v);
+  }
   if (!pub.waitMatched(std::chrono::seconds(10))) {
     ::kill(sub.pid, SIGTERM);
     waitFor(sub.pid);
     std::fprintf(stderr, "setpoint_ablation: %s: the subscriber never matched\n", v.name.c_str());
+    return {};
+  }
+  if (echo && !echo->waitMatched(std::chrono::seconds(10))) {
+    ::kill(sub.pid, SIGTERM);
+    waitFor(sub.pid);
+    std::fprintf(stderr, "setpoint_ablation: %s: the echo never matched\n", v.name.c_str());
     return {};
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // its side of the match
@@ -761,6 +1018,9 @@ json runVariant(const char* self, const Options& base, const Variant& v) {
     return {};
   }
   r["write"] = hd::toJson(hd::latencyFigures(write_ns));
+  if (echo) {
+    r["rtt_half"] = hd::toJson(hd::latencyFigures(echo->finish()));
+  }
   r["load"] = {l0, load1()};
   return r;
 }
@@ -775,17 +1035,29 @@ struct Reference {
 /// RTT/2 already (0.10.2 ddsperf.c, process_pong: update_roundtrip with
 /// (tnow - source_timestamp) / 2), so its figures are one-way as printed:
 /// the medians of its per-second p50 and p99 lines (the first, with
-/// discovery, dropped).
-std::optional<Reference> runDdsperf(const Options& o) {
+/// discovery, dropped). `setup`: a set-up row whose configuration,
+/// receive-thread scheduling and pong CPU ddsperf gets too (else the plain
+/// reference).
+std::optional<Reference> runDdsperf(const Options& o, const Variant* setup = nullptr) {
   const double secs = std::max(5.0, static_cast<double>(o.count) / o.rate_hz);
   const std::string d = std::to_string(o.domain);
+  const Variant plain{};
+  const Variant& v = setup != nullptr ? *setup : plain;
+  const RowConfig config(v);
   Child pong = spawn(
       {"ddsperf", "-D", std::to_string(static_cast<int>(secs) + 2), "-i", d, "pong", "listener"},
-      false);
+      false, v.sub_cpu);
   Child ping =
       spawn({"ddsperf", "-D", std::to_string(static_cast<int>(secs)), "-i", d, "ping",
              std::to_string(static_cast<int>(o.rate_hz)) + "Hz", "size", "832", "listener"},
             true);
+  if (v.recv_fifo > 0) {
+    const int n = fifoReceiveThreadsOnceMade(pong.pid, v.recv_fifo) +
+                  fifoReceiveThreadsOnceMade(ping.pid, v.recv_fifo);
+    if (n < 2) {
+      std::fprintf(stderr, "setpoint_ablation: ddsperf: %d receive threads raised\n", n);
+    }
+  }
   const std::string text = readAll(ping.out);
   ::close(ping.out);
   waitFor(ping.pid);
@@ -857,6 +1129,12 @@ int runAll(const char* self, const Options& o) {
       if (one_way) {
         f["ratio"] = f["take"]["p50_us"].get<double>() / *one_way;
       }
+      if (f.contains("rtt_half")) {
+        std::fprintf(stderr, "round %d: %-18s RTT/2 p50 %6.1f p99 %7.1f us (%zu echoes)\n", r,
+                     v.name.c_str(), f["rtt_half"]["p50_us"].get<double>(),
+                     f["rtt_half"]["p99_us"].get<double>(),
+                     f["rtt_half"]["count"].get<std::size_t>());
+      }
       loads.push_back(f["load"][0].get<double>());
       std::fprintf(stderr,
                    "round %d: %-18s take p50 %6.1f p99 %7.1f us  write p50 %5.1f  wake %5.1f  "
@@ -866,8 +1144,25 @@ int runAll(const char* self, const Options& o) {
                    f["wake"]["p50_us"].get<double>(), f["filter"]["p50_us"].get<double>(),
                    f["gate"]["p50_us"].get<double>(), f.value("ratio", 0.0),
                    f["load"][0].get<double>());
-      std::fprintf(stderr, "round %d: %-18s taken on thread '%s'\n", r, v.name.c_str(),
-                   f.value("taker_thread", std::string()).c_str());
+      std::fprintf(stderr, "round %d: %-18s taken on thread '%s' (%s, %d receive threads raised)\n",
+                   r, v.name.c_str(), f.value("taker_thread", std::string()).c_str(),
+                   f.value("taker_fifo", false) ? "SCHED_FIFO" : "not SCHED_FIFO",
+                   f.value("fifo_threads", 0));
+      if (o.ddsperf && v.ownReference()) {
+        // ddsperf under the row's own set-up, right after it: what the same
+        // configuration, scheduling or placement gives the reference.
+        const double l = load1();
+        const auto same = runDdsperf(o, &v);
+        if (same) {
+          f["ddsperf_same"] = {{"p50_us", same->p50_us}, {"p99_us", same->p99_us}, {"load", l}};
+          f["ratio_same"] = f["take"]["p50_us"].get<double>() / same->p50_us;
+        }
+        std::fprintf(stderr,
+                     "round %d: %-18s ddsperf with the same set-up: one-way p50 %.1f p99 %.1f us, "
+                     "ratio %.2f (load %.2f)\n",
+                     r, v.name.c_str(), same ? same->p50_us : -1.0, same ? same->p99_us : -1.0,
+                     f.value("ratio_same", 0.0), l);
+      }
       if (f.value("security_loaded", false)) {
         std::fprintf(stderr, "setpoint_ablation: %s: the security plugins were loaded\n",
                      v.name.c_str());
@@ -890,6 +1185,11 @@ int runAll(const char* self, const Options& o) {
           if (round.contains(v.name)) {
             round[v.name]["ratio"] = round[v.name]["take"]["p50_us"].get<double>() / ref.back();
             per[v.name].back()["ratio"] = round[v.name]["ratio"];
+            if (round[v.name].contains("rtt_half")) {
+              round[v.name]["ratio_rtt"] =
+                  round[v.name]["rtt_half"]["p50_us"].get<double>() / ref.back();
+              per[v.name].back()["ratio_rtt"] = round[v.name]["ratio_rtt"];
+            }
           }
         }
       }
@@ -899,7 +1199,9 @@ int runAll(const char* self, const Options& o) {
   // The table: medians over rounds.
   std::ostringstream md;
   md << "| variant | what it changes | take p50 | take p99 | p50 / ddsperf | write p50 | wake p50 "
-        "| filter p50 | gate p50 |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
+        "| filter p50 | gate p50 | ddsperf, same set-up | p50 / that | RTT/2 p50 | RTT/2 / ddsperf "
+        "|\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
+        "---: "
         "|\n";
   const auto fmt = [](double x) {
     char b[32];
@@ -930,14 +1232,39 @@ int runAll(const char* self, const Options& o) {
     if (!ratios.empty()) {
       std::snprintf(ratio, sizeof(ratio), "%.2f", median(ratios));
     }
+    // Set-up rows: ddsperf under the same set-up, and the ratio to it.
+    std::vector<double> same, ratios_same;
+    for (const auto& f : rs) {
+      if (f.contains("ratio_same")) {
+        same.push_back(f["ddsperf_same"]["p50_us"].get<double>());
+        ratios_same.push_back(f["ratio_same"].get<double>());
+      }
+    }
+    char ratio_same[32] = "-";
+    if (!ratios_same.empty()) {
+      std::snprintf(ratio_same, sizeof(ratio_same), "%.2f", median(ratios_same));
+    }
+    // Echo rows: our path timed as ddsperf times itself.
+    std::vector<double> ratios_rtt;
+    for (const auto& f : rs) {
+      if (f.contains("ratio_rtt")) {
+        ratios_rtt.push_back(f["ratio_rtt"].get<double>());
+      }
+    }
+    char ratio_rtt[32] = "-";
+    if (!ratios_rtt.empty()) {
+      std::snprintf(ratio_rtt, sizeof(ratio_rtt), "%.2f", median(ratios_rtt));
+    }
+    const double rtt = rs.front().contains("rtt_half") ? med("rtt_half", "p50_us") : 0.0;
     md << "| `" << v.name << "` | " << v.change << " | " << fmt(med("take", "p50_us")) << " | "
        << fmt(med("take", "p99_us")) << " | " << ratio << " | " << fmt(med("write", "p50_us"))
        << " | " << fmt(med("wake", "p50_us")) << " | " << fmt(med("filter", "p50_us")) << " | "
-       << fmt(med("gate", "p50_us")) << " |\n";
+       << fmt(med("gate", "p50_us")) << " | " << fmt(same.empty() ? 0.0 : median(same)) << " | "
+       << ratio_same << " | " << fmt(rtt) << " | " << ratio_rtt << " |\n";
   }
   if (!ref.empty()) {
     md << "| ddsperf | ping/pong listener, as printed (RTT/2) | " << fmt(median(ref)) << " | "
-       << fmt(median(ref99)) << " | 1.00 | | | | |\n";
+       << fmt(median(ref99)) << " | 1.00 | | | | | | | | |\n";
   }
   if (!loads.empty()) {
     md << "\n"

@@ -185,6 +185,7 @@ struct Arguments {
   bool no_cpu_dma_latency = false;         // --no-cpu-dma-latency: C-states left to the kernel
   std::string setpoint_take = "listener";  // --setpoint-take: comms | listener | thread
   int setpoint_priority = -1;              // --setpoint-priority: -1 = rt priority - 10
+  int receive_priority = 0;                // --dds-receive-priority: 0 = Cyclone's default
 };
 
 // --check-config: the description and, when it has one, its CAN set-up with
@@ -417,6 +418,7 @@ int run(const Arguments& args) {
       comms_options.setpoint_priority = args.setpoint_priority >= 0
                                             ? args.setpoint_priority
                                             : std::max(1, config.rt_priority - 10);
+      comms_options.receive_priority = args.receive_priority;
       comms = std::make_unique<rt::DdsComms>(*channels, config, comms_options);
     }
   } catch (const std::invalid_argument& e) {
@@ -511,6 +513,19 @@ int run(const Arguments& args) {
   try {
     if (use_dds) {
       comms->start();  // non-RT thread; throws naming the DDS call that failed
+      if (args.receive_priority > 0) {
+        // Said once, on stderr: the run's log shows what the setpoint path ran with.
+        if (comms->receiveThreadsError().empty() && comms->receiveThreadsRaised() > 0) {
+          std::fprintf(stderr, "skillsynth-rt: %d DDS receive thread(s) at SCHED_FIFO %d\n",
+                       comms->receiveThreadsRaised(), args.receive_priority);
+        } else {
+          std::fprintf(
+              stderr,
+              "skillsynth-rt: warning: DDS receive threads left SCHED_OTHER (%d raised)%s%s\n",
+              comms->receiveThreadsRaised(), comms->receiveThreadsError().empty() ? "" : ": ",
+              comms->receiveThreadsError().c_str());
+        }
+      }
     } else if (!args.free_run) {
       reference->start();
     }
@@ -706,6 +721,11 @@ int main(int argc, char** argv) {
   app.add_option("--setpoint-priority", args.setpoint_priority,
                  "--setpoint-take thread: its SCHED_FIFO priority, 0 SCHED_OTHER (default: the RT "
                  "priority - 10; it runs off the RT CPU)")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--dds-receive-priority", args.receive_priority,
+                 "--source dds: SCHED_FIFO priority of Cyclone's receive threads (recv, recvUC), "
+                 "which take the setpoints with --setpoint-take listener; 0 leaves them "
+                 "SCHED_OTHER (default); they run off the RT CPU; docs/latency.md")
       ->check(CLI::Range(0, 99));
   app.add_flag("--share-rt-cpu", args.share_rt_cpu,
                "ablation: let the comms, DDS, HAL and reference threads run on the RT thread's "

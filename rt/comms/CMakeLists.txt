@@ -2,6 +2,7 @@
 add_library(skillsynth_rt_comms STATIC
   src/dds_comms.cpp
   src/ingress_gate.cpp
+  src/receive_threads.cpp
   src/wire.cpp
   src/writer_table.cpp
 )

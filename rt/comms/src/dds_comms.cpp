@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ingress_gate.hpp"
+#include "receive_threads.hpp"
 #include "skillsynth/base/monotonic_clock.hpp"
 #include "skillsynth/proto/entity.hpp"
 #include "skillsynth/proto/participant.hpp"
@@ -139,6 +140,9 @@ const DdsCommsOptions& checked(const DdsCommsOptions& options) {
   if (options.poll_period_ns <= 0) {
     throw std::invalid_argument("DDS comms: poll period must be > 0");
   }
+  if (options.receive_priority < 0 || options.receive_priority > 99) {
+    throw std::invalid_argument("DDS comms: receive thread priority must be 0..99");
+  }
   return options;
 }
 
@@ -256,8 +260,9 @@ struct DdsComms::Impl {
   // so a slot overwritten while read is skipped, never mismatched).
   std::array<std::atomic<std::uint64_t>, kReceivedHistory> received_sequence{};
   std::array<std::atomic<std::int64_t>, kReceivedHistory> received_ns{};
-  std::size_t received_next = 0;  // the taking thread's
-  std::thread setpoint_thread;    // SetpointTake::kThread
+  std::size_t received_next = 0;          // the taking thread's
+  std::thread setpoint_thread;            // SetpointTake::kThread
+  comms::ReceiveThreads receive_threads;  // options.receive_priority
   Entity setpoint_waitset;
   Entity setpoint_guard;
   std::uint64_t state_counter = 0;
@@ -825,6 +830,10 @@ void DdsComms::start() {
     return;
   }
   impl_->createEntities();
+  if (impl_->options.receive_priority > 0) {
+    impl_->receive_threads =
+        comms::raiseReceiveThreads(impl_->options.receive_priority, 1'000'000'000);
+  }
   impl_->stop_requested.store(false, std::memory_order_release);
   impl_->thread = std::thread([impl = impl_.get()] { impl->run(); });
   if (impl_->options.setpoint_take == SetpointTake::kThread) {
@@ -864,6 +873,14 @@ void DdsComms::stop() noexcept {
 
 bool DdsComms::secure() const noexcept {
   return impl_->participant && impl_->participant->secure();
+}
+
+int DdsComms::receiveThreadsRaised() const noexcept {
+  return impl_->receive_threads.raised;
+}
+
+const std::string& DdsComms::receiveThreadsError() const noexcept {
+  return impl_->receive_threads.error;
 }
 
 DdsCommsCounters DdsComms::counters() const noexcept {

@@ -16,6 +16,11 @@
 // Each round runs ddsperf ping/pong (listener, same rate and size, same
 // configuration) before and after the variants; every ratio is to the mean
 // of those two ddsperf one-way (RTT/2, as ddsperf prints it) medians.
+// Set-up rows (Cyclone's configuration, receive-thread scheduling, CPU
+// placement) change what ddsperf would run under as well, so each gets a
+// ddsperf run of its own under the same set-up right after it ("p50 / that").
+// Echo rows have the subscriber write each sample back from its take, and
+// time our path the way ddsperf times itself: RTT/2.
 // Measured, never asserted. docs/latency.md.
 
 #include <fcntl.h>
@@ -82,7 +87,9 @@ constexpr const char* kUsage =
     "  --no-ddsperf     skip the ddsperf reference (ratios are then not printed)\n"
     "  --markdown FILE  write the table as Markdown\n"
     "  --json FILE      write every figure as JSON\n"
-    "  --list           print the variants and what each changes, then exit\n";
+    "  --list           print the variants and what each changes, then exit\n"
+    "Set-up rows (configuration, SCHED_FIFO receive threads, CPU placement) also run\n"
+    "ddsperf under their own set-up; SCHED_FIFO rows need CAP_SYS_NICE.\n";
 
 enum class Type { kSetpoint, kSetpointKeyless, kOpaqueStringKey, kOpaqueKeyed, kOpaque };
 enum class Take { kListener, kWaitset };
@@ -276,6 +283,10 @@ std::vector<Variant> allVariants() {
     x.name = "ours-rtt";
     x.change = "ours, also timed as ddsperf times itself: echoed back, RTT/2";
     x.echo = true;
+    v.push_back(x);
+    x.name = "ours-rtt-fifo";
+    x.change = "ours-rtt with every receive thread at SCHED_FIFO 70 (as recvuc-fifo)";
+    x.recv_fifo = 70;
     v.push_back(x);
   }
   {

@@ -4,3 +4,11 @@ skillsynth_add_gtest(rt_ingress_gate_test LABEL unit THREADS
   SOURCES ingress_gate_test.cpp
   LIBS skillsynth_rt_comms skillsynth_rt_core skillsynth_proto)
 target_include_directories(rt_ingress_gate_test PRIVATE ${_comms_dir}/src)
+
+# Cyclone's receive threads at SCHED_FIFO (--dds-receive-priority): one
+# participant over loopback on its own domain id.
+skillsynth_add_gtest(rt_receive_threads_test LABEL unit THREADS
+  SOURCES receive_threads_test.cpp
+  LIBS skillsynth_rt_comms skillsynth_proto)
+target_include_directories(rt_receive_threads_test PRIVATE ${_comms_dir}/src)
+target_compile_definitions(rt_receive_threads_test PRIVATE SKILLSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

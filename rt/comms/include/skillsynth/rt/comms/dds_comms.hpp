@@ -55,6 +55,13 @@ struct DdsCommsOptions {
   /// It runs off the RT CPU (it inherits the main thread's mask), so it never
   /// delays the loop; a refused priority leaves it SCHED_OTHER.
   int setpoint_priority = 0;
+  /// SCHED_FIFO priority of Cyclone's receive threads (recv, recvUC): with the
+  /// listener take they take the setpoints, and at SCHED_FIFO they run as soon
+  /// as a setpoint arrives instead of when the CPU's other threads let them
+  /// (docs/latency.md). 0: Cyclone's default (SCHED_OTHER). They run off the RT
+  /// CPU (the main thread's mask); a refused priority leaves them SCHED_OTHER
+  /// (receiveThreadsRaised says so).
+  int receive_priority = 0;
 };
 
 /// Counters of the comms thread (also published in ControllerStatus). Any
@@ -93,6 +100,11 @@ class DdsComms final : public CommsEndpoint {
 
   /// Snapshot of the counters; any thread.
   [[nodiscard]] DdsCommsCounters counters() const noexcept;
+
+  /// After start() with `receive_priority` > 0: how many of Cyclone's
+  /// receive threads run at it, and why one was refused (empty: none was).
+  [[nodiscard]] int receiveThreadsRaised() const noexcept;
+  [[nodiscard]] const std::string& receiveThreadsError() const noexcept;
 
  private:
   struct Impl;

@@ -22,17 +22,23 @@
 #include "skillsynth/host/physics/swap_plot.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "skillsynth/host/traj/prepare_recording.hpp"
 
 namespace skillsynth::cli {
 namespace {
 
 namespace physics = host::physics;
+namespace traj = host::traj;
 
 struct SwapBenchOptions {
   std::string tape;
   std::string robot = "config/gifu_hand.yaml";
   double speedup = 0.0;  // 0: the whole study
   bool ablate_kicks = false;
+  /// prepare's kick threshold for every smoothed condition; the study's
+  /// 4.5 deg by default. A tape whose kicks are smaller (a searched one) needs
+  /// a lower one, or prepare finds no kick to keep or to take out.
+  double kick_threshold_deg = 4.5;
   double seconds = 60.0;
   int suite = 14;
   bool nominal = false;
@@ -126,6 +132,9 @@ int run(const SwapBenchOptions& o) {
       no_kicks.prepare.kicks = false;
       conditions.push_back(no_kicks);
     }
+    for (physics::TapeCondition& c : conditions) {
+      c.prepare.kick_threshold_rad = o.kick_threshold_deg * traj::kRadPerDeg;
+    }
     suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-bench: " << e.what() << "\n";
@@ -145,6 +154,7 @@ int run(const SwapBenchOptions& o) {
   out["seconds"] = o.seconds;
   out["seeds"] = seeds;
   out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
+  out["kick_threshold_deg"] = o.kick_threshold_deg;
   nlohmann::json per_condition = nlohmann::json::array();
   int swaps = 0;
   int drops = 0;
@@ -154,7 +164,16 @@ int run(const SwapBenchOptions& o) {
   bool trace_written = false;
   for (const physics::TapeCondition& c : conditions) {
     physics::ConditionScore score;
+    nlohmann::json kicks = nlohmann::json::array();
     try {
+      // The kicks prepare finds at this threshold (kept, or taken out with
+      // --no-kicks): what the kick ablation ablates.
+      for (const traj::PlacedKick& k :
+           traj::prepareRecording(tape, o.tape, c.prepare, false).trajectory.kicks) {
+        kicks.push_back({{"joint", tape.columns.at(static_cast<std::size_t>(k.kick.joint))},
+                         {"amplitude_deg", k.kick.amplitudeRad() / traj::kRadPerDeg},
+                         {"start_s", k.start_s}});
+      }
       const physics::ActuatorTape prepared = physics::prepareForBench(tape, o.tape, c, model.robot);
       score = physics::scoreCondition(model, prepared, c.name, suite, seeds, run_options,
                                       !o.trace.empty() && !trace_written);
@@ -184,6 +203,8 @@ int run(const SwapBenchOptions& o) {
     wall += score.wall_s;
     cpu += score.cpu_s;
     per_condition.push_back(conditionJson(score));
+    per_condition.back()["kicks_found"] = kicks;
+    per_condition.back()["kicks_kept"] = c.prepare.kicks ? kicks.size() : 0;
   }
   out["swaps"] = swaps;
   out["drops"] = drops;
@@ -247,6 +268,11 @@ const CommandRegistration kRegistration{
                    "with --speedup: also run the same preparation without kicks "
                    "(speedup_A_no_kicks), the kick ablation at that speed")
           ->needs(speedup_option);
+      sub.add_option("--kick-threshold-deg", o->kick_threshold_deg,
+                     "prepare's kick threshold per 30 Hz cycle in the smoothed conditions (the "
+                     "study's 4.5; lower for a tape with smaller kicks)")
+          ->capture_default_str()
+          ->check(CLI::Range(0.01, 90.0));
       sub.add_option("--seconds", o->seconds, "simulated seconds per run")
           ->capture_default_str()
           ->check(CLI::Range(0.5, 3600.0));

@@ -37,6 +37,7 @@ struct SwapImproveCliOptions {
   int validate_every = 3;
   double seconds = 15.0;
   double validate_seconds = 30.0;
+  int validate_seeds = 1;
   int holdout_seeds = 2;
   double holdout_seconds = 60.0;
   double sigma0 = 0.15;
@@ -94,6 +95,7 @@ int run(const SwapImproveCliOptions& o) {
   options.search.validate_every = o.validate_every;
   options.search.run_s = o.seconds;
   options.search.validate_s = o.validate_seconds;
+  options.search.validate_seeds = o.validate_seeds;
   const physics::SwapImproveResult r =
       physics::improveSkill(model, keyframes, options, [](const physics::SuiteSearchProgress& p) {
         const physics::ImproveParams m = physics::decodeImprove(p.mean);
@@ -135,6 +137,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"kicks", kicks},
                                 {"training", validationJson(r.search.best)},
                                 {"training_s", o.validate_seconds},
+                                {"training_seeds", o.validate_seeds},
                                 {"holdout_start", validationJson(r.start)},
                                 {"holdout", validationJson(r.holdout)},
                                 {"holdout_s", o.holdout_seconds},
@@ -200,6 +203,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--validate-seconds", o->validate_seconds, "per validation run")
           ->capture_default_str()
           ->check(CLI::Range(1.0, 600.0));
+      sub.add_option("--validate-seeds", o->validate_seeds, "seeds per condition in a validation")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 100));
       sub.add_option("--holdout-seeds", o->holdout_seeds, "seeds per held-out perturbation")
           ->capture_default_str()
           ->check(CLI::Range(1, 100));

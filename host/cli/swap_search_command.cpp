@@ -34,6 +34,7 @@ struct SwapSearchCliOptions {
   int per_eval = 4;
   int validate_every = 4;
   double validate_periods = 4.0;
+  int validate_seeds = 1;
   int population = 0;
   std::string from;
   std::string family = "keyframes";
@@ -78,6 +79,8 @@ int run(const SwapSearchCliOptions& o) {
   options.per_evaluation = o.suite > 0 ? o.per_eval : 1;
   options.validate_every = o.validate_every;
   options.validate_periods = o.validate_periods;
+  options.validate_seeds = o.validate_seeds;
+  options.from = o.from;
   options.population = o.population;
   options.speedup = o.speedup;
   const double played_period_s = o.speedup > 0.0 ? o.period_s / o.speedup : o.period_s;
@@ -119,6 +122,7 @@ int run(const SwapSearchCliOptions& o) {
                                 {"speedup", o.speedup},
                                 {"evaluated_s", played_period_s * o.periods},
                                 {"validated_s", played_period_s * o.validate_periods},
+                                {"validated_seeds", o.validate_seeds},
                                 {"validation_runs", r.best.runs},
                                 {"clean_runs", r.best.clean_runs},
                                 {"swaps", r.best.swaps},
@@ -177,6 +181,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--validate-periods", o->validate_periods, "periods a validation run plays")
           ->capture_default_str()
           ->check(CLI::Range(0.1, 100.0));
+      sub.add_option("--validate-seeds", o->validate_seeds, "seeds per condition in a validation")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 100));
       sub.add_option("--population", o->population, "CMA-ES population (0: its default)")
           ->capture_default_str()
           ->check(CLI::Range(0, 1000));

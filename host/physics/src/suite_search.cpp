@@ -65,9 +65,11 @@ SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tap
 SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOptions& options,
                                   const SuiteSearchProblem& problem,
                                   const std::function<void(const SuiteSearchProgress&)>& progress) {
-  if (options.per_evaluation < 1 || options.validate_every < 1 || options.suite.empty()) {
+  if (options.per_evaluation < 1 || options.validate_every < 1 || options.validate_seeds < 1 ||
+      options.suite.empty()) {
     throw std::invalid_argument(
-        "suite search: per_evaluation and validate_every must be >= 1 and the suite non-empty");
+        "suite search: per_evaluation, validate_every and validate_seeds must be >= 1 and the "
+        "suite non-empty");
   }
   if (options.x0.size() == 0 || options.lower.size() != options.x0.size() ||
       options.upper.size() != options.x0.size()) {
@@ -90,8 +92,8 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
   SuiteSearchResult result;
   double simulated = 0.0;
   result.best_x = x0;
-  result.best =
-      validateOnSuite(model, problem.tape(x0), options.suite, 1, options.validate_s, &simulated);
+  result.best = validateOnSuite(model, problem.tape(x0), options.suite, options.validate_seeds,
+                                options.validate_s, &simulated);
   if (progress) {
     SuiteSearchProgress p0;  // generation 0: the start, validated
     p0.budget = options.budget;
@@ -157,8 +159,8 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
     const bool last = result.evaluations + lambda > options.budget;
     if (generation % options.validate_every == 0 || last) {
       p.validated = true;
-      p.validation = validateOnSuite(model, problem.tape(p.mean), options.suite, 1,
-                                     options.validate_s, &simulated);
+      p.validation = validateOnSuite(model, problem.tape(p.mean), options.suite,
+                                     options.validate_seeds, options.validate_s, &simulated);
       if (p.validation.merit() > result.best.merit()) {
         result.best = p.validation;
         result.best_x = p.mean;

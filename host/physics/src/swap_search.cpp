@@ -59,6 +59,7 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.suite = options.suite;
   o.per_evaluation = options.per_evaluation;
   o.validate_every = options.validate_every;
+  o.validate_seeds = options.validate_seeds;
   const double played_period_s =
       options.speedup > 0.0 ? options.period_s / options.speedup : options.period_s;
   o.run_s = played_period_s * options.periods;
@@ -82,13 +83,25 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   result.generations = r.generations;
   result.wall_s = r.wall_s;
   result.simulated_s = r.simulated_s;
-  result.tape = keyframeTape(
-      r.best_x, options.period_s, model.robot,
-      "found by skillsynth swap-search --seed " + std::to_string(options.seed) + " --budget " +
-          std::to_string(options.budget) + " --suite " + std::to_string(options.suite.size()) +
-          " --per-eval " + std::to_string(options.per_evaluation) +
-          (options.wave_family ? " --family wave" : "") +
-          (options.speedup > 0.0 ? " --speedup " + std::to_string(options.speedup) : ""));
+  // The provenance: every option that decides the result, as the command
+  // line that repeats it.
+  std::ostringstream how;
+  how << "found by skillsynth swap-search --seed " << options.seed << " --budget " << options.budget
+      << " --suite " << options.suite.size() << " --per-eval " << options.per_evaluation
+      << " --periods " << options.periods << " --validate-every " << options.validate_every
+      << " --validate-periods " << options.validate_periods << " --validate-seeds "
+      << options.validate_seeds << " --sigma " << options.sigma0 << " --period "
+      << options.period_s;
+  if (options.wave_family) {
+    how << " --family wave";
+  }
+  if (options.speedup > 0.0) {
+    how << " --speedup " << options.speedup;
+  }
+  if (!options.from.empty()) {
+    how << " --from " << options.from;
+  }
+  result.tape = keyframeTape(r.best_x, options.period_s, model.robot, how.str());
   if (options.wave_family) {
     std::ostringstream w;
     w.precision(6);

@@ -117,8 +117,44 @@ TEST_F(PhysicsCli, SwapBenchAblatesTheKicksAtASpeedUp) {
   ASSERT_EQ(j.at("conditions").size(), 2U);
   EXPECT_EQ(j.at("conditions").at(0).at("condition"), "speedup_2.5");
   EXPECT_EQ(j.at("conditions").at(1).at("condition"), "speedup_2.5_no_kicks");
+  // The demo's kicks (8 deg) are above prepare's 4.5 deg: found in both,
+  // kept in one.
+  const auto& found = j.at("conditions").at(0).at("kicks_found");
+  EXPECT_FALSE(found.empty());
+  EXPECT_EQ(j.at("conditions").at(0).at("kicks_kept").get<std::size_t>(), found.size());
+  EXPECT_EQ(j.at("conditions").at(1).at("kicks_found").size(), found.size());
+  EXPECT_EQ(j.at("conditions").at(1).at("kicks_kept").get<std::size_t>(), 0U);
   EXPECT_EQ(run("swap-bench " + path("demo.csv") + " --ablate-kicks --nominal --seconds 2").status,
             2);  // needs --speedup
+}
+
+TEST_F(PhysicsCli, SwapBenchKickThresholdFindsASearchedTapesSmallKicks) {
+  // swap_fast.csv's kicks (ring 2.6, little 3.7 deg; index and middle 1.0 and
+  // 1.3 deg, no faster than the motion itself) are under the study's 4.5 deg:
+  // prepare finds none, so there is nothing to ablate. At 2 deg it finds the
+  // ring's and the little finger's, and nothing else.
+  const std::string tape = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  const CommandResult at_study =
+      run("swap-bench " + tape + " --speedup 2.5 --ablate-kicks --nominal --seconds 1 --json");
+  ASSERT_EQ(at_study.status, 0) << at_study.err;
+  const auto s = nlohmann::json::parse(at_study.out);
+  EXPECT_DOUBLE_EQ(s.at("kick_threshold_deg").get<double>(), 4.5);
+  EXPECT_TRUE(s.at("conditions").at(0).at("kicks_found").empty());
+  const CommandResult low = run("swap-bench " + tape +
+                                " --speedup 2.5 --ablate-kicks --kick-threshold-deg 2 --nominal "
+                                "--seconds 1 --json");
+  ASSERT_EQ(low.status, 0) << low.err;
+  const auto l = nlohmann::json::parse(low.out);
+  const auto& kicks = l.at("conditions").at(0).at("kicks_found");
+  ASSERT_EQ(kicks.size(), 2U);
+  EXPECT_EQ(kicks.at(0).at("joint"), "ring_prox_deg");
+  EXPECT_NEAR(kicks.at(0).at("amplitude_deg").get<double>(), 2.6, 0.1);
+  EXPECT_EQ(kicks.at(1).at("joint"), "little_prox_deg");
+  EXPECT_NEAR(kicks.at(1).at("amplitude_deg").get<double>(), 3.7, 0.1);
+  EXPECT_EQ(l.at("conditions").at(0).at("kicks_kept").get<std::size_t>(), 2U);
+  EXPECT_EQ(l.at("conditions").at(1).at("kicks_kept").get<std::size_t>(), 0U);
+  EXPECT_EQ(run("swap-bench " + tape + " --speedup 2.5 --kick-threshold-deg 0 --nominal").status,
+            2);
 }
 
 TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {

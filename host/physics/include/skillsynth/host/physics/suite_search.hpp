@@ -41,6 +41,9 @@ struct SuiteSearchOptions {
   int validate_every = 4;           ///< generations
   double run_s = 15.0;              ///< simulated tape time per run while searching
   double validate_s = 30.0;         ///< per validation run
+  /// Seeds per condition in a validation: the bench judges a tape over five
+  /// seeds of 60 s, and one short seed ranked means that then failed there.
+  int validate_seeds = 1;
 };
 
 /// A tape played on the nominal condition and a suite.
@@ -98,7 +101,7 @@ struct SuiteSearchResult {
                                               const std::vector<Perturbation>& suite, int seeds,
                                               double seconds, double* simulated_s = nullptr);
 
-/// Throws std::invalid_argument for per_evaluation or validate_every < 1,
+/// Throws std::invalid_argument for per_evaluation, validate_every or validate_seeds < 1,
 /// an empty suite, or x0 and the box of different sizes.
 [[nodiscard]] SuiteSearchResult searchOverSuite(
     const BenchModel& model, const SuiteSearchOptions& options, const SuiteSearchProblem& problem,

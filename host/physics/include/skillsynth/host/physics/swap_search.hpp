@@ -45,6 +45,10 @@ struct SwapSearchOptions {
   int per_evaluation = 4;  ///< conditions per evaluation, the nominal one included
   int validate_every = 4;  ///< generations between validations of the mean
   double validate_periods = 4.0;
+  int validate_seeds = 1;  ///< seeds per condition in a validation
+  /// The start's tape, when the search started from one: named in the
+  /// written tape's provenance (empty: the start option is).
+  std::string from;
 };
 
 /// Score of one run (smaller is better): minus the swaps and the turn towards

@@ -44,6 +44,7 @@ struct SwapBenchOptions {
   bool nominal = false;
   int seeds = 5;
   std::vector<double> alphas{1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
+  std::vector<std::string> only;  // perturbations of the suite to run; empty: all
   std::string trace;
   std::string plot;
   double timestep_s = 0.0;  // 0: the description's
@@ -136,6 +137,23 @@ int run(const SwapBenchOptions& o) {
       c.prepare.kick_threshold_rad = o.kick_threshold_deg * traj::kRadPerDeg;
     }
     suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
+    if (!o.only.empty()) {
+      if (o.nominal) {
+        throw std::invalid_argument("--only picks perturbations of the suite; --nominal has none");
+      }
+      std::vector<physics::Perturbation> kept;
+      for (const std::string& name : o.only) {
+        const auto it =
+            std::find_if(suite.begin(), suite.end(),
+                         [&](const physics::Perturbation& p) { return p.name == name; });
+        if (it == suite.end()) {
+          throw std::invalid_argument("--only: no perturbation '" + name + "' in the suite of " +
+                                      std::to_string(suite.size()));
+        }
+        kept.push_back(*it);
+      }
+      suite = kept;
+    }
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-bench: " << e.what() << "\n";
     return kExitBadInput;
@@ -279,6 +297,10 @@ const CommandRegistration kRegistration{
       auto* suite = sub.add_option("--suite", o->suite, "perturbations of the randomisation suite")
                         ->capture_default_str()
                         ->check(CLI::Range(1, physics::kMaxSuite));
+      sub.add_option("--only", o->only,
+                     "run only these perturbations of the suite (names as in the JSON; the "
+                     "nominal reference run is still played)")
+          ->delimiter(',');
       sub.add_flag("--nominal", o->nominal, "only the unperturbed condition (one seed)")
           ->excludes(suite);
       sub.add_option("--seeds", o->seeds, "seeds per perturbation")

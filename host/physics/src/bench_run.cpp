@@ -99,7 +99,12 @@ struct TapeFeeder {
         outside_since_ns = -1;
       } else if (outside_since_ns < 0) {
         outside_since_ns = now_ns;
-      } else if (stop_after_drop_ns > 0 && now_ns - outside_since_ns >= stop_after_drop_ns) {
+      } else if (stop_after_drop_ns > 0 && t_tape_ns >= 0 &&
+                 now_ns - outside_since_ns >= stop_after_drop_ns) {
+        // Only once the tape plays: a ball lost while settling is then still
+        // out at t = 0, where the detector counts from, and is a drop there
+        // (stopped during settling, the run would have no sample the
+        // detector sees, and read as "no drop, no swap").
         stop = true;
       }
     }
@@ -199,6 +204,30 @@ ActuatorTape actuatorTape(const Recording& tape, const hal::RobotConfig& robot,
   return out;
 }
 
+void separateBallStarts(std::array<hal::mujoco::Vec3, 2>& starts_m, double radius_a_m,
+                        double radius_b_m) {
+  const double need = radius_a_m + radius_b_m + kBallStartGapM;
+  double dx = starts_m[1][0] - starts_m[0][0];
+  double dy = starts_m[1][1] - starts_m[0][1];
+  double d = std::hypot(dx, dy);
+  if (d >= need) {
+    return;
+  }
+  const double push = 0.5 * (need - d);
+  if (d < 1e-9) {
+    dx = 1.0;
+    dy = 0.0;
+    d = 1.0;
+  } else {
+    dx /= d;
+    dy /= d;
+  }
+  starts_m[0][0] -= push * dx;
+  starts_m[0][1] -= push * dy;
+  starts_m[1][0] += push * dx;
+  starts_m[1][1] += push * dy;
+}
+
 RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
                    const RunConditions& conditions, const RunOptions& options) {
   if (tape.samples.empty() || !(tape.rate_hz > 0.0)) {
@@ -225,6 +254,7 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
           model.physics.ball_start_m[k][c] + conditions.ball_start_offset_m[k][c];
     }
   }
+  separateBallStarts(hw_options.ball_start_palm_m, scene.ballRadiusM(0), scene.ballRadiusM(1));
   hal::mujoco::MujocoHardware hardware(robot, scene, hw_options);
   rt::Controller controller(robot, rt::ControllerOptions{rt::InterpolationMode::kLinear});
   auto channels = std::make_unique<rt::ControllerChannels>();

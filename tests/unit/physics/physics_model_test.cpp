@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "skillsynth/host/physics/bench_run.hpp"
 #include "skillsynth/host/physics/hand_mjcf.hpp"
 #include "skillsynth/host/physics/physics_config.hpp"
+#include "skillsynth/host/physics/swap_detector.hpp"
 
 namespace {
 
@@ -183,6 +185,51 @@ TEST(PhysicsModel, BallsAtRestInTheHeldHandDoNotDrift) {
   EXPECT_NEAR(last.a[2], 0.0125, 1e-3);
   EXPECT_GT(last.a[1], 0.01);
   EXPECT_LT(r.max_penetration_m, 2e-3);
+}
+
+TEST(PhysicsModel, BallStartsOverlappingAreMovedApartAlongTheirLine) {
+  // The description's starts, +-16 mm: the wooden balls (12.5 mm) fit, the
+  // Styrofoam ones (17.5 mm) would start 3 mm inside each other.
+  std::array<mujoco::Vec3, 2> wooden{mujoco::Vec3{0.016, 0.0, 0.0005},
+                                     mujoco::Vec3{-0.016, 0.0, 0.0005}};
+  physics::separateBallStarts(wooden, 0.0125, 0.0125);
+  EXPECT_DOUBLE_EQ(wooden[0][0], 0.016);
+  EXPECT_DOUBLE_EQ(wooden[1][0], -0.016);
+  std::array<mujoco::Vec3, 2> styrofoam{mujoco::Vec3{0.016, 0.002, 0.0005},
+                                        mujoco::Vec3{-0.016, 0.002, 0.0005}};
+  physics::separateBallStarts(styrofoam, 0.0175, 0.0175);
+  EXPECT_NEAR(styrofoam[0][0], 0.018, 1e-12);  // 35 mm + the 1 mm gap, about the same centre
+  EXPECT_NEAR(styrofoam[1][0], -0.018, 1e-12);
+  EXPECT_DOUBLE_EQ(styrofoam[0][1], 0.002);  // along the line: y and z kept
+  EXPECT_DOUBLE_EQ(styrofoam[0][2], 0.0005);
+  std::array<mujoco::Vec3, 2> same{mujoco::Vec3{0.0, 0.01, 0.0}, mujoco::Vec3{0.0, 0.01, 0.0}};
+  physics::separateBallStarts(same, 0.01, 0.0125);
+  EXPECT_NEAR(same[1][0] - same[0][0], 0.0235, 1e-12);
+  EXPECT_DOUBLE_EQ(same[0][1], 0.01);
+}
+
+TEST(PhysicsModel, ABallLostWhileSettlingIsADropWhenTheTapeStarts) {
+  // A ball that leaves the hand before the tape begins (placed off the palm
+  // here; the light Styrofoam balls are flung out while the hand moves to the
+  // tape's first posture) is a drop at t = 0, where the detector counts from.
+  // Until session 7 the run stopped while settling, left the detector no
+  // sample, and read as "no drop, no swap".
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  physics::ActuatorTape hold;
+  hold.rate_hz = 30.0;
+  hold.samples.assign(30, skillsynth::hal::JointVector{});
+  physics::RunConditions off_the_palm;
+  off_the_palm.ball_start_offset_m[0] = mujoco::Vec3{0.2, 0.0, 0.0};
+  physics::RunOptions options;
+  options.seconds = 2.0;
+  const physics::RunResult r = physics::runBench(model, hold, off_the_palm, options);
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_GE(r.trace.back().t_s, 0.0);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_TRUE(c.dropped);
+  EXPECT_NEAR(c.drop_t_s, 0.0, 0.011);
+  EXPECT_EQ(c.dropped_ball, 0);
+  EXPECT_TRUE(r.stopped_early);  // half a second after the tape's start
 }
 
 }  // namespace

@@ -102,6 +102,19 @@ struct RunResult {
   [[nodiscard]] double cpuRealTimeFactor() const { return cpu_s > 0 ? simulated_s / cpu_s : 0.0; }
 };
 
+/// The gap the balls start with at least, m, in the palm plane.
+inline constexpr double kBallStartGapM = 0.001;
+
+/// Moves two ball starts (palm frame) apart along the line joining their
+/// centres in the palm plane, symmetrically, until they are at least
+/// radius_a + radius_b + kBallStartGapM apart: the feasibility trial's "no
+/// initial ball overlap" (issue 16). The description's starts (+-16 mm) are
+/// too close for the study's large Styrofoam balls (35 mm across); MuJoCo
+/// then pushes a 1 g ball out of the hand before the tape begins. Starts far
+/// enough apart are left as they are; coincident ones are split along x.
+void separateBallStarts(std::array<hal::mujoco::Vec3, 2>& starts_m, double radius_a_m,
+                        double radius_b_m);
+
 /// Runs one condition. Throws std::invalid_argument for a tape or condition
 /// the robot cannot take (the reason named).
 [[nodiscard]] RunResult runBench(const BenchModel& model, const ActuatorTape& tape,

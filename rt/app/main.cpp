@@ -301,6 +301,15 @@ int run(const Arguments& args) {
   if (args.cpu >= -1) {
     config.cpu = args.cpu;
   }
+  // The loop must preempt every other thread of the process, wherever they run
+  // (with cpu: -1 they share its CPUs).
+  if (args.receive_priority > 0 && args.receive_priority >= config.rt_priority) {
+    std::fprintf(stderr,
+                 "skillsynth-rt: --dds-receive-priority %d: must be below the loop's SCHED_FIFO "
+                 "priority %d (rt_priority, --priority)\n",
+                 args.receive_priority, config.rt_priority);
+    return kExitBadInput;
+  }
 
   // --source reference enables the robot by itself: on the bench mock (and
   // the simulated CAN buses) by default, on real hardware only when the

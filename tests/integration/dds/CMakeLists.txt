@@ -2,6 +2,7 @@
 # loopback DDS (config/dds/loopback.xml), one domain id per test.
 skillsynth_add_gtest(dds_integration_test LABEL integration THREADS TIMEOUT 120
   SOURCES dds_integration_test.cpp stream_owner_test.cpp home_integration_test.cpp
+          receive_priority_test.cpp
   LIBS skillsynth_host_dds skillsynth_hal nlohmann_json::nlohmann_json)
 target_include_directories(dds_integration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The flood test loads both cores on purpose: alone, so it cannot make the

@@ -83,7 +83,8 @@ constexpr const char* kUsage =
     "  --count N        samples measured per variant (default 2000)\n"
     "  --rate HZ        publish rate, also ddsperf's ping rate (default 500)\n"
     "  --rounds N       rounds; figures are medians over rounds (default 1)\n"
-    "  --domain N       DDS domain id of the runs, shm the next (default random in 100..199)\n"
+    "  --domain N       DDS domain id of the runs, shm the next (default random in 10..39, below "
+    "the tests' 100 and up)\n"
     "  --no-ddsperf     skip the ddsperf reference (ratios are then not printed)\n"
     "  --markdown FILE  write the table as Markdown\n"
     "  --json FILE      write every figure as JSON\n"
@@ -1400,7 +1401,7 @@ int main(int argc, char** argv) {
     ::setenv("CYCLONEDDS_URI", "file://" SKILLSYNTH_SOURCE_DIR "/config/dds/loopback.xml", 1);
   }
   if (!domain_set) {
-    o.domain = 100 + static_cast<std::uint32_t>(::getpid() % 100);
+    o.domain = 10 + static_cast<std::uint32_t>(::getpid() % 30);
   }
   try {
     if (role == "sub") {

@@ -478,6 +478,12 @@ TEST_F(SecurityTest, FloodsFromUnauthorisedAndNonOwnerHostsDoNotStarveTheOwner) 
     }
     extra = {"--cpu", std::to_string(rt_cpu)};
   }
+  // SKILLSYNTH_FLOOD_RECEIVE_PRIORITY=N: Cyclone's receive threads at
+  // SCHED_FIFO N, as the deployed arguments set them (docs/latency.md): the
+  // flood is then received at a real-time priority.
+  if (const std::string prio = envOr("SKILLSYNTH_FLOOD_RECEIVE_PRIORITY", ""); !prio.empty()) {
+    extra.insert(extra.end(), {"--dds-receive-priority", prio});
+  }
   ASSERT_NO_FATAL_FAILURE(startSecureController(207, extra));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).accepted);
   const dds::Status before = latest();

@@ -52,6 +52,8 @@ ReceiveThreads raiseReceiveThreads(int priority, std::int64_t wait_ns) {
     r = raiseOnce(priority);
   }
   if (r.raised > 0) {
+    // Cyclone starts recv and recvUC one after the other: a scan that ran
+    // between the two found only the first, so look once more a little later.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     r = raiseOnce(priority);
   }

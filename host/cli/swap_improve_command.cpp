@@ -2,7 +2,8 @@
 // skill (issue 16): CMA-ES over the prepared tape's free parameters (speed-up,
 // kick amplitudes and instants, smoothing) for swaps per minute with no drop
 // over the randomisation suite, then judged on a second suite it never saw
-// (host/physics/swap_improve.hpp).
+// (host/physics/swap_improve.hpp); with --free-keyframes the gait itself,
+// with --stages the speed-up raised stage by stage.
 
 #include <cstdio>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "command_registry.hpp"
 #include "skillsynth/hal/config_error.hpp"
@@ -42,6 +44,15 @@ struct SwapImproveCliOptions {
   double holdout_seconds = 60.0;
   double sigma0 = 0.15;
   int population = 0;
+  double loop_blend_s = 0.3;
+  double sigma2_s2 = 0.1;
+  double kernels_per_s = 8.0;
+  bool free_keyframes = false;
+  std::vector<double> stages;
+  long stage_budget = 0;
+  int stage_slack = 1;
+  int stage_retries = 1;
+  std::string keyframes_out;
   bool json = false;
 };
 
@@ -66,8 +77,16 @@ int run(const SwapImproveCliOptions& o) {
     keyframes = physics::keyframeParams(host::readRecording(o.tape), o.tape);
     options.search.suite = physics::perturbationSuite(o.suite);
     options.holdout = physics::perturbationSuite(o.suite, 1);
-    options.search.x0 = physics::improveStart(keyframes, o.start_alpha);
-    physics::improveBounds(o.max_alpha, options.search.lower, options.search.upper);
+    options.search.x0 = physics::improveStart(keyframes, o.start_alpha, o.free_keyframes);
+    options.search.x0[physics::ImproveLayout::kLoopBlend] = o.loop_blend_s;
+    options.search.x0[physics::ImproveLayout::kSigma2] = o.sigma2_s2;
+    options.search.x0[physics::ImproveLayout::kKernels] = o.kernels_per_s;
+    if (o.free_keyframes) {
+      physics::improveBoundsWithKeyframes(o.max_alpha, model.robot, options.search.lower,
+                                          options.search.upper);
+    } else {
+      physics::improveBounds(o.max_alpha, options.search.lower, options.search.upper);
+    }
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-improve: " << e.what() << "\n";
     return kExitBadInput;
@@ -83,6 +102,17 @@ int run(const SwapImproveCliOptions& o) {
               << o.max_alpha << "\n";
     return kExitBadInput;
   }
+  for (const double a : o.stages) {
+    if (a <= o.start_alpha || a > o.max_alpha) {
+      std::cerr << "swap-improve: --stages: " << a << " is not above --alpha " << o.start_alpha
+                << " and at most --max-alpha " << o.max_alpha << "\n";
+      return kExitBadInput;
+    }
+  }
+  options.stages = o.stages;
+  options.stage_budget = o.stage_budget;
+  options.stage_slack = o.stage_slack;
+  options.stage_retries = o.stage_retries;
   options.period_s = o.period_s;
   options.max_alpha = o.max_alpha;
   options.holdout_seeds = o.holdout_seeds;
@@ -96,8 +126,9 @@ int run(const SwapImproveCliOptions& o) {
   options.search.run_s = o.seconds;
   options.search.validate_s = o.validate_seconds;
   options.search.validate_seeds = o.validate_seeds;
-  const physics::SwapImproveResult r =
-      physics::improveSkill(model, keyframes, options, [](const physics::SuiteSearchProgress& p) {
+  const physics::SwapImproveResult r = physics::improveSkill(
+      model, keyframes, options,
+      [](const physics::SuiteSearchProgress& p) {
         const physics::ImproveParams m = physics::decodeImprove(p.mean);
         if (p.generation == 0) {
           std::fprintf(stderr, "swap-improve: start alpha %.2f", m.alpha);
@@ -115,13 +146,40 @@ int run(const SwapImproveCliOptions& o) {
         std::fprintf(stderr, "; best %d/%d clean, %.1f swaps/min; %.0f s wall, %.0f s simulated\n",
                      p.best.clean_runs, p.best.runs, p.best.swaps_per_minute, p.wall_s,
                      p.simulated_s);
+      },
+      [&](const physics::CurriculumStage& s, const Eigen::VectorXd& best) {
+        const physics::ImproveParams b = physics::decodeImprove(best);
+        std::fprintf(stderr,
+                     "swap-improve: stage alpha %.2f (tape period %.2f s): %s, %d/%d clean, "
+                     "%.1f swaps/min; kept so far: alpha %.3f, sigma2 %.4f s^2, %.3f kernels/s, "
+                     "loop blend %.4f s\n",
+                     s.alpha, o.period_s / s.alpha, s.kept ? "kept" : "not kept", s.clean_runs,
+                     s.runs, s.swaps_per_minute, b.alpha, b.sigma2_s2, b.kernels_per_s,
+                     b.loop_blend_s);
+        // Saved after every stage, so a curriculum cut short keeps what it reached.
+        if (s.kept && !o.keyframes_out.empty()) {
+          host::writeRecording(o.keyframes_out, physics::improvedKeyframeTape(
+                                                    keyframes, best, o.period_s, model.robot));
+        }
       });
   host::writeRecording(o.output, r.prepared);
+  if (!o.keyframes_out.empty()) {
+    host::writeRecording(o.keyframes_out, r.keyframe_tape);
+  }
   const bool clean = r.holdout.runs > 0 && r.holdout.clean_runs == r.holdout.runs;
   nlohmann::json kicks = nlohmann::json::array();
   for (int j = 0; j < physics::kKicks; ++j) {
     kicks.push_back(
         {{"amplitude_rad", r.best.kick_amplitude_rad[j]}, {"instant", r.best.kick_instant[j]}});
+  }
+  nlohmann::json stages = nlohmann::json::array();
+  for (const physics::CurriculumStage& s : r.stages) {
+    stages.push_back({{"alpha", s.alpha},
+                      {"tape_period_s", o.period_s / s.alpha},
+                      {"clean_runs", s.clean_runs},
+                      {"runs", s.runs},
+                      {"swaps_per_minute", s.swaps_per_minute},
+                      {"kept", s.kept}});
   }
   if (o.json) {
     std::cout << nlohmann::json{{"tape", o.tape},
@@ -134,7 +192,11 @@ int run(const SwapImproveCliOptions& o) {
                                 {"tape_period_s", o.period_s / r.best.alpha},
                                 {"sigma2_s2", r.best.sigma2_s2},
                                 {"kernels_per_s", r.best.kernels_per_s},
+                                {"loop_blend_s", r.best.loop_blend_s},
+                                {"free_keyframes", o.free_keyframes},
                                 {"kicks", kicks},
+                                {"stages", stages},
+                                {"training_start", validationJson(r.start_training)},
                                 {"training", validationJson(r.search.best)},
                                 {"training_s", o.validate_seconds},
                                 {"training_seeds", o.validate_seeds},
@@ -218,6 +280,38 @@ const CommandRegistration kRegistration{
       sub.add_option("--population", o->population, "CMA-ES population (0: its default)")
           ->capture_default_str()
           ->check(CLI::Range(0, 1000));
+      sub.add_option("--loop-blend", o->loop_blend_s,
+                     "the start's loop blend, s of the played tape (prepare's; searched)")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 0.5));
+      sub.add_option("--sigma2", o->sigma2_s2, "the start's smoothing sigma^2, s^2 (searched)")
+          ->capture_default_str()
+          ->check(CLI::Range(0.02, 0.5));
+      sub.add_option("--kernels-per-s", o->kernels_per_s,
+                     "the start's smoothing kernels per second (searched)")
+          ->capture_default_str()
+          ->check(CLI::Range(4.0, 16.0));
+      sub.add_flag("--free-keyframes", o->free_keyframes,
+                   "search the keyframes' timing and angles too (51 more parameters)");
+      sub.add_option("--stages", o->stages,
+                     "speed curriculum: speed-ups trained one after the other, each the floor of "
+                     "its stage, from the last kept stage (comma-separated, above --alpha)")
+          ->delimiter(',');
+      sub.add_option("--stage-budget", o->stage_budget,
+                     "candidates per stage (0: --budget over the planned stages)")
+          ->capture_default_str()
+          ->check(CLI::Range(0L, 1000000L));
+      sub.add_option("--stage-slack", o->stage_slack,
+                     "a stage is kept with the start's validated clean runs less this")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 1000));
+      sub.add_option("--stage-retries", o->stage_retries,
+                     "failed stages retried halfway (in log alpha) before the curriculum ends")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 100));
+      sub.add_option("--keyframes-out", o->keyframes_out,
+                     "also write the improved keyframe tape before prepare (its parameters in it; "
+                     "after every kept stage too)");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

@@ -6,6 +6,7 @@ add_library(skillsynth_host_physics STATIC
   src/hand_mjcf.cpp
   src/keyframe_tape.cpp
   src/physics_config.cpp
+  src/speed_curriculum.cpp
   src/swap_detector.cpp
   src/swap_improve.cpp
   src/swap_search.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,13 +12,14 @@
 
 namespace skillsynth::host::physics {
 
-Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha) {
+Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha, bool free_keyframes) {
   if (keyframes.size() != KeyframeLayout::dimension()) {
     throw std::invalid_argument("swap-improve: " + std::to_string(keyframes.size()) +
                                 " keyframe parameters, a keyframe tape has " +
                                 std::to_string(KeyframeLayout::dimension()));
   }
-  Eigen::VectorXd x(ImproveLayout::kDimension);
+  Eigen::VectorXd x(free_keyframes ? ImproveLayout::kDimensionWithKeyframes
+                                   : ImproveLayout::kDimension);
   x[ImproveLayout::kAlpha] = std::log2(alpha);
   for (int j = 0; j < kKicks; ++j) {
     x[ImproveLayout::kKickAmplitude + j] = keyframes[KeyframeLayout::kickAmplitude(j)];
@@ -26,13 +28,20 @@ Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha) {
   const traj::PrepareOptions defaults;
   x[ImproveLayout::kSigma2] = defaults.sigma2_s2;
   x[ImproveLayout::kKernels] = defaults.kernels_per_s;
+  x[ImproveLayout::kLoopBlend] = defaults.loop_blend_s;
+  if (free_keyframes) {
+    x.segment(ImproveLayout::kKeyframeBase, ImproveLayout::kFreeKeyframes) =
+        keyframes.head(ImproveLayout::kFreeKeyframes);
+  }
   return x;
 }
 
 ImproveParams decodeImprove(const Eigen::VectorXd& x) {
-  if (x.size() != ImproveLayout::kDimension) {
+  if (x.size() != ImproveLayout::kDimension && x.size() != ImproveLayout::kDimensionWithKeyframes) {
     throw std::invalid_argument("swap-improve: expected " +
-                                std::to_string(ImproveLayout::kDimension) + " parameters");
+                                std::to_string(ImproveLayout::kDimension) + " or " +
+                                std::to_string(ImproveLayout::kDimensionWithKeyframes) +
+                                " parameters, got " + std::to_string(x.size()));
   }
   ImproveParams p;
   p.alpha = std::exp2(x[ImproveLayout::kAlpha]);
@@ -40,6 +49,8 @@ ImproveParams decodeImprove(const Eigen::VectorXd& x) {
   p.kick_instant = x.segment(ImproveLayout::kKickInstant, kKicks);
   p.sigma2_s2 = x[ImproveLayout::kSigma2];
   p.kernels_per_s = x[ImproveLayout::kKernels];
+  p.loop_blend_s = x[ImproveLayout::kLoopBlend];
+  p.free_keyframes = x.size() == ImproveLayout::kDimensionWithKeyframes;
   return p;
 }
 
@@ -58,17 +69,42 @@ void improveBounds(double max_alpha, Eigen::VectorXd& lower, Eigen::VectorXd& up
   upper[ImproveLayout::kSigma2] = 0.5;
   lower[ImproveLayout::kKernels] = 4.0;
   upper[ImproveLayout::kKernels] = 16.0;
+  lower[ImproveLayout::kLoopBlend] = 0.0;
+  upper[ImproveLayout::kLoopBlend] = 0.5;
 }
 
-Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x,
-                               double period_s, const hal::RobotConfig& robot) {
+void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
+                                Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+  Eigen::VectorXd l;
+  Eigen::VectorXd u;
+  improveBounds(max_alpha, l, u);
+  Eigen::VectorXd kl;
+  Eigen::VectorXd ku;
+  keyframeBounds(robot, kl, ku);
+  lower.resize(ImproveLayout::kDimensionWithKeyframes);
+  upper.resize(ImproveLayout::kDimensionWithKeyframes);
+  lower << l, kl.head(ImproveLayout::kFreeKeyframes);
+  upper << u, ku.head(ImproveLayout::kFreeKeyframes);
+}
+
+Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x) {
   const ImproveParams p = decodeImprove(x);
   Eigen::VectorXd k = keyframes;
+  if (p.free_keyframes) {
+    k.head(ImproveLayout::kFreeKeyframes) =
+        x.segment(ImproveLayout::kKeyframeBase, ImproveLayout::kFreeKeyframes);
+  }
   for (int j = 0; j < kKicks; ++j) {
     k[KeyframeLayout::kickAmplitude(j)] = p.kick_amplitude_rad[j];
     k[KeyframeLayout::kickInstant(j)] = p.kick_instant[j];
   }
-  return keyframeTape(k, period_s, robot, "improved by skillsynth swap-improve");
+  return k;
+}
+
+Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x,
+                               double period_s, const hal::RobotConfig& robot) {
+  return keyframeTape(improvedKeyframes(keyframes, x), period_s, robot,
+                      "improved by skillsynth swap-improve");
 }
 
 traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
@@ -78,6 +114,7 @@ traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
   o.speedup = p.alpha;
   o.sigma2_s2 = p.sigma2_s2;
   o.kernels_per_s = p.kernels_per_s;
+  o.loop_blend_s = p.loop_blend_s;
   return o;
 }
 
@@ -104,48 +141,101 @@ double improveRunScore(const SwapCount& count, const RunResult& run, double run_
   return f;
 }
 
-SwapImproveResult improveSkill(const BenchModel& model, const Eigen::VectorXd& keyframes,
-                               const SwapImproveOptions& options,
-                               const std::function<void(const SuiteSearchProgress&)>& progress) {
+SwapImproveResult improveSkill(
+    const BenchModel& model, const Eigen::VectorXd& keyframes, const SwapImproveOptions& options,
+    const std::function<void(const SuiteSearchProgress&)>& progress,
+    const std::function<void(const CurriculumStage&, const Eigen::VectorXd&)>& stage_done) {
   SuiteSearchOptions o = options.search;
   if (o.x0.size() == 0) {
     o.x0 = improveStart(keyframes, 1.0);
   }
   if (o.lower.size() == 0) {
-    improveBounds(options.max_alpha, o.lower, o.upper);
+    if (o.x0.size() == ImproveLayout::kDimensionWithKeyframes) {
+      improveBoundsWithKeyframes(options.max_alpha, model.robot, o.lower, o.upper);
+    } else {
+      improveBounds(options.max_alpha, o.lower, o.upper);
+    }
   }
+  const Eigen::VectorXd x0 = o.x0.cwiseMax(o.lower).cwiseMin(o.upper);
   SuiteSearchProblem problem;
   problem.tape = [&](const Eigen::VectorXd& x) {
     return improvedTape(model, keyframes, x, options.period_s);
   };
   problem.run_score = improveRunScore;
   SwapImproveResult result;
-  result.search = searchOverSuite(model, o, problem, progress);
+  if (options.stages.empty()) {
+    result.search = searchOverSuite(model, o, problem, progress);
+  } else {
+    // The curriculum: every stage is the same search with the stage's alpha
+    // as the floor of the box, from the last kept stage's best point.
+    SuiteSearchResult& total = result.search;
+    const auto wall0 = std::chrono::steady_clock::now();
+    result.start_training = validateOnSuite(model, problem.tape(x0), o.suite, o.validate_seeds,
+                                            o.validate_s, &total.simulated_s);
+    total.best_x = x0;
+    total.best = result.start_training;
+    SpeedCurriculum curriculum(decodeImprove(x0).alpha, options.stages,
+                               std::max(1, result.start_training.clean_runs - options.stage_slack),
+                               options.stage_retries);
+    const long stage_budget =
+        options.stage_budget > 0 ? options.stage_budget
+                                 : options.search.budget / static_cast<long>(options.stages.size());
+    std::uint64_t stage_seed = o.seed;
+    for (std::optional<double> alpha = curriculum.next();
+         alpha && total.evaluations + stage_budget <= options.search.budget;
+         alpha = curriculum.next()) {
+      SuiteSearchOptions so = o;
+      so.seed = stage_seed++;
+      so.budget = stage_budget;
+      so.x0 = total.best_x;
+      so.x0[ImproveLayout::kAlpha] = std::log2(*alpha);
+      so.lower[ImproveLayout::kAlpha] =
+          std::min(std::log2(*alpha), so.upper[ImproveLayout::kAlpha]);
+      const SuiteSearchResult r = searchOverSuite(model, so, problem, progress);
+      total.evaluations += r.evaluations;
+      total.generations += r.generations;
+      total.simulated_s += r.simulated_s;
+      CurriculumStage stage;
+      stage.clean_runs = r.best.clean_runs;
+      stage.runs = r.best.runs;
+      stage.swaps_per_minute = r.best.swaps_per_minute;
+      if (curriculum.report(stage)) {
+        total.best_x = r.best_x;
+        total.best = r.best;
+      }
+      if (stage_done) {
+        stage_done(curriculum.stages().back(), total.best_x);
+      }
+    }
+    result.stages = curriculum.stages();
+    total.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  }
   result.best = decodeImprove(result.search.best_x);
   const auto wall0 = std::chrono::steady_clock::now();
   if (!options.holdout.empty()) {
-    result.start = validateOnSuite(model, problem.tape(o.x0.cwiseMax(o.lower).cwiseMin(o.upper)),
-                                   options.holdout, options.holdout_seeds, options.holdout_s,
-                                   &result.holdout_simulated_s);
+    result.start = validateOnSuite(model, problem.tape(x0), options.holdout, options.holdout_seeds,
+                                   options.holdout_s, &result.holdout_simulated_s);
     result.holdout =
         validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
                         options.holdout_seeds, options.holdout_s, &result.holdout_simulated_s);
   }
   result.holdout_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const Recording rec =
+  result.keyframe_tape =
       improvedKeyframeTape(keyframes, result.search.best_x, options.period_s, model.robot);
-  result.prepared = traj::prepareRecording(rec, "swap-improve result",
+  result.prepared = traj::prepareRecording(result.keyframe_tape, "swap-improve result",
                                            improvedPrepareOptions(result.search.best_x), false)
                         .output;
   std::ostringstream note;
   note.precision(6);
   note << "swap-improve: alpha " << result.best.alpha << ", sigma2 " << result.best.sigma2_s2
-       << " s^2, " << result.best.kernels_per_s << " kernels/s, kicks (rad @ period share)";
+       << " s^2, " << result.best.kernels_per_s << " kernels/s, loop blend "
+       << result.best.loop_blend_s << " s, kicks (rad @ period share)";
   for (int j = 0; j < kKicks; ++j) {
     note << " " << result.best.kick_amplitude_rad[j] << "@" << result.best.kick_instant[j];
   }
   result.prepared.comments.push_back(note.str());
+  result.keyframe_tape.comments.push_back(note.str());
   return result;
 }
 

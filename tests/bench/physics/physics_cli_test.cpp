@@ -246,6 +246,42 @@ TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
   EXPECT_EQ(run("swap-improve --help").status, 0);
 }
 
+TEST_F(PhysicsCli, SwapImproveRaisesTheSpeedUpInStagesWithTheKeyframesFree) {
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+  const CommandResult r =
+      run("swap-improve " + tape + " -o " + path("staged.csv") + " --keyframes-out " +
+          path("staged_keyframes.csv") +
+          " --alpha 2.5 --loop-blend 0.1 --free-keyframes --stages 3,4 --stage-budget 2 "
+          "--budget 4 --population 2 --suite 1 --per-eval 1 --seconds 2 --validate-seconds 4 "
+          "--holdout-seeds 1 --holdout-seconds 2 --stage-slack 0 --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("free_keyframes").get<bool>());
+  EXPECT_EQ(j.at("training_start").at("runs").get<int>(), 2);
+  const auto& stages = j.at("stages");
+  ASSERT_GE(stages.size(), 1U);
+  EXPECT_DOUBLE_EQ(stages[0].at("alpha").get<double>(), 3.0);
+  EXPECT_NEAR(stages[0].at("tape_period_s").get<double>(), 2.5, 1e-9);
+  // The result is the start or a kept stage, never a stage that was not kept.
+  double kept = 2.5;
+  for (const auto& s : stages) {
+    if (s.at("kept").get<bool>()) {
+      kept = s.at("alpha").get<double>();
+    }
+  }
+  EXPECT_NEAR(j.at("alpha").get<double>(), kept, 0.5);
+  EXPECT_GE(j.at("alpha").get<double>(), kept - 1e-9);
+  EXPECT_NE(r.err.find("swap-improve: stage alpha 3.00 (tape period 2.50 s)"), std::string::npos)
+      << r.err;
+  const skillsynth::host::Recording k =
+      skillsynth::host::readRecording(path("staged_keyframes.csv"));
+  EXPECT_EQ(k.sampleCount(), 225U);  // the 7.5 s keyframe tape, before prepare
+  // A stage not above the start is refused.
+  EXPECT_EQ(run("swap-improve " + tape + " -o " + path("x.csv") + " --alpha 2.5 --stages 2").status,
+            2);
+}
+
 TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";

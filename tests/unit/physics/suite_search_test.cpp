@@ -110,6 +110,41 @@ TEST(SwapImprove, ParametersReachTheTapeAndThePrepareOptions) {
   EXPECT_NEAR(played.periodS(), 7.5 / 2.0, 0.1);
 }
 
+TEST(SwapImprove, FreeKeyframesAndTheLoopBlendReachTheTape) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const Eigen::VectorXd keyframes = physics::initialKeyframes();
+  Eigen::VectorXd x = physics::improveStart(keyframes, 4.0, true);
+  ASSERT_EQ(x.size(), 63);
+  EXPECT_EQ(physics::ImproveLayout::kFreeKeyframes, 51);
+  EXPECT_TRUE(physics::decodeImprove(x).free_keyframes);
+  EXPECT_FALSE(physics::decodeImprove(physics::improveStart(keyframes, 4.0)).free_keyframes);
+  EXPECT_DOUBLE_EQ(physics::decodeImprove(x).loop_blend_s, 0.3);  // prepare's default
+  EXPECT_THROW((void)physics::decodeImprove(Eigen::VectorXd::Zero(20)), std::invalid_argument);
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+  physics::improveBoundsWithKeyframes(8.0, model.robot, lower, upper);
+  ASSERT_EQ(lower.size(), 63);
+  EXPECT_TRUE((x.array() >= lower.array()).all() && (x.array() <= upper.array()).all());
+  EXPECT_DOUBLE_EQ(upper[physics::ImproveLayout::kLoopBlend], 0.5);
+  // Unchanged, the keyframes come back as they were.
+  EXPECT_TRUE(physics::improvedKeyframes(keyframes, x).isApprox(keyframes));
+  // The little finger's proximal angle of keyframe 2 moved by 0.2 rad.
+  const int at = physics::KeyframeLayout::angle(2, 10);
+  x[physics::ImproveLayout::kKeyframeBase + at] += 0.2;
+  EXPECT_NEAR(physics::improvedKeyframes(keyframes, x)[at], keyframes[at] + 0.2, 1e-12);
+  // No loop blend: the played loop's last sample is the smooth curve's, not
+  // a straight line to the first.
+  x[physics::ImproveLayout::kLoopBlend] = 0.0;
+  EXPECT_DOUBLE_EQ(physics::improvedPrepareOptions(x).loop_blend_s, 0.0);
+  const physics::ActuatorTape played = physics::improvedTape(model, keyframes, x, 7.5);
+  ASSERT_FALSE(played.samples.empty());
+  EXPECT_NEAR(played.periodS(), 7.5 / 4.0, 0.05);
+  const Eigen::VectorXd k = physics::improvedKeyframes(keyframes, x);
+  const auto rec = physics::keyframeTape(k, 7.5, model.robot, "test");
+  EXPECT_EQ(physics::keyframeParams(rec, "test").size(), physics::KeyframeLayout::dimension());
+  EXPECT_NEAR(physics::keyframeParams(rec, "test")[at], keyframes[at] + 0.2, 1e-5);
+}
+
 TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {
   const fs::path dir = fs::temp_directory_path() / ("swap_plot_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);

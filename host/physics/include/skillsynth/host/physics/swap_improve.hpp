@@ -1,12 +1,22 @@
 #pragma once
 // `swap-improve`: the robot improves its own skill (issue 16, beyond the
 // study). CMA-ES (suite_search.hpp's loop) over the free parameters of the
-// prepared tape, the keyframes kept as the search found them:
+// prepared tape:
 //   x = [log2 alpha] [4 kick amplitudes, rad] [4 kick instants, of the period]
 //       [sigma^2 of the smoothing kernels, s^2] [kernels per second]
+//       [loop blend, s of the played tape]
+//       (free keyframes only) [the keyframe tape's timing shifts and angles]
 // maximising swaps per minute with no drop over a randomisation suite (many
 // conditions and seeds: the system is chaotic), then judged once on a second
-// suite it never saw (perturbationSuite(n, 1)). Non-RT host code; one thread.
+// suite it never saw (perturbationSuite(n, 1)).
+//
+// The speed is pinned by the gait: the keyframes searched at alpha 2.5 drop
+// above it whatever the kicks and smoothing, so the keyframes can be freed
+// and the speed-up raised in stages (speed_curriculum.hpp), each stage's
+// alpha the floor of its search, each starting from the last kept stage.
+// The loop blend is prepare's, in the played tape's seconds: its default
+// 0.3 s replaces a tenth of a 3 s cycle by a straight line, a third of a 1 s
+// one. Non-RT host code; one thread.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -14,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/speed_curriculum.hpp"
 #include "skillsynth/host/physics/suite_search.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -26,6 +38,8 @@ struct ImproveParams {
   Eigen::VectorXd kick_instant;        ///< 4, of the period
   double sigma2_s2 = 0.1;
   double kernels_per_s = 8.0;
+  double loop_blend_s = 0.3;
+  bool free_keyframes = false;  ///< x carries the keyframes' timing and angles
 };
 
 struct ImproveLayout {
@@ -34,15 +48,32 @@ struct ImproveLayout {
   static constexpr int kKickInstant = 5;    ///< 4 of them
   static constexpr int kSigma2 = 9;
   static constexpr int kKernels = 10;
-  static constexpr int kDimension = 11;
+  static constexpr int kLoopBlend = 11;
+  static constexpr int kDimension = 12;
+  /// With free keyframes: the keyframe parameters before the kicks
+  /// (KeyframeLayout's timing shifts and angles, in its order) follow.
+  static constexpr int kKeyframeBase = 12;
+  static constexpr int kFreeKeyframes = (kKeyframes - 1) + kKeyframes * kFingerActuators;
+  static constexpr int kDimensionWithKeyframes = kDimension + kFreeKeyframes;
 };
 
-/// x of a keyframe tape's parameters prepared with prepare's defaults at `alpha`.
-[[nodiscard]] Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha);
+/// x of a keyframe tape's parameters prepared with prepare's defaults at
+/// `alpha`; with `free_keyframes` the keyframes' timing and angles too.
+[[nodiscard]] Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha,
+                                           bool free_keyframes = false);
+/// Throws std::invalid_argument for a size that is neither layout's.
 [[nodiscard]] ImproveParams decodeImprove(const Eigen::VectorXd& x);
 /// The box: alpha 1..max_alpha, kicks within keyframe_tape.hpp's bounds,
-/// sigma^2 0.02..0.5 s^2, 4..16 kernels per second.
+/// sigma^2 0.02..0.5 s^2, 4..16 kernels per second, loop blend 0..0.5 s.
 void improveBounds(double max_alpha, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
+/// The same box with the keyframes' timing and angles (keyframeBounds of
+/// `robot`) after it.
+void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
+                                Eigen::VectorXd& lower, Eigen::VectorXd& upper);
+/// The keyframe parameters x plays: `keyframes` with x's kicks and, when x
+/// carries them, x's timing and angles.
+[[nodiscard]] Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes,
+                                                const Eigen::VectorXd& x);
 
 /// The keyframe tape with x's kicks (one period `period_s`, 30 Hz), and the
 /// prepare options of x (smoothing + kicks, looped, sped up).
@@ -67,22 +98,37 @@ struct SwapImproveOptions {
   std::vector<Perturbation> holdout;  ///< judged once, after the search
   int holdout_seeds = 2;
   double holdout_s = 60.0;
+  /// The speed curriculum's planned speed-ups (empty: one search, alpha free
+  /// in the box). Each stage searches search.budget / stages evaluations
+  /// (stage_budget when > 0) with its alpha as the floor, until the budget
+  /// is spent or the curriculum ends.
+  std::vector<double> stages;
+  long stage_budget = 0;
+  /// A stage is kept with the start's validated clean runs less this, at
+  /// least one.
+  int stage_slack = 1;
+  int stage_retries = 1;  ///< SpeedCurriculum's retries
 };
 
 struct SwapImproveResult {
   SuiteSearchResult search;
   ImproveParams best;
-  SuiteValidation start;    ///< the start on the held-out suite
-  SuiteValidation holdout;  ///< the best on the held-out suite
-  Recording prepared;       ///< the improved tape as played (prepare's output)
+  SuiteValidation start;                ///< the start on the held-out suite
+  SuiteValidation start_training;       ///< the start validated (stages only)
+  std::vector<CurriculumStage> stages;  ///< in the order run
+  SuiteValidation holdout;              ///< the best on the held-out suite
+  Recording prepared;                   ///< the improved tape as played (prepare's output)
+  Recording keyframe_tape;  ///< the improved keyframe tape before prepare (its parameters in it)
   double holdout_wall_s = 0.0;
   double holdout_simulated_s = 0.0;
 };
 
 /// Throws std::invalid_argument as searchOverSuite or for keyframes of the
-/// wrong size.
+/// wrong size. `stage_done` is called after each curriculum stage with the
+/// stage and the best point kept so far (so a caller can save it).
 [[nodiscard]] SwapImproveResult improveSkill(
     const BenchModel& model, const Eigen::VectorXd& keyframes, const SwapImproveOptions& options,
-    const std::function<void(const SuiteSearchProgress&)>& progress = {});
+    const std::function<void(const SuiteSearchProgress&)>& progress = {},
+    const std::function<void(const CurriculumStage&, const Eigen::VectorXd&)>& stage_done = {});
 
 }  // namespace skillsynth::host::physics

@@ -126,188 +126,103 @@ struct Variant {
 };
 
 std::vector<Variant> allVariants() {
-  std::vector<Variant> v;
-  v.push_back({.name = "ours", .change = "the controller's setpoint path"});
-  {
-    Variant x;
-    x.name = "no-filter";
-    x.change = "no topic filter (the gate's admit runs at the take instead)";
-    x.filter = false;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "no-gate";
-    x.change = "the filter accepts everything, no gate checks at all";
-    x.gate = false;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "no-deadline";
-    x.change = "no deadline QoS (writer and reader)";
-    x.deadline = false;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "depth-1";
-    x.change = "reader history KEEP_LAST 1 (not 8)";
-    x.reader_depth = 1;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "reliable";
-    x.change = "reliable (ddsperf's default) instead of best effort";
-    x.reliable = true;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "keyless";
-    x.change = "JointSetpoint's fields without the key";
-    x.type = Type::kSetpointKeyless;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "opaque-string-key";
-    x.change = "an octet sequence of the same size under the same string key";
-    x.type = Type::kOpaqueStringKey;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "opaque-int-key";
-    x.change = "ddsperf's KS shape: uint32 key + octet sequence, same size";
-    x.type = Type::kOpaqueKeyed;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "opaque-keyless";
-    x.change = "a keyless octet sequence of the same size";
-    x.type = Type::kOpaque;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "opaque-int-key-12";
-    x.change = "as opaque-int-key, 12 octets of payload";
-    x.type = Type::kOpaqueKeyed;
-    x.payload = 12;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "waitset";
-    x.change = "take on a thread woken by a waitset, not in the listener";
-    x.take = Take::kWaitset;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "loan";
-    x.change = "dds_take with loaned samples, not into our buffers";
-    x.loan = true;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "bare-write";
-    x.change = "publisher: a bare participant + dds_write, not host::dds::Domain/Writer";
-    x.host_writer = false;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "shm";
-    x.change = "as no-deadline (iceoryx refuses a deadline), over iceoryx shared memory";
-    x.deadline = false;
-    x.shm = true;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "single-recv";
-    x.change = "one receive thread (recv, through a socket waitset), not recvUC for unicast data";
-    x.config = "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>";
-    v.push_back(x);
-  }
-  {
-    // Cyclone 0.10.2's configuration names only "recv" among the receive
-    // threads (q_init.c check_thread_properties rejects recvUC and recvMC as
-    // unknown), so the XML reaches the data's thread only with one of them.
-    Variant x;
-    x.name = "recv-fifo-xml";
-    x.change = "single-recv with recv at SCHED_FIFO 70 by the XML (Threads/Thread/Scheduling)";
-    x.config =
-        "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
-        "<Threads><Thread Name=\"recv\"><Scheduling><Class>realtime</Class>"
-        "<Priority>70</Priority></Scheduling></Thread></Threads>";
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "recvuc-fifo";
-    x.change = "recvUC (and recv) at SCHED_FIFO 70, set by this tool on the named threads";
-    x.recv_fifo = 70;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "async-delivery";
-    x.change = "delivery through the dq.user thread (SynchronousDeliveryPriorityThreshold 1)";
-    x.config =
-        "<Internal><SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>"
-        "</Internal>";
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "split-cpus";
-    x.change = "the subscriber (and ddsperf's pong) on CPU 0, the publisher (ping) where pinned";
-    x.sub_cpu = 0;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "split-recvuc-fifo";
-    x.change = "split-cpus and recvuc-fifo at once";
-    x.sub_cpu = 0;
-    x.recv_fifo = 70;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "ours-rtt";
-    x.change = "ours, also timed as ddsperf times itself: echoed back, RTT/2";
-    x.echo = true;
-    v.push_back(x);
-    x.name = "ours-rtt-fifo";
-    x.change = "ours-rtt with every receive thread at SCHED_FIFO 70 (as recvuc-fifo)";
-    x.recv_fifo = 70;
-    v.push_back(x);
-  }
-  {
-    Variant x;
-    x.name = "ddsperf-like";
-    x.change = "all at once: KS shape, reliable, depth 1, no deadline, no filter/gate, bare write";
-    x.type = Type::kOpaqueKeyed;
-    x.deadline = false;
-    x.filter = false;
-    x.gate = false;
-    x.reader_depth = 1;
-    x.reliable = true;
-    x.host_writer = false;
-    v.push_back(x);
-    x.name = "ddsperf-like-rtt";
-    x.change = "ddsperf-like, echoed back and timed as RTT/2";
-    x.echo = true;
-    v.push_back(x);
-  }
-  return v;
+  // Designated initialisers, in Variant's field order: each row names only
+  // the knobs it turns.
+  return {
+      {.name = "ours", .change = "the controller's setpoint path"},
+      {.name = "no-filter",
+       .change = "no topic filter (the gate's admit runs at the take instead)",
+       .filter = false},
+      {.name = "no-gate",
+       .change = "the filter accepts everything, no gate checks at all",
+       .gate = false},
+      {.name = "no-deadline", .change = "no deadline QoS (writer and reader)", .deadline = false},
+      {.name = "depth-1", .change = "reader history KEEP_LAST 1 (not 8)", .reader_depth = 1},
+      {.name = "reliable",
+       .change = "reliable (ddsperf's default) instead of best effort",
+       .reliable = true},
+      {.name = "keyless",
+       .change = "JointSetpoint's fields without the key",
+       .type = Type::kSetpointKeyless},
+      {.name = "opaque-string-key",
+       .change = "an octet sequence of the same size under the same string key",
+       .type = Type::kOpaqueStringKey},
+      {.name = "opaque-int-key",
+       .change = "ddsperf's KS shape: uint32 key + octet sequence, same size",
+       .type = Type::kOpaqueKeyed},
+      {.name = "opaque-keyless",
+       .change = "a keyless octet sequence of the same size",
+       .type = Type::kOpaque},
+      {.name = "opaque-int-key-12",
+       .change = "as opaque-int-key, 12 octets of payload",
+       .type = Type::kOpaqueKeyed,
+       .payload = 12},
+      {.name = "waitset",
+       .change = "take on a thread woken by a waitset, not in the listener",
+       .take = Take::kWaitset},
+      {.name = "loan",
+       .change = "dds_take with loaned samples, not into our buffers",
+       .loan = true},
+      {.name = "bare-write",
+       .change = "publisher: a bare participant + dds_write, not host::dds::Domain/Writer",
+       .host_writer = false},
+      {.name = "shm",
+       .change = "as no-deadline (iceoryx refuses a deadline), over iceoryx shared memory",
+       .deadline = false,
+       .shm = true},
+      {.name = "single-recv",
+       .change = "one receive thread (recv, through a socket waitset), not recvUC for unicast data",
+       .config = "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"},
+      // Cyclone 0.10.2's configuration names only "recv" among the receive
+      // threads (q_init.c check_thread_properties rejects recvUC and recvMC as
+      // unknown), so the XML reaches the data's thread only with one of them.
+      {.name = "recv-fifo-xml",
+       .change = "single-recv with recv at SCHED_FIFO 70 by the XML (Threads/Thread/Scheduling)",
+       .config = "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
+                 "<Threads><Thread Name=\"recv\"><Scheduling><Class>realtime</Class>"
+                 "<Priority>70</Priority></Scheduling></Thread></Threads>"},
+      {.name = "recvuc-fifo",
+       .change = "recvUC (and recv) at SCHED_FIFO 70, set by this tool on the named threads",
+       .recv_fifo = 70},
+      {.name = "async-delivery",
+       .change = "delivery through the dq.user thread (SynchronousDeliveryPriorityThreshold 1)",
+       .config = "<Internal><SynchronousDeliveryPriorityThreshold>1"
+                 "</SynchronousDeliveryPriorityThreshold></Internal>"},
+      {.name = "split-cpus",
+       .change = "the subscriber (and ddsperf's pong) on CPU 0, the publisher (ping) where pinned",
+       .sub_cpu = 0},
+      {.name = "split-recvuc-fifo",
+       .change = "split-cpus and recvuc-fifo at once",
+       .recv_fifo = 70,
+       .sub_cpu = 0},
+      {.name = "ours-rtt",
+       .change = "ours, also timed as ddsperf times itself: echoed back, RTT/2",
+       .echo = true},
+      {.name = "ours-rtt-fifo",
+       .change = "ours-rtt with every receive thread at SCHED_FIFO 70 (as recvuc-fifo)",
+       .recv_fifo = 70,
+       .echo = true},
+      {.name = "ddsperf-like",
+       .change =
+           "all at once: KS shape, reliable, depth 1, no deadline, no filter/gate, bare write",
+       .type = Type::kOpaqueKeyed,
+       .deadline = false,
+       .filter = false,
+       .gate = false,
+       .reader_depth = 1,
+       .reliable = true,
+       .host_writer = false},
+      {.name = "ddsperf-like-rtt",
+       .change = "ddsperf-like, echoed back and timed as RTT/2",
+       .type = Type::kOpaqueKeyed,
+       .deadline = false,
+       .filter = false,
+       .gate = false,
+       .reader_depth = 1,
+       .reliable = true,
+       .host_writer = false,
+       .echo = true},
+  };
 }
 
 const dds_topic_descriptor_t* descriptorOf(Type t) {

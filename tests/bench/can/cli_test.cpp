@@ -89,10 +89,11 @@ TEST(CanCli, CheckConfigRefusesAnOverloadedBusWithExit2) {
 }
 
 TEST(CanCli, AMissingInterfaceExitsOneNamingIt) {
-  const ProcessResult r = run(kRt,
-                              "--robot config/ur5.yaml --hal can --can-iface skillsynth_nx0 "
-                              "--can-iface skillsynth_nx1 --reference step --auto-enable --duration 1 "
-                              "--allow-non-rt");
+  const ProcessResult r =
+      run(kRt,
+          "--robot config/ur5.yaml --hal can --can-iface skillsynth_nx0 "
+          "--can-iface skillsynth_nx1 --reference step --auto-enable --duration 1 "
+          "--allow-non-rt");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("skillsynth_nx0"), std::string::npos) << r.err;
   const ProcessResult sim = run(kSim,

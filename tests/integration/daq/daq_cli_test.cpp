@@ -37,8 +37,9 @@ TEST(DaqCli, MissingBoardFailsTheStartNamingTheDevice) {
   if (::access("/dev/comedi0", F_OK) == 0) {
     GTEST_SKIP() << "/dev/comedi0 exists here";
   }
-  const ProcessResult r = run(
-      "--robot config/gifu_hand.yaml --hal daq --source reference --auto-enable --duration 0.1 --allow-non-rt");
+  const ProcessResult r =
+      run("--robot config/gifu_hand.yaml --hal daq --source reference --auto-enable --duration 0.1 "
+          "--allow-non-rt");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("hal daq did not start: /dev/comedi0: comedi_open failed"),
             std::string::npos)
@@ -53,8 +54,9 @@ TEST(DaqCli, DescriptionWithoutLayoutIsBadInput) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text = std::regex_replace(text, std::regex("\ndaq: gifu_hand_daq.yaml\n"), "\n");
   std::ofstream((dir / "robot.yaml").string()) << text;
-  const ProcessResult r = run("--robot " + (dir / "robot.yaml").string() +
-                              " --hal daq --source reference --auto-enable --duration 0.1 --allow-non-rt");
+  const ProcessResult r =
+      run("--robot " + (dir / "robot.yaml").string() +
+          " --hal daq --source reference --auto-enable --duration 0.1 --allow-non-rt");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("robot.yaml: daq: missing"), std::string::npos) << r.err;
   std::filesystem::remove_all(dir);

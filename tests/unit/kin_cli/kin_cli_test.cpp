@@ -377,10 +377,10 @@ TEST_F(KinCliTest, HelpListsTheOptions) {
   }
   const CliRun calibrate = run("calibrate --help");
   EXPECT_EQ(calibrate.exit_code, 0) << calibrate.err;
-  for (const char* option : {"--pairs", "--apply", "--points", "--model", "--output", "--capture",
-                             "--tip", "--base", "--listen", "--postures", "--pairs-out", "--auto",
-                             "--no-robot", "--still-mm", "--still-frames", "--timeout",
-                             "--max-residual-mm"}) {
+  for (const char* option :
+       {"--pairs", "--apply", "--points", "--model", "--output", "--capture", "--tip", "--base",
+        "--listen", "--postures", "--pairs-out", "--auto", "--no-robot", "--still-mm",
+        "--still-frames", "--timeout", "--max-residual-mm"}) {
     EXPECT_NE(calibrate.out.find(option), std::string::npos) << option;
   }
   const CliRun op = run("mocap-operator --help");

@@ -19,7 +19,9 @@
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/ball_placement.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
+#include "skillsynth/host/physics/swap_streak.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"
@@ -48,8 +50,15 @@ struct SwapBenchOptions {
   std::string trace;
   std::string plot;
   double timestep_s = 0.0;  // 0: the description's
+  std::string start_protocol = physics::toString(physics::RunOptions{}.start);
   bool json = false;
 };
+
+// Target B: the window the study's "20 consecutive swaps in 60 s" is about.
+constexpr double kTargetWindowS = 60.0;
+// A swap later than this many tape periods after the one before breaks a
+// streak (the tapes swap once per period: one period missed).
+constexpr double kStreakGapPeriods = 1.5;
 
 std::string traceCsv(const std::vector<physics::BallSample>& trace) {
   std::ostringstream out;
@@ -66,9 +75,24 @@ std::string traceCsv(const std::vector<physics::BallSample>& trace) {
   return out.str();
 }
 
-nlohmann::json conditionJson(const physics::ConditionScore& c) {
+nlohmann::json conditionJson(const physics::ConditionScore& c, double tape_period_s,
+                             double seconds) {
   nlohmann::json runs = nlohmann::json::array();
+  const double max_gap_s = kStreakGapPeriods * tape_period_s;
+  int best_streak = 0;
+  int best_window = 0;
+  int first_window_min = -1;
   for (const physics::RunScore& r : c.runs) {
+    const std::vector<physics::SwapEvent>& events = r.count.events;
+    const physics::SwapStreak streak = physics::longestStreak(events, max_gap_s);
+    const double run_end_s = r.count.dropped ? r.count.drop_t_s : seconds;
+    const physics::SwapWindow window = physics::busiestWindow(events, kTargetWindowS, run_end_s);
+    // The events stop at a drop: a dropped run's first minute ends there.
+    const int first_window = physics::swapsBetween(events, 0.0, kTargetWindowS);
+    best_streak = std::max(best_streak, streak.swaps);
+    best_window = std::max(best_window, window.swaps);
+    first_window_min =
+        first_window_min < 0 ? first_window : std::min(first_window_min, first_window);
     runs.push_back(
         {{"perturbation", r.perturbation},
          {"seed", r.seed},
@@ -87,6 +111,21 @@ nlohmann::json conditionJson(const physics::ConditionScore& c) {
           r.count.events.empty() ? nullptr : nlohmann::json(r.count.events.front().t_s)},
          {"last_swap_t_s",
           r.count.events.empty() ? nullptr : nlohmann::json(r.count.events.back().t_s)},
+         {"longest_streak",
+          {{"swaps", streak.swaps},
+           {"start_s", streak.start_s},
+           {"end_s", streak.end_s},
+           {"max_gap_s", max_gap_s}}},
+         {"busiest_window",
+          {{"swaps", window.swaps}, {"start_s", window.start_s}, {"window_s", window.window_s}}},
+         {"swaps_first_60s", first_window},
+         {"start_speed_mps", r.run.start_speed_mps},
+         {"placement", r.run.start == physics::StartProtocol::kPlaced
+                           ? nlohmann::json{{"shift_x_m", r.run.placement.shift_x_m},
+                                            {"tries", r.run.placement.tries},
+                                            {"resting", r.run.placement.resting},
+                                            {"raised_m", r.run.placement.raised_m}}
+                           : nullptr},
          {"tracking_rms_rad", r.run.tracking_rms_rad},
          {"tracking_max_rad", r.run.tracking_max_rad},
          {"max_penetration_m", r.run.max_penetration_m},
@@ -109,6 +148,9 @@ nlohmann::json conditionJson(const physics::ConditionScore& c) {
           {"swaps_per_minute", c.swaps_per_minute},
           {"tracking_rms_rad", c.tracking_rms_rad},
           {"tracking_max_rad", c.tracking_max_rad},
+          {"longest_streak_swaps", best_streak},
+          {"busiest_window_swaps", best_window},
+          {"swaps_first_60s_min", std::max(0, first_window_min)},
           {"simulated_s", c.simulated_s},
           {"wall_s", c.wall_s},
           {"cpu_s", c.cpu_s},
@@ -166,6 +208,12 @@ int run(const SwapBenchOptions& o) {
   }
   physics::RunOptions run_options;
   run_options.seconds = o.seconds;
+  try {
+    run_options.start = physics::parseStartProtocol(o.start_protocol);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swap-bench: --start-protocol: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   const int seeds = o.nominal ? 1 : o.seeds;
   nlohmann::json out;
   out["tape"] = o.tape;
@@ -173,6 +221,7 @@ int run(const SwapBenchOptions& o) {
   out["seeds"] = seeds;
   out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
   out["kick_threshold_deg"] = o.kick_threshold_deg;
+  out["start_protocol"] = physics::toString(run_options.start);
   nlohmann::json per_condition = nlohmann::json::array();
   int swaps = 0;
   int drops = 0;
@@ -182,6 +231,7 @@ int run(const SwapBenchOptions& o) {
   bool trace_written = false;
   for (const physics::TapeCondition& c : conditions) {
     physics::ConditionScore score;
+    double tape_period_s = 0.0;
     nlohmann::json kicks = nlohmann::json::array();
     try {
       // The kicks prepare finds at this threshold (kept, or taken out with
@@ -193,6 +243,7 @@ int run(const SwapBenchOptions& o) {
                          {"start_s", k.start_s}});
       }
       const physics::ActuatorTape prepared = physics::prepareForBench(tape, o.tape, c, model.robot);
+      tape_period_s = prepared.periodS();
       score = physics::scoreCondition(model, prepared, c.name, suite, seeds, run_options,
                                       !o.trace.empty() && !trace_written);
     } catch (const host::InputError& e) {
@@ -220,7 +271,7 @@ int run(const SwapBenchOptions& o) {
     simulated += score.simulated_s;
     wall += score.wall_s;
     cpu += score.cpu_s;
-    per_condition.push_back(conditionJson(score));
+    per_condition.push_back(conditionJson(score, tape_period_s, o.seconds));
     per_condition.back()["kicks_found"] = kicks;
     per_condition.back()["kicks_kept"] = c.prepare.kicks ? kicks.size() : 0;
   }
@@ -317,6 +368,13 @@ const CommandRegistration kRegistration{
                      "MuJoCo step, s, instead of the description's (must divide the 2 ms "
                      "period: the step check)")
           ->check(CLI::Range(1e-5, 0.002));
+      sub.add_option("--start-protocol", o->start_protocol,
+                     "how a run starts: rest (the hand from its rest posture, blended to the "
+                     "tape's first sample while the balls settle) or placed (the hand in the "
+                     "tape's first posture, the balls set down in it clear of the fingers, "
+                     "held by damping for 1 s, then 0.5 s on their own)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"rest", "placed"}));
       sub.add_flag("--json", o->json, "print the results as one JSON object");
       return [o]() { return run(*o); };
     }};

@@ -2,6 +2,7 @@
 # the robot description, the swap detector, the bench runner and its suite,
 # the keyframe tape and its search.
 add_library(skillsynth_host_physics STATIC
+  src/ball_placement.cpp
   src/bench_run.cpp
   src/hand_mjcf.cpp
   src/keyframe_tape.cpp
@@ -10,6 +11,7 @@ add_library(skillsynth_host_physics STATIC
   src/swap_detector.cpp
   src/swap_improve.cpp
   src/swap_search.cpp
+  src/swap_streak.cpp
   src/suite_search.cpp
   src/swap_plot.cpp
   src/swap_suite.cpp

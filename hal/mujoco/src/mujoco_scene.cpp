@@ -3,8 +3,10 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace skillsynth::hal::mujoco {
@@ -80,6 +82,11 @@ MujocoScene::MujocoScene(mjModel* model, const std::string& name) : model_(model
                                  "' must be a free body with one sphere geom");
       }
       ball_qpos_[k] = model_->jnt_qposadr[jnt];
+      ball_dof_[k] = model_->jnt_dofadr[jnt];
+      for (int d = 0; d < 6; ++d) {
+        ball_damping_[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] =
+            model_->dof_damping[ball_dof_[k] + d];
+      }
       ball_geom_[k] = model_->body_geomadr[ball_body_[k]];
     }
     hand_body_ = requireId(model_, mjOBJ_BODY, "hand", name_, "body");
@@ -104,6 +111,8 @@ MujocoScene& MujocoScene::operator=(MujocoScene&& other) noexcept {
     ball_body_ = other.ball_body_;
     ball_geom_ = other.ball_geom_;
     ball_qpos_ = other.ball_qpos_;
+    ball_dof_ = other.ball_dof_;
+    ball_damping_ = other.ball_damping_;
     hand_body_ = other.hand_body_;
     palm_site_ = other.palm_site_;
     bad_qacc_at_start_ = other.bad_qacc_at_start_;
@@ -177,6 +186,67 @@ void MujocoScene::reset(const std::array<Vec3, 2>& ball_start_palm_m) {
   }
   mj_forward(model_, data_);
   bad_qacc_at_start_ = data_->warning[mjWARN_BADQACC].number;
+}
+
+void MujocoScene::placeBall(int ball, const Vec3& centre_palm_m) {
+  if (ball < 0 || ball > 1) {
+    throw std::out_of_range(name_ + ": placeBall: no ball " + std::to_string(ball));
+  }
+  mj_kinematics(model_, data_);
+  const mjtNum* origin = data_->site_xpos + at(3, palm_site_);
+  const mjtNum* axes = data_->site_xmat + at(9, palm_site_);
+  mjtNum* q = data_->qpos + ball_qpos_[ball];
+  for (int r = 0; r < 3; ++r) {
+    q[r] = origin[r] + axes[at(3, r)] * centre_palm_m[0] + axes[at(3, r) + 1] * centre_palm_m[1] +
+           axes[at(3, r) + 2] * centre_palm_m[2];
+  }
+  q[3] = 1.0;
+  q[4] = q[5] = q[6] = 0.0;
+  for (int d = 0; d < 6; ++d) {
+    data_->qvel[ball_dof_[ball] + d] = 0.0;
+  }
+  mj_forward(model_, data_);
+}
+
+double MujocoScene::ballClearanceM(int ball, double probe_m) {
+  if (ball < 0 || ball > 1) {
+    throw std::out_of_range(name_ + ": ballClearanceM: no ball " + std::to_string(ball));
+  }
+  const int g = ball_geom_[ball];
+  const mjtNum margin = model_->geom_margin[g];
+  // A pair's margin is the larger of its geoms': every geom within probe_m of
+  // this ball then makes a contact whose dist is the signed distance.
+  model_->geom_margin[g] = probe_m;
+  mj_forward(model_, data_);
+  double nearest = probe_m;
+  for (int c = 0; c < data_->ncon; ++c) {
+    const mjContact& con = data_->contact[c];
+    if (con.geom1 == g || con.geom2 == g) {
+      nearest = std::min(nearest, static_cast<double>(con.dist));
+    }
+  }
+  model_->geom_margin[g] = margin;
+  mj_forward(model_, data_);
+  return nearest;
+}
+
+void MujocoScene::holdBalls(double time_constant_s) noexcept {
+  for (int k = 0; k < 2; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const int b = ball_body_[k];
+    for (int d = 0; d < 6; ++d) {
+      // Free joint dofs: 3 translations, then 3 rotations about the body frame.
+      const double inertia = d < 3 ? model_->body_mass[b] : model_->body_inertia[at(3, b) + d - 3];
+      model_->dof_damping[ball_dof_[k] + d] = time_constant_s > 0.0
+                                                  ? inertia / time_constant_s
+                                                  : ball_damping_[ks][static_cast<std::size_t>(d)];
+    }
+  }
+}
+
+double MujocoScene::ballSpeedMps(int ball) const noexcept {
+  const mjtNum* v = data_->qvel + ball_dof_[std::clamp(ball, 0, 1)];
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
 bool MujocoScene::step() noexcept {

@@ -29,7 +29,13 @@ struct TapeFeeder {
   rt::ControllerChannels* channels = nullptr;
   const ActuatorTape* tape = nullptr;
   hal::JointVector rest{};
-  hal::mujoco::MujocoHardware* hardware = nullptr;
+  hal::mujoco::MujocoScene* scene = nullptr;
+  bool placed = false;
+  std::int64_t hold_until_ns = 0;  // placed: balls damped until then (tape time)
+  double hold_time_constant_s = 0.0;
+  bool holding = false;
+  bool start_sampled = false;
+  std::array<double, 2>* start_speed_mps = nullptr;
   std::uint32_t joints = 0;
   std::int64_t period_ns = 0;
   std::int64_t interval_ns = 0;  // tape sample interval
@@ -59,6 +65,18 @@ struct TapeFeeder {
       enable_sent = channels->commands.tryPush(rt::Command{rt::CommandKind::kEnable, 1});
     }
     const std::int64_t t_tape_ns = now_ns - start_ns - settle_ns;
+    if (placed) {
+      const bool hold = t_tape_ns < hold_until_ns;
+      if (hold != holding) {
+        scene->holdBalls(hold ? hold_time_constant_s : 0.0);
+        holding = hold;
+      }
+    }
+    if (!start_sampled && t_tape_ns >= 0) {
+      start_sampled = true;
+      (*start_speed_mps)[0] = scene->ballSpeedMps(0);
+      (*start_speed_mps)[1] = scene->ballSpeedMps(1);
+    }
     if (now_ns >= next_send_ns) {
       const std::size_t n = tape->samples.size();
       const std::size_t k =
@@ -66,10 +84,10 @@ struct TapeFeeder {
       setpoint.mode = rt::SetpointMode::kPosition;
       setpoint.joint_count = joints;
       setpoint.position_rad = tape->samples[k];
-      // Settling: the rest posture for the first half, then a straight blend
-      // to the tape's first sample.
+      // Settling (rest): the rest posture for the first half, then a straight
+      // blend to the tape's first sample. Placed: the first sample throughout.
       const std::int64_t blend_ns = settle_ns / 2;
-      if (t_tape_ns < 0) {
+      if (t_tape_ns < 0 && !placed) {
         const double w =
             std::clamp(1.0 + static_cast<double>(t_tape_ns) /
                                  static_cast<double>(std::max<std::int64_t>(1, blend_ns)),
@@ -88,11 +106,10 @@ struct TapeFeeder {
     while (channels->states.tryPop(drained)) {
     }
     if (cycle % trace_every_cycles == 0) {
-      const hal::mujoco::MujocoScene& scene = hardware->scene();
       BallSample s;
       s.t_s = static_cast<double>(t_tape_ns) * 1e-9;
-      s.a = scene.ballInPalm(0);
-      s.b = scene.ballInPalm(1);
+      s.a = scene->ballInPalm(0);
+      s.b = scene->ballInPalm(1);
       trace->push_back(s);
       const bool inside = workspace.contains(s.a) && workspace.contains(s.b);
       if (inside) {
@@ -228,11 +245,11 @@ void separateBallStarts(std::array<hal::mujoco::Vec3, 2>& starts_m, double radiu
   starts_m[1][1] += push * dy;
 }
 
-RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
-                   const RunConditions& conditions, const RunOptions& options) {
-  if (tape.samples.empty() || !(tape.rate_hz > 0.0)) {
-    throw std::invalid_argument("runBench: empty tape");
-  }
+namespace {
+
+// One run; placed: the balls' starts moved by shift_x_m across the palm.
+RunResult runOnce(const BenchModel& model, const ActuatorTape& tape,
+                  const RunConditions& conditions, const RunOptions& options, double shift_x_m) {
   hal::RobotConfig robot = model.robot;
   for (hal::ActuatorConfig& a : robot.actuators) {
     a.gains.kp_a_per_rad *= conditions.kp_scale;
@@ -243,11 +260,18 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   scene.perturb(conditions.scene);
   hal::mujoco::MujocoOptions hw_options;
   hw_options.seed = conditions.seed;
-  // The hand starts in the rest posture, where no finger reaches over the
-  // palm (so none can start inside a ball); the feeder then blends it to the
-  // tape's first sample while the balls settle.
+  // rest: the hand starts in the rest posture, where no finger reaches over
+  // the palm (so none can start inside a ball); the feeder then blends it to
+  // the tape's first sample while the balls settle. placed: it starts in the
+  // tape's first posture and the balls are set down clear of it.
+  const bool placed = options.start == StartProtocol::kPlaced;
+  if (placed && !(options.place_hold_s >= 0.0 && options.place_hold_s <= options.settle_s &&
+                  options.place_time_constant_s > 0.0)) {
+    throw std::invalid_argument(
+        "runBench: placed start needs 0 <= place_hold_s <= settle_s and a time constant > 0");
+  }
   const hal::JointVector rest = restPosture(robot, model.physics);
-  hw_options.initial_position_rad = rest;
+  hw_options.initial_position_rad = placed ? tape.samples.front() : rest;
   for (std::size_t k = 0; k < 2; ++k) {
     for (std::size_t c = 0; c < 3; ++c) {
       hw_options.ball_start_palm_m[k][c] =
@@ -255,7 +279,18 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
     }
   }
   separateBallStarts(hw_options.ball_start_palm_m, scene.ballRadiusM(0), scene.ballRadiusM(1));
+  hw_options.ball_start_palm_m[0][0] += shift_x_m;
+  hw_options.ball_start_palm_m[1][0] += shift_x_m;
   hal::mujoco::MujocoHardware hardware(robot, scene, hw_options);
+  RunResult result;
+  result.start = options.start;
+  if (placed) {
+    result.placement = placeBallsClear(scene, hw_options.ball_start_palm_m);
+    result.placement.shift_x_m = shift_x_m;
+    if (options.place_hold_s > 0.0) {
+      scene.holdBalls(options.place_time_constant_s);  // from the first step on
+    }
+  }
   rt::Controller controller(robot, rt::ControllerOptions{rt::InterpolationMode::kLinear});
   auto channels = std::make_unique<rt::ControllerChannels>();
   rt::ExecutiveOptions exec;
@@ -266,14 +301,19 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   exec.free_run_overruns = false;  // the outcome must not depend on the host's load
   rt::CyclicExecutive executive(controller, hardware, *channels, exec);
 
-  RunResult result;
   const double total_s = options.settle_s + options.seconds;
   result.trace.reserve(static_cast<std::size_t>(total_s * options.trace_rate_hz) + 2);
   TapeFeeder feeder;
   feeder.channels = channels.get();
   feeder.tape = &tape;
   feeder.rest = rest;
-  feeder.hardware = &hardware;
+  feeder.scene = &scene;
+  feeder.placed = placed;
+  feeder.hold_until_ns =
+      static_cast<std::int64_t>(std::llround((options.place_hold_s - options.settle_s) * 1e9));
+  feeder.hold_time_constant_s = options.place_time_constant_s;
+  feeder.holding = placed && options.place_hold_s > 0.0;
+  feeder.start_speed_mps = &result.start_speed_mps;
   feeder.joints = static_cast<std::uint32_t>(robot.actuators.size());
   feeder.period_ns = robot.period_ns;
   feeder.interval_ns = static_cast<std::int64_t>(std::llround(1e9 / tape.rate_hz));
@@ -323,6 +363,48 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
     ++counted;
   }
   result.tracking_rms_rad = counted > 0 ? std::sqrt(sum_sq / counted) : 0.0;
+  return result;
+}
+
+}  // namespace
+
+RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
+                   const RunConditions& conditions, const RunOptions& options) {
+  if (tape.samples.empty() || !(tape.rate_hz > 0.0)) {
+    throw std::invalid_argument("runBench: empty tape");
+  }
+  if (options.start != StartProtocol::kPlaced) {
+    return runOnce(model, tape, conditions, options, 0.0);
+  }
+  // The operator's tries: the pair set down at its starts, then moved across
+  // the palm in steps, alternately either way, until the first posture holds
+  // both (at rest, in the hand, when the tape would start). Each try is the
+  // settling alone, played exactly as the run plays it.
+  RunOptions probe = options;
+  probe.seconds = 0.02;  // a sample at t = 0
+  probe.stop_after_drop_s = 0.0;
+  const HandWorkspace workspace;
+  const int steps = static_cast<int>(std::lround(kMaxPlacementShiftM / kPlacementShiftStepM));
+  double chosen = 0.0;
+  int tries = 0;
+  bool resting = false;
+  for (int i = 0; i <= 2 * steps && !resting; ++i) {
+    const int n = (i + 1) / 2;
+    const double shift = (i % 2 == 1 ? 1.0 : -1.0) * n * kPlacementShiftStepM;
+    const RunResult r = runOnce(model, tape, conditions, probe, i == 0 ? 0.0 : shift);
+    ++tries;
+    const auto at_start = std::find_if(r.trace.begin(), r.trace.end(),
+                                       [](const BallSample& b) { return b.t_s >= 0.0; });
+    resting = !r.diverged && at_start != r.trace.end() && workspace.contains(at_start->a) &&
+              workspace.contains(at_start->b) && r.start_speed_mps[0] < kRestingSpeedMps &&
+              r.start_speed_mps[1] < kRestingSpeedMps;
+    if (resting) {
+      chosen = i == 0 ? 0.0 : shift;
+    }
+  }
+  RunResult result = runOnce(model, tape, conditions, options, chosen);
+  result.placement.tries = tries;
+  result.placement.resting = resting;
   return result;
 }
 

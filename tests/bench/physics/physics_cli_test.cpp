@@ -174,6 +174,40 @@ TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {
   EXPECT_GE(j.at("swaps").get<int>(), 2);
 }
 
+TEST_F(PhysicsCli, SwapBenchStartProtocolsAndTargetBFigures) {
+  // The shipped tape from its first posture with the balls placed in it, and
+  // the streak and window figures per run (target B), 12 s of the nominal.
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+  const CommandResult r =
+      run("swap-bench " + tape +
+          " --speedup 2.5 --nominal --seconds 12 --start-protocol placed --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("start_protocol"), "placed");
+  const auto& run0 = j.at("conditions").at(0).at("per_run").at(0);
+  EXPECT_FALSE(run0.at("dropped").get<bool>());
+  EXPECT_TRUE(run0.at("placement").at("resting").get<bool>());
+  const int swaps = run0.at("swaps").get<int>();
+  EXPECT_GE(swaps, 3);
+  // 12 s is shorter than the 60 s window: the whole run is the window.
+  EXPECT_EQ(run0.at("busiest_window").at("swaps").get<int>(), swaps);
+  EXPECT_DOUBLE_EQ(run0.at("busiest_window").at("window_s").get<double>(), 12.0);
+  EXPECT_EQ(run0.at("swaps_first_60s").get<int>(), swaps);
+  EXPECT_EQ(run0.at("longest_streak").at("swaps").get<int>(), swaps);  // a swap every 3 s
+  EXPECT_NEAR(run0.at("longest_streak").at("max_gap_s").get<double>(), 4.5, 1e-9);
+  for (const auto& v : run0.at("start_speed_mps")) {
+    EXPECT_LT(v.get<double>(), 1e-3);
+  }
+  const CommandResult rest = run(
+      "swap-bench " + tape + " --speedup 2.5 --nominal --seconds 1 --start-protocol rest --json");
+  ASSERT_EQ(rest.status, 0) << rest.err;
+  const auto jr = nlohmann::json::parse(rest.out);
+  EXPECT_EQ(jr.at("start_protocol"), "rest");
+  EXPECT_TRUE(jr.at("conditions").at(0).at("per_run").at(0).at("placement").is_null());
+  EXPECT_EQ(run("swap-bench " + tape + " --nominal --seconds 1 --start-protocol thrown").status, 2);
+}
+
 TEST_F(PhysicsCli, SwapBenchRefusesBadInput) {
   const CommandResult missing = run("swap-bench " + path("none.csv") + " --nominal --seconds 1");
   EXPECT_EQ(missing.status, 2);

@@ -57,6 +57,27 @@ class MujocoScene {
   /// `ball_start_palm_m[k][2]` above the palm at (x, y) in the palm frame.
   void reset(const std::array<Vec3, 2>& ball_start_palm_m);
 
+  /// Moves ball 0 or 1 so its centre is `centre_palm_m` (palm frame), at
+  /// rest and unturned, and recomputes the state (contacts included).
+  /// Non-RT set-up.
+  void placeBall(int ball, const Vec3& centre_palm_m);
+
+  /// The smallest distance, m, between ball 0 or 1 and any geom it can touch
+  /// (the hand's and the other ball), negative when they overlap; `probe_m`
+  /// when nothing is nearer than `probe_m`. Non-RT: runs MuJoCo's collision
+  /// with the ball's contact margin widened to `probe_m`, then restores it.
+  [[nodiscard]] double ballClearanceM(int ball, double probe_m);
+
+  /// Viscous damping on both balls' free joints that slows every velocity
+  /// component with the time constant `time_constant_s` (translation m / tau,
+  /// rotation I / tau): a hand setting the balls down gently. 0 restores the
+  /// model's own damping. RT-safe (no allocation). The Euler integrator takes
+  /// joint damping implicitly, so a short time constant stays stable.
+  void holdBalls(double time_constant_s) noexcept;
+
+  /// Speed of ball 0 or 1's centre, m/s.
+  [[nodiscard]] double ballSpeedMps(int ball) const noexcept;
+
   /// One MuJoCo step. RT-safe (no allocation); returns false when MuJoCo
   /// flagged the state as diverged (bad accelerations) since construction.
   bool step() noexcept;
@@ -91,6 +112,8 @@ class MujocoScene {
   std::array<int, 2> ball_body_{-1, -1};
   std::array<int, 2> ball_geom_{-1, -1};
   std::array<int, 2> ball_qpos_{-1, -1};
+  std::array<int, 2> ball_dof_{-1, -1};
+  std::array<std::array<double, 6>, 2> ball_damping_{};  // the model's own, per free dof
   int hand_body_ = -1;
   int palm_site_ = -1;
   int bad_qacc_at_start_ = 0;

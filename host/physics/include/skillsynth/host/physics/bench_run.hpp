@@ -20,6 +20,7 @@
 #include "skillsynth/hal/joint_types.hpp"
 #include "skillsynth/hal/mujoco/mujoco_scene.hpp"
 #include "skillsynth/hal/robot_config.hpp"
+#include "skillsynth/host/physics/ball_placement.hpp"
 #include "skillsynth/host/physics/physics_config.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -70,9 +71,16 @@ struct RunConditions {
 
 struct RunOptions {
   double seconds = 60.0;  ///< simulated time the tape plays, s
-  /// The first sample held before the tape starts (the hand ramps from
-  /// straight to it, the balls settle).
+  /// Before the tape starts: the hand goes to (rest) or holds (placed) the
+  /// tape's first sample and the balls settle (ball_placement.hpp).
   double settle_s = 1.5;
+  StartProtocol start = StartProtocol::kRest;
+  /// placed: how long the balls are held by damping from the settling's
+  /// start (then they lie on their own until the tape starts), s.
+  double place_hold_s = 1.0;
+  /// placed: the damping's time constant, s (0.03: a ball sinks at about
+  /// 0.3 m/s at most, rolls down the tilted palm at under 0.1 m/s).
+  double place_time_constant_s = 0.03;
   double trace_rate_hz = 100.0;
   /// Stop early once a ball has left the workspace for this long (0: never).
   double stop_after_drop_s = 0.5;
@@ -97,6 +105,10 @@ struct RunResult {
   std::string fault;        ///< "none" unless it faulted
   bool diverged = false;    ///< MuJoCo flagged the state
   bool stopped_early = false;
+  StartProtocol start = StartProtocol::kRest;
+  BallPlacement placement;  ///< placed: where the balls were set down
+  /// Each ball's speed when the tape started (t = 0), m/s.
+  std::array<double, 2> start_speed_mps{};
   [[nodiscard]] double realTimeFactor() const { return wall_s > 0 ? simulated_s / wall_s : 0.0; }
   /// Simulated time over CPU time: the factor on an unloaded core.
   [[nodiscard]] double cpuRealTimeFactor() const { return cpu_s > 0 ? simulated_s / cpu_s : 0.0; }

@@ -1,0 +1,208 @@
+// The placed start (ball_placement.hpp): the hand in the tape's first
+// posture, the balls set down in it clear of every finger and of each other,
+// held by damping, at rest when the tape starts; and the tape still swaps.
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "skillsynth/hal/mujoco/mujoco_hardware.hpp"
+#include "skillsynth/hal/mujoco/mujoco_scene.hpp"
+#include "skillsynth/host/physics/ball_placement.hpp"
+#include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/swap_detector.hpp"
+#include "skillsynth/host/physics/swap_suite.hpp"
+#include "skillsynth/host/recording.hpp"
+
+namespace {
+
+namespace physics = skillsynth::host::physics;
+namespace mujoco = skillsynth::hal::mujoco;
+
+const std::string kSource = SKILLSYNTH_TEST_SOURCE_DIR;
+const std::string kRobot = kSource + "/config/gifu_hand.yaml";
+// The tape the start protocol was made for: its first posture curls index
+// and middle over the palm's far end.
+const std::string kTape = kSource + "/config/tapes/swap_fast.csv";
+
+struct Fixture {
+  physics::BenchModel model = physics::loadBenchModel(kRobot);
+  physics::ActuatorTape tape = physics::prepareForBench(
+      skillsynth::host::readRecording(kTape), kTape, physics::preparedCondition(2.5), model.robot);
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+double distance(const mujoco::Vec3& u, const mujoco::Vec3& v) {
+  return std::hypot(u[0] - v[0], u[1] - v[1], u[2] - v[2]);
+}
+
+std::array<mujoco::Vec3, 2> starts(const physics::BenchModel& model, const mujoco::MujocoScene& s) {
+  std::array<mujoco::Vec3, 2> out{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      out[k][c] = model.physics.ball_start_m[k][c];
+    }
+  }
+  physics::separateBallStarts(out, s.ballRadiusM(0), s.ballRadiusM(1));
+  return out;
+}
+
+TEST(StartProtocol, NamesParse) {
+  EXPECT_EQ(physics::parseStartProtocol("rest"), physics::StartProtocol::kRest);
+  EXPECT_EQ(physics::parseStartProtocol("placed"), physics::StartProtocol::kPlaced);
+  EXPECT_STREQ(physics::toString(physics::StartProtocol::kPlaced), "placed");
+  EXPECT_THROW((void)physics::parseStartProtocol("dropped"), std::invalid_argument);
+}
+
+TEST(StartProtocol, PlacedBallsClearTheFirstPostureForEveryBallKind) {
+  const Fixture& f = fixture();
+  for (const std::string& kind : f.model.ball_kinds) {
+    for (const double radius_scale : {1.0, 1.08}) {
+      SCOPED_TRACE(kind + " radius x" + std::to_string(radius_scale));
+      mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(f.model.mjcfOf(kind), kind);
+      mujoco::ScenePerturbation p;
+      p.ball_radius_scale = radius_scale;
+      scene.perturb(p);
+      mujoco::MujocoOptions options;
+      options.initial_position_rad = f.tape.samples.front();
+      options.ball_start_palm_m = starts(f.model, scene);
+      mujoco::MujocoHardware hardware(f.model.robot, scene, options);
+      const physics::BallPlacement placed =
+          physics::placeBallsClear(scene, options.ball_start_palm_m);
+      for (int k = 0; k < 2; ++k) {
+        // Clear of the palm, every finger, the thumb and the other ball, by
+        // the description's 0.5 mm, checked again from scratch.
+        EXPECT_GE(placed.clearance_m[k], physics::kPlacedClearanceM - 1e-6);
+        EXPECT_GE(scene.ballClearanceM(k, 0.005), physics::kPlacedClearanceM - 1e-6);
+        EXPECT_LT(distance(scene.ballInPalm(k), placed.centre_palm_m[k]), 1e-9);
+        EXPECT_LE(placed.raised_m[k], physics::kMaxPlacementRaiseM);
+      }
+      EXPECT_GE(distance(scene.ballInPalm(0), scene.ballInPalm(1)),
+                scene.ballRadiusM(0) + scene.ballRadiusM(1) + physics::kPlacedClearanceM - 1e-6);
+      EXPECT_LT(scene.maxPenetrationM(), 1e-9);  // no contact pressed in
+      // The hand is where the tape starts.
+      for (std::size_t i = 0; i < f.model.robot.actuators.size(); ++i) {
+        EXPECT_NEAR(hardware.truePositionRad(i), f.tape.samples.front()[i], 1e-12);
+      }
+    }
+  }
+}
+
+TEST(StartProtocol, ClearanceSeesOverlapAndPlacingRaisesABallOffAFinger) {
+  const Fixture& f = fixture();
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(f.model.mjcfOf(""), "wooden");
+  // Fingers straight but the index lifted 0.3 rad: its proximal link rises
+  // from the palm's far edge (palm y 40 mm) over where a ball would lie.
+  mujoco::MujocoOptions options;
+  for (std::size_t i = 0; i < f.model.robot.actuators.size(); ++i) {
+    if (f.model.robot.actuators[i].name == "index_prox") {
+      options.initial_position_rad[i] = 0.3;
+    }
+  }
+  mujoco::MujocoHardware hardware(f.model.robot, scene, options);
+  // Half sunk into the palm: the clearance is minus half the radius.
+  scene.placeBall(1, mujoco::Vec3{-0.03, -0.03, 0.5});
+  scene.placeBall(0, mujoco::Vec3{0.0, 0.0, 0.5 * scene.ballRadiusM(0)});
+  EXPECT_NEAR(scene.ballClearanceM(0, 0.005), -0.5 * scene.ballRadiusM(0), 2e-4);
+  // Far from everything: the probe.
+  scene.placeBall(0, mujoco::Vec3{0.0, 0.0, 0.3});
+  EXPECT_DOUBLE_EQ(scene.ballClearanceM(0, 0.005), 0.005);
+  // A start over the lifted index finger: raised until clear of it.
+  const std::array<mujoco::Vec3, 2> over{mujoco::Vec3{0.03, 0.07, 0.0005},
+                                         mujoco::Vec3{-0.02, -0.02, 0.0005}};
+  const physics::BallPlacement placed = physics::placeBallsClear(scene, over);
+  EXPECT_GT(placed.raised_m[0], 0.0);
+  EXPECT_DOUBLE_EQ(placed.raised_m[1], 0.0);
+  EXPECT_GE(placed.clearance_m[0], physics::kPlacedClearanceM - 1e-6);
+  EXPECT_LT(placed.clearance_m[0], physics::kPlacedClearanceM + 0.0011);  // the lowest 1 mm step
+}
+
+TEST(StartProtocol, HeldBallsSinkAtTheDampedSpeedAndAreFreeAfter) {
+  const Fixture& f = fixture();
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(f.model.mjcfOf(""), "wooden");
+  mujoco::MujocoOptions options;
+  mujoco::MujocoHardware hardware(f.model.robot, scene, options);
+  scene.placeBall(0, mujoco::Vec3{0.0, 0.0, 0.1});
+  scene.placeBall(1, mujoco::Vec3{0.0, -0.04, 0.2});
+  const double tau = 0.03;
+  scene.holdBalls(tau);
+  for (int i = 0; i < 200; ++i) {  // 0.2 s, nearly 7 time constants
+    ASSERT_TRUE(scene.step());
+  }
+  // Terminal speed g tau = 0.29 m/s (free fall would be 2 m/s by now).
+  EXPECT_NEAR(scene.ballSpeedMps(0), 9.81 * tau, 0.01);
+  scene.holdBalls(0.0);
+  EXPECT_EQ(
+      scene.model()->dof_damping[scene.model()->jnt_dofadr[scene.model()->body_jntadr[mj_name2id(
+          scene.model(), mjOBJ_BODY, "ball_a")]]],
+      0.0);
+  const double v0 = scene.ballSpeedMps(1);
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_TRUE(scene.step());
+  }
+  EXPECT_NEAR(scene.ballSpeedMps(1) - v0, 9.81 * 0.05, 0.01);  // falling freely again
+}
+
+physics::RunResult placedRun(const std::string& kind, double seconds,
+                             physics::StartProtocol start = physics::StartProtocol::kPlaced) {
+  const Fixture& f = fixture();
+  physics::RunConditions c;
+  c.ball_kind = kind;
+  physics::RunOptions options;
+  options.seconds = seconds;
+  options.start = start;
+  return physics::runBench(f.model, f.tape, c, options);
+}
+
+TEST(StartProtocol, PlacedBallsAreAtRestWhenTheTapeStartsAndTheTapeSwaps) {
+  const physics::RunResult r = placedRun("", 12.0);
+  ASSERT_FALSE(r.diverged);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_EQ(r.start, physics::StartProtocol::kPlaced);
+  // At the description's starts (+-16 mm) the ball on the little side rolls
+  // off over the nearly straight little finger; the tries 0, +2, -2, +4, -4
+  // and +6 mm find both lying still with the pair 6 mm towards the index.
+  EXPECT_TRUE(r.placement.resting);
+  EXPECT_EQ(r.placement.tries, 6);
+  EXPECT_NEAR(r.placement.shift_x_m, 0.006, 1e-12);
+  EXPECT_DOUBLE_EQ(r.placement.raised_m[0], 0.0);  // the first posture leaves the palm free
+  EXPECT_DOUBLE_EQ(r.placement.raised_m[1], 0.0);
+  // At rest (measured: a few um/s), on the palm against the curled fingers.
+  EXPECT_LT(r.start_speed_mps[0], 1e-4);
+  EXPECT_LT(r.start_speed_mps[1], 1e-4);
+  const auto at_start = std::find_if(r.trace.begin(), r.trace.end(),
+                                     [](const physics::BallSample& b) { return b.t_s >= 0.0; });
+  ASSERT_NE(at_start, r.trace.end());
+  for (const mujoco::Vec3& p : {at_start->a, at_start->b}) {
+    EXPECT_NEAR(p[2], 0.0125, 1e-3);
+    EXPECT_GT(p[1], 0.025);
+  }
+  EXPECT_GT(distance(at_start->a, at_start->b), 0.025 - 1e-4);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_GE(c.swaps, 3);  // one per 3 s period, the first counted at 4.1 s
+  EXPECT_LT(r.max_penetration_m, 2e-3);
+}
+
+TEST(StartProtocol, PlacedStyrofoamIsStillInTheHandWhenTheTapeStarts) {
+  // With the rest start these balls are flung out over the index edge while
+  // the hand moves to the first posture (a drop at t = 0, every seed).
+  const physics::RunResult rest = placedRun("styrofoam", 0.5, physics::StartProtocol::kRest);
+  const physics::SwapCount cr = physics::countSwaps(rest.trace, 0.0);
+  const physics::RunResult r = placedRun("styrofoam", 0.5);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_TRUE(cr.dropped);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_LT(r.start_speed_mps[0], 0.005);
+  EXPECT_LT(r.start_speed_mps[1], 0.005);
+}
+
+}  // namespace

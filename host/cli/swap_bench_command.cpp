@@ -369,10 +369,12 @@ const CommandRegistration kRegistration{
                      "period: the step check)")
           ->check(CLI::Range(1e-5, 0.002));
       sub.add_option("--start-protocol", o->start_protocol,
-                     "how a run starts: rest (the hand from its rest posture, blended to the "
-                     "tape's first sample while the balls settle) or placed (the hand in the "
-                     "tape's first posture, the balls set down in it clear of the fingers, "
-                     "held by damping for 1 s, then 0.5 s on their own)")
+                     "how a run starts: placed (the study's: the hand in the tape's first "
+                     "posture, the balls set down in it clear of the fingers, held by damping "
+                     "for 1 s, then 0.5 s on their own; moved across the palm 2 mm at a time "
+                     "until the posture holds both) or rest (until session 8: the hand from "
+                     "its rest posture, blended to the tape's first sample while the balls "
+                     "settle)")
           ->capture_default_str()
           ->check(CLI::IsMember({"rest", "placed"}));
       sub.add_flag("--json", o->json, "print the results as one JSON object");

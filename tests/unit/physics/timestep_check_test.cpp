@@ -22,6 +22,10 @@ namespace physics = skillsynth::host::physics;
 const std::string kSource = SKILLSYNTH_TEST_SOURCE_DIR;
 const std::string kRobot = kSource + "/config/gifu_hand.yaml";
 const std::string kTape = kSource + "/config/tapes/" SKILLSYNTH_SWAP_TAPE;
+// The placed start is checked on the tape searched for alpha 2.5 (at that
+// speed the robust tape drops late in its 6 s runs, where the two steps part:
+// docs/physics.md).
+const std::string kFastTape = kSource + "/config/tapes/swap_fast.csv";
 
 struct Outcome {
   int runs = 0;
@@ -33,13 +37,14 @@ struct Outcome {
   double tracking_rms_rad = 0.0;
 };
 
-Outcome outcome(double timestep_s) {
+Outcome outcome(double timestep_s, physics::StartProtocol start, const std::string& tape_path) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot, timestep_s);
   EXPECT_DOUBLE_EQ(model.physics.timestep_s, timestep_s);
-  const skillsynth::host::Recording rec = skillsynth::host::readRecording(kTape);
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(tape_path);
   const physics::ActuatorTape tape =
-      physics::prepareForBench(rec, kTape, physics::preparedCondition(2.5), model.robot);
+      physics::prepareForBench(rec, tape_path, physics::preparedCondition(2.5), model.robot);
   physics::RunOptions options;
+  options.start = start;
   options.seconds = 6.0;
   options.stop_after_drop_s = 0.0;  // the same length of trace from every run
   std::vector<physics::Perturbation> suite = physics::nominalSuite();
@@ -76,17 +81,17 @@ Outcome outcome(double timestep_s) {
   return o;
 }
 
-TEST(PhysicsStepCheck, OutcomeStatisticsAgreeBetweenOneAndHalfAMillisecond) {
-  const Outcome coarse = outcome(0.001);
-  const Outcome fine = outcome(0.0005);
+void expectAgreement(physics::StartProtocol start, const std::string& tape) {
+  const Outcome coarse = outcome(0.001, start, tape);
+  const Outcome fine = outcome(0.0005, start, tape);
   std::printf(
-      "step check over %d runs of 6 s: 1 ms: %d drops, %d swaps, separation %.1f mm, "
+      "step check (%s start) over %d runs of 6 s: 1 ms: %d drops, %d swaps, separation %.1f mm, "
       "y %.1f mm, z %.1f mm, tracking %.2f mrad; 0.5 ms: %d drops, %d swaps, separation "
       "%.1f mm, y %.1f mm, z %.1f mm, tracking %.2f mrad\n",
-      coarse.runs, coarse.drops, coarse.swaps, coarse.mean_separation_m * 1e3,
-      coarse.mean_y_m * 1e3, coarse.mean_z_m * 1e3, coarse.tracking_rms_rad * 1e3, fine.drops,
-      fine.swaps, fine.mean_separation_m * 1e3, fine.mean_y_m * 1e3, fine.mean_z_m * 1e3,
-      fine.tracking_rms_rad * 1e3);
+      physics::toString(start), coarse.runs, coarse.drops, coarse.swaps,
+      coarse.mean_separation_m * 1e3, coarse.mean_y_m * 1e3, coarse.mean_z_m * 1e3,
+      coarse.tracking_rms_rad * 1e3, fine.drops, fine.swaps, fine.mean_separation_m * 1e3,
+      fine.mean_y_m * 1e3, fine.mean_z_m * 1e3, fine.tracking_rms_rad * 1e3);
   EXPECT_LE(std::abs(coarse.drops - fine.drops), 1);
   EXPECT_LE(std::abs(coarse.swaps - fine.swaps), 1);
   EXPECT_NEAR(coarse.mean_separation_m, fine.mean_separation_m, 3e-3);
@@ -94,6 +99,14 @@ TEST(PhysicsStepCheck, OutcomeStatisticsAgreeBetweenOneAndHalfAMillisecond) {
   EXPECT_NEAR(coarse.mean_z_m, fine.mean_z_m, 2e-3);
   // The PD tracks the same tape through the same motor model either way.
   EXPECT_NEAR(coarse.tracking_rms_rad, fine.tracking_rms_rad, 0.15 * coarse.tracking_rms_rad);
+}
+
+TEST(PhysicsStepCheck, OutcomeStatisticsAgreeBetweenOneAndHalfAMillisecond) {
+  expectAgreement(physics::StartProtocol::kRest, kTape);
+}
+
+TEST(PhysicsStepCheck, OutcomeStatisticsAgreeWithThePlacedStart) {
+  expectAgreement(physics::StartProtocol::kPlaced, kFastTape);
 }
 
 TEST(PhysicsStepCheck, AStepThatDoesNotDivideThePeriodIsRefused) {

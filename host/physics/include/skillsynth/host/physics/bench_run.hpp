@@ -74,7 +74,9 @@ struct RunOptions {
   /// Before the tape starts: the hand goes to (rest) or holds (placed) the
   /// tape's first sample and the balls settle (ball_placement.hpp).
   double settle_s = 1.5;
-  StartProtocol start = StartProtocol::kRest;
+  /// The study's protocol by default (session 8: 10 of 14 perturbations
+  /// clean at alpha 2.5 against the rest start's 9; docs/physics.md).
+  StartProtocol start = StartProtocol::kPlaced;
   /// placed: how long the balls are held by damping from the settling's
   /// start (then they lie on their own until the tape starts), s.
   double place_hold_s = 1.0;

@@ -387,12 +387,16 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   const int steps = static_cast<int>(std::lround(kMaxPlacementShiftM / kPlacementShiftStepM));
   double chosen = 0.0;
   int tries = 0;
+  RunResult probes;  // what the tries cost, counted in the run's totals
   bool resting = false;
   for (int i = 0; i <= 2 * steps && !resting; ++i) {
     const int n = (i + 1) / 2;
     const double shift = (i % 2 == 1 ? 1.0 : -1.0) * n * kPlacementShiftStepM;
     const RunResult r = runOnce(model, tape, conditions, probe, i == 0 ? 0.0 : shift);
     ++tries;
+    probes.simulated_s += r.simulated_s;
+    probes.wall_s += r.wall_s;
+    probes.cpu_s += r.cpu_s;
     const auto at_start = std::find_if(r.trace.begin(), r.trace.end(),
                                        [](const BallSample& b) { return b.t_s >= 0.0; });
     resting = !r.diverged && at_start != r.trace.end() && workspace.contains(at_start->a) &&
@@ -405,6 +409,9 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   RunResult result = runOnce(model, tape, conditions, options, chosen);
   result.placement.tries = tries;
   result.placement.resting = resting;
+  result.simulated_s += probes.simulated_s;
+  result.wall_s += probes.wall_s;
+  result.cpu_s += probes.cpu_s;
   return result;
 }
 

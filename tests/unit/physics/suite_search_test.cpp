@@ -258,7 +258,10 @@ TEST(SuiteSearch, ValidationCountsCleanRunsOverNominalAndSuiteTimesSeeds) {
   // Half a second swaps nothing, so no run is clean: a clean run must swap.
   EXPECT_EQ(v.reference_swaps, 0);
   EXPECT_EQ(v.clean_runs, 0);
-  EXPECT_NEAR(simulated, 4 * (1.5 + 0.5), 0.05);  // settling + the tape, per run
+  // Settling + the tape per run, plus the placed start's tries: at most 17
+  // settlings of 1.52 s each.
+  EXPECT_GE(simulated, 4 * (1.5 + 0.5) - 0.05);
+  EXPECT_LE(simulated, 4 * (1.5 + 0.5 + 17 * 1.52) + 0.05);
   const physics::SuiteValidation refused =
       physics::validateOnSuite(model, {}, physics::perturbationSuite(1), 1, 0.5);
   EXPECT_EQ(refused.runs, 2);

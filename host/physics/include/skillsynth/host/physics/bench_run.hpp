@@ -96,7 +96,8 @@ struct BallSample {
 
 struct RunResult {
   std::vector<BallSample> trace;  ///< palm frame, at RunOptions::trace_rate_hz
-  double simulated_s = 0.0;       ///< including the settling
+  /// Including the settling and (placed) the settlings the placement tried.
+  double simulated_s = 0.0;
   double wall_s = 0.0;
   double cpu_s = 0.0;  ///< CPU time of the run's thread
   std::uint64_t cycles = 0;

@@ -624,9 +624,7 @@ int run(const Arguments& args) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int runMain(int argc, char** argv) {
   Arguments args;
   CLI::App app{"skillsynth-rt: the real-time PD loop of skillsynth, on a robot or a bench mock"};
   app.add_option("--robot", args.robot, "robot description (YAML)")->capture_default_str();
@@ -788,11 +786,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "skillsynth-rt: --mock-referenced needs --hal mock\n");
     return kExitBadInput;
   }
+  blockStopSignals();  // before any thread exists: every thread inherits the mask
+  return run(args);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Whatever escapes, the option table's own set-up included, is said and is
+  // exit 1, never std::terminate's abort.
   try {
-    blockStopSignals();  // before any thread exists: every thread inherits the mask
-    return run(args);
+    return runMain(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
-    return kExitFailed;
+  } catch (...) {
+    std::fprintf(stderr, "skillsynth-rt: unknown exception\n");
   }
+  return kExitFailed;
 }

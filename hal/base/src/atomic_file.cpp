@@ -85,7 +85,7 @@ std::string writeTemporary(const std::string& path, std::string_view content) {
   if (fd < 0) {
     fail(path, "cannot create a temporary file beside it", errno);
   }
-  const std::string tmp{name.data()};
+  std::string tmp{name.data()};
   const char* data = content.data();
   std::size_t left = content.size();
   while (left > 0) {

@@ -101,7 +101,7 @@ CheckLine checkCpu(const Box& box) {
   // CPUAffinity= is only the mask the process starts with (the main and DDS
   // threads keep it; the RT thread sets its own, sched_setaffinity(2) is not
   // bounded by it); AllowedCPUs= is a cgroup cpuset, which does bound it.
-  const auto unitList = [](const std::optional<std::string>& value) {
+  const auto unit_list = [](const std::optional<std::string>& value) {
     std::optional<std::vector<int>> cpus;
     if (value && !value->empty()) {
       std::string list = *value;
@@ -111,7 +111,7 @@ CheckLine checkCpu(const Box& box) {
     return cpus;
   };
   if (box.unit) {
-    if (const auto allowed = unitList(box.unit->allowed_cpus);
+    if (const auto allowed = unit_list(box.unit->allowed_cpus);
         allowed && !contains(*allowed, cpu)) {
       return fail("cpu",
                   "AllowedCPUs=" + *box.unit->allowed_cpus + " of " + box.unit->path +
@@ -119,7 +119,7 @@ CheckLine checkCpu(const Box& box) {
                   "add " + std::to_string(cpu) + " to AllowedCPUs= (systemctl edit " +
                       box.in.unit_name + ")");
     }
-    if (const auto start = unitList(box.unit->cpu_affinity); start && contains(*start, cpu)) {
+    if (const auto start = unit_list(box.unit->cpu_affinity); start && contains(*start, cpu)) {
       return warn("cpu",
                   "RT thread on cpu " + std::to_string(cpu) +
                       ", but CPUAffinity=" + *box.unit->cpu_affinity +

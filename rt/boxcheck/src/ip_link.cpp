@@ -28,6 +28,7 @@ IpLinkRun runIpLink(const std::string& iface) {
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   std::vector<std::string> args{"ip", "-details", "-json", "link", "show", "dev", iface};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) {
     argv.push_back(a.data());
   }

@@ -121,10 +121,10 @@ std::vector<PhysicalRange> rangesOf(const std::vector<std::pair<double, double>>
 }  // namespace
 
 unsigned FakeBoard::addSubdevice(int type, unsigned channels, std::uint32_t maxdata,
-                                 std::vector<std::pair<double, double>> ranges_v) {
+                                 const std::vector<std::pair<double, double>>& ranges_v) {
   subdevices_.emplace_back();
   replaceSubdevice(static_cast<unsigned>(subdevices_.size() - 1), type, channels, maxdata,
-                   std::move(ranges_v));
+                   ranges_v);
   return static_cast<unsigned>(subdevices_.size() - 1);
 }
 

@@ -53,7 +53,7 @@ class FakeBoard {
   /// Adds a subdevice of COMEDI_SUBD_* `type`; `ranges_v` are its ranges in
   /// volts (none for counters and DIO). Returns its index.
   unsigned addSubdevice(int type, unsigned channels, std::uint32_t maxdata,
-                        std::vector<std::pair<double, double>> ranges_v = {});
+                        const std::vector<std::pair<double, double>>& ranges_v = {});
 
   /// Replaces subdevice `index` (to build a board that differs from a layout
   /// in one place).

@@ -6,6 +6,21 @@
 
 namespace skillsynth::rt::comms {
 
+namespace {
+
+/// The last setpoint one delivering thread filtered, and for which gate.
+struct FilteredSample {
+  const IngressGate* gate = nullptr;
+  std::uint64_t writer = 0;
+  std::uint64_t sequence = 0;
+};
+
+// Constant-initialised: no allocation nor dynamic initialisation on first
+// use in a Cyclone thread.
+thread_local FilteredSample last_filtered{};
+
+}  // namespace
+
 std::string_view rejectionText(std::uint16_t last) noexcept {
   switch (static_cast<StreamRejection>(last >> 8)) {
     case StreamRejection::kNone:
@@ -76,13 +91,16 @@ bool IngressGate::admitSetpoint(const skillsynth_proto_JointSetpoint& sample, st
   }
   // Cyclone runs the filter once per matching reader, one after the other
   // on the delivering thread: with two readers, the second copy follows the
-  // first.
-  const std::uint64_t previous_writer =
-      filtered_writer_.exchange(writer, std::memory_order_relaxed);
-  const std::uint64_t previous_sequence =
-      filtered_sequence_.exchange(sample.sequence_number, std::memory_order_relaxed);
-  if (duplicate_readers_.load(std::memory_order_relaxed) && previous_writer == writer &&
-      previous_sequence == sample.sequence_number) {
+  // first on that thread. So the record of the last sample is the thread's
+  // own: samples of other writers delivered meanwhile on other threads (recv,
+  // recvUC, a flood) can neither tear it (a writer from one sample, the
+  // sequence from another) nor come between a sample and its copy, as they
+  // could with one record shared by all delivering threads.
+  FilteredSample& last = last_filtered;
+  const bool copy =
+      last.gate == this && last.writer == writer && last.sequence == sample.sequence_number;
+  last = FilteredSample{this, writer, sample.sequence_number};
+  if (copy && duplicate_readers_.load(std::memory_order_relaxed)) {
     return false;
   }
   counters_.received.fetch_add(1, std::memory_order_relaxed);

@@ -94,7 +94,8 @@ class IngressGate {
   /// The comms thread, while two setpoint readers match the same writers (a
   /// secure controller moving its reader between the open and the owner's
   /// partition): the filter then drops the second copy of a sample (same
-  /// writer, same sequence as the sample before it) without counting it.
+  /// writer, same sequence as the sample the same delivering thread filtered
+  /// just before) without counting it.
   void setDuplicateReaders(bool on) noexcept {
     duplicate_readers_.store(on, std::memory_order_relaxed);
   }
@@ -127,9 +128,6 @@ class IngressGate {
   std::atomic<std::uint32_t> owner_changes_{0};
   std::atomic<bool> reopened_{false};  // openStream -> the taking thread
   std::atomic<bool> duplicate_readers_{false};
-  // The filter's last sample (Cyclone's delivery threads), for the copies.
-  std::atomic<std::uint64_t> filtered_writer_{0};
-  std::atomic<std::uint64_t> filtered_sequence_{0};
   std::uint64_t last_sequence_ = 0;  // the taking thread only
 };
 

@@ -151,5 +151,66 @@ TEST(IngressGate, WithTwoReadersTheSecondCopyIsDroppedUncounted) {
   EXPECT_EQ(gate.setpoints().received.load(), 6U);
 }
 
+// Cyclone's receive threads filter other writers' samples at the same time
+// (recv and recvUC, a flooder of the same host): one of them filtered between
+// a sample and its copy must not let the copy through (it would be counted
+// twice and rejected as a stale sequence, failing the owner's stream), nor
+// may a record of the last sample shared by the threads tear (the writer of
+// one sample paired with the sequence of another).
+TEST(IngressGate, ASampleFilteredOnAnotherThreadDoesNotLetTheCopyThrough) {
+  IngressRates rates;
+  rates.setpoint = RateLimit::of(1e12, 1'000'000);  // not about the rate
+  IngressGate gate("hand", twoJoints(), rates);
+  gate.setDuplicateReaders(true);
+  const auto onOtherThread = [&gate](std::uint64_t sequence, std::uint64_t writer) {
+    bool admitted = false;
+    std::thread t([&] { admitted = gate.admitSetpoint(wireSetpoint(sequence), writer, 0); });
+    t.join();
+    return admitted;
+  };
+  for (std::uint64_t seq = 1; seq <= 50; ++seq) {
+    ASSERT_TRUE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << seq;
+    ASSERT_TRUE(onOtherThread(1'000 + seq, kWriterB)) << seq;  // meanwhile, elsewhere
+    ASSERT_FALSE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << "copy of " << seq;
+  }
+  // The other thread's own copy is still recognised there.
+  std::thread t([&] {
+    EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(7), kWriterB, 0));
+    EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(7), kWriterB, 0));
+  });
+  t.join();
+  EXPECT_EQ(gate.setpoints().received.load(), 101U);
+  EXPECT_EQ(gate.setpoints().rejected.load(), 0U);
+}
+
+// Two threads each filter their own writer's stream with every sample twice
+// (two readers), as fast as they can: every copy is dropped and every first
+// one passes, whatever the interleaving.
+TEST(IngressGate, ConcurrentStreamsWithTwoReadersDropEveryCopyAndNoFirst) {
+  constexpr std::uint64_t kSamples = 20'000;
+  IngressRates rates;
+  rates.setpoint = RateLimit::of(1e12, 1'000'000);  // not about the rate
+  IngressGate gate("hand", twoJoints(), rates);
+  gate.setDuplicateReaders(true);
+  std::atomic<std::uint64_t> wrong{0};
+  const auto stream = [&](std::uint64_t writer) {
+    for (std::uint64_t seq = 1; seq <= kSamples; ++seq) {
+      const auto now = static_cast<std::int64_t>(seq);
+      if (!gate.admitSetpoint(wireSetpoint(seq), writer, now)) {
+        wrong.fetch_add(1);
+      }
+      if (gate.admitSetpoint(wireSetpoint(seq), writer, now)) {
+        wrong.fetch_add(1);
+      }
+    }
+  };
+  std::thread a(stream, kWriterA);
+  std::thread b(stream, kWriterB);
+  a.join();
+  b.join();
+  EXPECT_EQ(wrong.load(), 0U);
+  EXPECT_EQ(gate.setpoints().received.load(), 2 * kSamples);
+}
+
 }  // namespace
 }  // namespace skillsynth::rt::comms

@@ -95,10 +95,11 @@ std::string statusToText(const Status& s) {
   o << "\n  cycles " << s.cycles << "  period " << static_cast<double>(s.period_ns) * 1e-6
     << " ms  overruns " << s.overruns << "  joints " << s.joint_count << "\n";
   o << "  setpoints received " << s.setpoints_received << "  applied " << s.setpoints_applied
-    << "  rejected " << s.setpoints_rejected << " (non-finite " << s.rejected_non_finite
-    << ", joint count " << s.rejected_joint_count << ", limit " << s.rejected_limit << ", sequence "
-    << s.rejected_sequence << ", other " << s.rejected_other << ", not owner "
-    << s.rejected_not_owner << ", rate limited " << s.rejected_rate_limited << ")";
+    << "  superseded " << s.setpoints_superseded << "  rejected " << s.setpoints_rejected
+    << " (non-finite " << s.rejected_non_finite << ", joint count " << s.rejected_joint_count
+    << ", limit " << s.rejected_limit << ", sequence " << s.rejected_sequence << ", other "
+    << s.rejected_other << ", not owner " << s.rejected_not_owner << ", rate limited "
+    << s.rejected_rate_limited << ")";
   if (s.last_rejection[0] != '\0') {
     o << " last " << text(s.last_rejection);
   }
@@ -203,6 +204,7 @@ nlohmann::json statusToJson(const Status& s) {
                    {"not_owner", s.rejected_not_owner},
                    {"rate_limited", s.rejected_rate_limited}};
   j["setpoints_accepted"] = s.setpoints_accepted;
+  j["setpoints_superseded"] = s.setpoints_superseded;
   j["last_rejection"] = text(s.last_rejection);
   j["setpoint_deadline_missed"] = s.setpoint_deadline_missed;
   j["last_command_sequence"] = s.last_command_sequence;

@@ -242,6 +242,9 @@ struct DdsComms::Impl {
   std::atomic<std::uint64_t> commands_rejected{0};
   std::atomic<std::uint64_t> states_published{0};
   std::atomic<std::uint64_t> statuses_published{0};
+  // The setpoint-taking thread's: accepted setpoints the loop never took,
+  // because a newer one reached the mailbox within the same control period.
+  std::atomic<std::uint64_t> setpoints_superseded{0};
 
   // Comms thread only.
   std::uint64_t seen_enable_epoch = 0;
@@ -539,7 +542,9 @@ void DdsComms::Impl::takeSetpoints(dds_entity_t reader) noexcept {
       if (!gate.takeSetpoint(setpoint, infos[i].publication_handle)) {
         continue;
       }
-      channels.setpoints.write(setpoint);
+      if (channels.setpoints.write(setpoint)) {
+        setpoints_superseded.fetch_add(1, std::memory_order_relaxed);
+      }
       received_sequence[received_next].store(0, std::memory_order_relaxed);
       received_ns[received_next].store(now_ns, std::memory_order_release);
       received_sequence[received_next].store(setpoint.sequence, std::memory_order_release);
@@ -774,6 +779,7 @@ void DdsComms::Impl::maybePublishStatus(std::int64_t now_ns) noexcept {
   m.rejected_not_owner = sp.not_owner.load(std::memory_order_relaxed);
   m.rejected_rate_limited = sp.rate_limited.load(std::memory_order_relaxed);
   m.setpoints_accepted = sp.accepted.load(std::memory_order_relaxed);
+  m.setpoints_superseded = setpoints_superseded.load(std::memory_order_relaxed);
   wire::copyText(m.last_rejection, comms::rejectionText(sp.last.load(std::memory_order_relaxed)));
   dds_requested_deadline_missed_status_t deadline{};
   if (dds_get_requested_deadline_missed_status(setpoint_reader.get(), &deadline) >= 0) {
@@ -889,6 +895,7 @@ DdsCommsCounters DdsComms::counters() const noexcept {
   c.setpoints_received = sp.received.load(std::memory_order_relaxed);
   c.setpoints_accepted = sp.accepted.load(std::memory_order_relaxed);
   c.setpoints_rejected = sp.rejected.load(std::memory_order_relaxed);
+  c.setpoints_superseded = impl_->setpoints_superseded.load(std::memory_order_relaxed);
   c.commands_received = impl_->commands_received.load(std::memory_order_relaxed);
   c.commands_rejected = impl_->commands_rejected.load(std::memory_order_relaxed);
   c.states_published = impl_->states_published.load(std::memory_order_relaxed);

@@ -60,10 +60,11 @@ TEST(MailboxStressTest, TripleBufferNeverTearsNorGoesBackwards) {
   TripleBuffer<Payload> box;
   std::atomic<bool> writer_done{false};
   std::atomic<bool> reader_has_read{false};
+  std::uint64_t superseded = 0;  // the writer's, read after join
   const auto deadline = std::chrono::steady_clock::now() + kBound;
   std::thread writer([&] {
     for (std::uint64_t seq = 1; seq <= kWrites; ++seq) {
-      box.write(makePayload(seq));
+      superseded += box.write(makePayload(seq)) ? 1 : 0;
       // Halfway, wait for the reader: on a loaded box the writer could
       // otherwise finish before the reader first runs, and one read proves
       // nothing about reading while writes go on.
@@ -102,6 +103,8 @@ TEST(MailboxStressTest, TripleBufferNeverTearsNorGoesBackwards) {
   EXPECT_EQ(backwards, 0U);
   EXPECT_EQ(last, kWrites);  // the last value written always arrives
   EXPECT_GT(reads, 1U);      // at least one read before the halfway point and the last value
+  // Every value was either read once or superseded, as write() reported.
+  EXPECT_EQ(reads + superseded, kWrites);
 }
 
 TEST(MailboxStressTest, SpscRingDeliversEveryValueOnceInOrder) {

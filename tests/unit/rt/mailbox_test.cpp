@@ -51,6 +51,20 @@ TEST(TripleBufferTest, AlternatingWritesAndReadsNeverLoseTheLatest) {
   }
 }
 
+TEST(TripleBufferTest, WriteSaysWhenItSupersededAnUnreadValue) {
+  TripleBuffer<int> box;
+  EXPECT_FALSE(box.write(1));  // nothing published before
+  EXPECT_TRUE(box.write(2));   // 1 was never read
+  EXPECT_TRUE(box.write(3));   // nor 2
+  int out = 0;
+  ASSERT_TRUE(box.read(out));
+  EXPECT_EQ(out, 3);
+  EXPECT_FALSE(box.write(4));  // 3 was read
+  ASSERT_TRUE(box.read(out));
+  EXPECT_EQ(out, 4);
+  EXPECT_FALSE(box.write(5));
+}
+
 TEST(TripleBufferTest, CarriesAWholeSetpoint) {
   TripleBuffer<Setpoint> box;
   Setpoint sp;

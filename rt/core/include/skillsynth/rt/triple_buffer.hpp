@@ -2,7 +2,9 @@
 // Wait-free single-writer/single-reader mailbox holding the latest value.
 // The writer never waits for the reader and vice versa; the reader always gets
 // the most recent complete value. Used for setpoints (comms -> RT) and status
-// (RT -> comms).
+// (RT -> comms). Latest wins: a value written before the reader took the one
+// before it replaces that one, and write() says so, so the writer can count
+// what the reader never saw.
 
 #include <atomic>
 #include <cstdint>
@@ -16,13 +18,17 @@ class TripleBuffer {
 
  public:
   /// Writer thread only. Copies `value` into the back slot and publishes it.
-  void write(const T& value) noexcept {
+  /// True when it superseded a published value the reader had not taken
+  /// (that value is never read); exact, since the flag and the slot swap in
+  /// one atomic exchange.
+  bool write(const T& value) noexcept {
     slots_[back_] = value;
     // Swap the back slot with the middle one and mark it fresh; acq_rel
     // publishes our write and takes the slot the reader released.
     const std::uint8_t prev =
         middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = prev & kIndexMask;
+    return (prev & kFresh) != 0;
   }
 
   /// Reader thread only. Returns true and copies the latest value into `out`

@@ -70,6 +70,9 @@ struct DdsCommsCounters {
   std::uint64_t setpoints_received = 0;
   std::uint64_t setpoints_accepted = 0;
   std::uint64_t setpoints_rejected = 0;
+  /// Accepted but never taken by the loop: the mailbox keeps the newest, and
+  /// a newer one came before the next cycle (a burst from a late host).
+  std::uint64_t setpoints_superseded = 0;
   std::uint64_t commands_received = 0;
   std::uint64_t commands_rejected = 0;
   std::uint64_t states_published = 0;

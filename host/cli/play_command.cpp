@@ -244,6 +244,10 @@ int runPlay(const PlayOptions& o) {
   // starts above any earlier stream's last sequence (streams run below 1 MHz),
   // so the controller's stale-sequence check accepts it.
   std::uint64_t sequence = static_cast<std::uint64_t>(host::dds::monotonicNs() / 1000);
+  // The k-th publication (k from 0) carries first_sequence + k, the closing
+  // HOLD first_sequence + sent: what matches the state stream's
+  // setpoint_sequence to a row of the file.
+  const std::uint64_t first_sequence = sequence + 1;
 
   const auto fill = [&](double t_local_s) {
     // Linear interpolation of the recording at t_first + t_local_s.
@@ -348,6 +352,7 @@ int runPlay(const PlayOptions& o) {
     nlohmann::json j{{"file", o.file},
                      {"result", result},
                      {"setpoints_sent", sent},
+                     {"first_sequence", first_sequence},
                      {"duration_s", elapsed_s},
                      {"loops", passes},
                      {"interrupted", was_interrupted},

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "dds_fixture.hpp"
@@ -228,7 +229,10 @@ TEST_F(PlayFixture, RejectedSamplesEndPlayWithExitOne) {
 // The bench chain end to end (issue 9): the mock controller driven by the
 // synthetic swap, its desired angles recorded at 30 Hz, prepared at alpha =
 // 2.5 with kicks, played back: every kick arrives at the controller as the
-// prepared file has it, with about the planted amplitude.
+// prepared file has it, with about the planted amplitude. A row that the
+// next one replaced in the controller's mailbox before a cycle took it (a
+// late host's burst) is counted superseded and never applied; a kick is a
+// step, so the next row carries it.
 TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   ASSERT_NO_FATAL_FAILURE(startController(145));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
@@ -272,6 +276,9 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   ASSERT_TRUE(reenable.accepted) << reenable.reason;
   EXPECT_EQ(reenable.judged_in_state, skillsynth_proto_SAFETY_STATE_HOLD);
   const std::size_t before = states().size();
+  const auto status_before =
+      waitStatus([](const dds::Status&) { return true; }, std::chrono::seconds(5));
+  ASSERT_TRUE(status_before.has_value());
   // On failure the controller's owner and per-writer table say whose stream won.
   ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast")) << controllerText();
   const std::string play_log = slurp(logPath("play_fast"));
@@ -279,34 +286,89 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   EXPECT_GT(playj["tracking_samples"].get<int>(), 100);
   std::cerr << "bench chain: tracking RMS " << playj["tracking_rms_rad"].get<double>() * 180 / M_PI
             << " deg, max " << playj["tracking_max_rad"].get<double>() * 180 / M_PI << " deg\n";
+  // Play numbers its samples first_sequence + row, the closing HOLD last.
+  const auto first_seq = playj["first_sequence"].get<std::uint64_t>();
+  const auto sent = playj["setpoints_sent"].get<std::uint64_t>();
+  const std::uint64_t hold_seq = first_seq + sent;
+  // The counters once the loop has taken (or superseded) the HOLD: the comms
+  // thread counts accepted and superseded, the loop applied, which its status
+  // snapshot reports a few cycles later.
+  const auto counted = [&](const dds::Status& s) {
+    return s.setpoints_applied - status_before->setpoints_applied + s.setpoints_superseded -
+           status_before->setpoints_superseded;
+  };
+  const auto status_after = waitStatus(
+      [&](const dds::Status& s) {
+        return s.setpoints_accepted >= status_before->setpoints_accepted + sent + 1 &&
+               counted(s) >= sent + 1;
+      },
+      std::chrono::seconds(5));
+  ASSERT_TRUE(status_after.has_value())
+      << "not every sample of play_fast was accepted and then applied or superseded"
+      << controllerText();
+  EXPECT_TRUE(waitState([&](const dds::State& s) { return s.setpoint_sequence == hold_seq; },
+                        std::chrono::seconds(5)));
+  const std::uint64_t accepted =
+      status_after->setpoints_accepted - status_before->setpoints_accepted;
+  const std::uint64_t applied = status_after->setpoints_applied - status_before->setpoints_applied;
+  const std::uint64_t superseded =
+      status_after->setpoints_superseded - status_before->setpoints_superseded;
 
-  // The reference each setpoint of the second play put in force, by its
-  // place in the stream (play numbers its samples consecutively).
+  // The reference each row of the second play put in force (the last state
+  // of the row), and what the stream asked for then.
   const auto st = states();
-  // Sequences above every earlier stream's are this play's.
-  std::uint64_t earlier = 0;
-  for (std::size_t k = 0; k < before && k < st.size(); ++k) {
-    earlier = std::max(earlier, st[k].setpoint_sequence);
-  }
-  std::uint64_t first_seq = ~0ULL;
-  for (std::size_t k = before; k < st.size(); ++k) {
-    if (st[k].setpoint_sequence > earlier) {
-      first_seq = std::min(first_seq, st[k].setpoint_sequence);
-    }
-  }
   std::map<std::uint64_t, std::vector<double>> ref_by_sample;
   std::map<std::uint64_t, std::vector<double>> asked_by_sample;
+  bool hold_seen = false;
+  std::uint64_t cycle_gaps = 0;
   for (std::size_t k = before; k < st.size(); ++k) {
-    if (st[k].setpoint_sequence >= first_seq &&
+    if (k > before && st[k].cycle > st[k - 1].cycle + 1) {
+      cycle_gaps += st[k].cycle - st[k - 1].cycle - 1;
+    }
+    const std::uint64_t seq = st[k].setpoint_sequence;
+    hold_seen = hold_seen || seq == hold_seq;
+    if (seq >= first_seq && seq < hold_seq &&
         st[k].safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
-      ref_by_sample[st[k].setpoint_sequence - first_seq].assign(
-          st[k].reference_rad, st[k].reference_rad + st[k].joint_count);
-      asked_by_sample[st[k].setpoint_sequence - first_seq].assign(
-          st[k].setpoint_rad, st[k].setpoint_rad + st[k].joint_count);
+      ref_by_sample[seq - first_seq].assign(st[k].reference_rad,
+                                            st[k].reference_rad + st[k].joint_count);
+      asked_by_sample[seq - first_seq].assign(st[k].setpoint_rad,
+                                              st[k].setpoint_rad + st[k].joint_count);
     }
   }
+  std::cerr << "bench chain: " << sent << " rows + HOLD accepted " << accepted << ", applied "
+            << applied << ", superseded " << superseded << "; rows seen in force "
+            << ref_by_sample.size() << ", state cycles missing " << cycle_gaps << "\n";
+  // The loop applies the newest setpoint each cycle: one that a newer one
+  // replaced in the mailbox before a cycle took it (a burst of the host's,
+  // and always when the HOLD follows the last row within a period) is never
+  // applied, and counted. Nothing else goes missing.
+  EXPECT_EQ(accepted, sent + 1);
+  EXPECT_EQ(applied + superseded, accepted);
+  const std::uint64_t seen = ref_by_sample.size() + (hold_seen ? 1U : 0U);
+  EXPECT_LE(seen, applied);
+  // The state stream is best-effort: with no state sample lost, every
+  // applied row was seen in force.
+  if (cycle_gaps == 0) {
+    EXPECT_EQ(seen, applied);
+  }
+
   const host::Recording out = host::readRecording(fast);
   const Eigen::MatrixXd out_rad = host::valuesRad(out);
+  // The rows seen in force: the last before `m`, the first at or after it.
+  const auto lastBefore = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
+    const auto it = ref_by_sample.lower_bound(m);
+    if (it == ref_by_sample.begin()) {
+      return std::nullopt;
+    }
+    return std::prev(it)->first;
+  };
+  const auto firstFrom = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
+    const auto it = ref_by_sample.lower_bound(m);
+    if (it == ref_by_sample.end()) {
+      return std::nullopt;
+    }
+    return it->first;
+  };
   for (const auto& k : planted) {
     const std::string joint = host::jointName(k["joint"].get<std::string>());
     std::size_t a = 0;
@@ -322,19 +384,26 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
     }
     ASSERT_LT(c, static_cast<Eigen::Index>(out.columns.size()));
     const auto row = [](std::uint64_t i) { return static_cast<Eigen::Index>(i); };
+    // A kick is a step that stays: when its row was superseded, the next
+    // applied row carries it, so it is in force from the first applied row
+    // at or after m, delayed by no more rows than were superseded.
+    const auto pre = lastBefore(m);
+    const auto at = firstFrom(m);
+    ASSERT_TRUE(pre && at) << "kick sample " << m << " of " << joint
+                           << ": no row in force around it";
+    EXPECT_LE(*at - m, superseded) << joint;
+    EXPECT_LE(m - *pre, 1U + superseded) << joint;
     // Nothing between the file and the RT side smooths a kick: the setpoint
     // the controller was asked for steps by exactly the written amount.
-    ASSERT_TRUE(asked_by_sample.count(m) && asked_by_sample.count(m - 1))
-        << "kick sample " << m << " of " << joint << " never applied";
-    const double written = out_rad(row(m), c) - out_rad(row(m - 1), c);
-    const double asked = asked_by_sample[m][a] - asked_by_sample[m - 1][a];
+    const double written = out_rad(row(*at), c) - out_rad(row(*pre), c);
+    const double asked = asked_by_sample[*at][a] - asked_by_sample[*pre][a];
     EXPECT_NEAR(asked, written, 1e-9) << joint;
     // A kick is a step of several degrees in one sample: faster than the
     // joint's velocity limit, so the RT side's reference limiter (issue 8)
     // executes it as the fastest move the limits allow (what the saturated
-    // PD would make of the raw step anyway). It starts on the kick's own
-    // sample and has covered the written displacement once a trapezoid at
-    // (v_max, a_max) has had the time it needs, plus two samples.
+    // PD would make of the raw step anyway). It starts on the first row
+    // that carries it and has covered the written displacement once a
+    // trapezoid at (v_max, a_max) has had the time it needs, plus two samples.
     const auto& lim = config_.actuators[a].limits;
     const double amp = std::abs(k["amplitude_rad"].get<double>());
     const double sample_s = out.t_s[1] - out.t_s[0];
@@ -343,20 +412,21 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
             (amp / lim.velocity_max_rad_s + lim.velocity_max_rad_s / lim.acceleration_max_rad_s2) /
             sample_s)) +
         2U;
-    ASSERT_TRUE(ref_by_sample.count(m) && ref_by_sample.count(m - 1) &&
-                ref_by_sample.count(m + settle))
-        << "kick sample " << m << " of " << joint << " not followed for " << settle << " samples";
-    const double first_step = ref_by_sample[m][a] - ref_by_sample[m - 1][a];
+    const auto done = firstFrom(*at + settle);
+    ASSERT_TRUE(done) << "kick sample " << m << " of " << joint << " not followed for " << settle
+                      << " samples";
+    const double first_step = ref_by_sample[*at][a] - ref_by_sample[*pre][a];
     EXPECT_GT(first_step * written, 0.0) << joint << ": the kick's first sample did not move";
-    const double written_total = out_rad(row(m + settle), c) - out_rad(row(m - 1), c);
-    const double arrived = ref_by_sample[m + settle][a] - ref_by_sample[m - 1][a];
+    const double written_total = out_rad(row(*done), c) - out_rad(row(*pre), c);
+    const double arrived = ref_by_sample[*done][a] - ref_by_sample[*pre][a];
     EXPECT_NEAR(arrived, written_total, 0.25 * M_PI / 180.0)
         << joint << ": kick not executed within " << settle << " samples";
     EXPECT_NEAR(amp, 8.0 * M_PI / 180.0, 1.5 * M_PI / 180.0) << joint;
     std::cerr << "bench chain: kick " << joint << " amplitude "
-              << k["amplitude_rad"].get<double>() * 180 / M_PI << " deg, written "
-              << written_total * 180 / M_PI << " deg, reference moved " << arrived * 180 / M_PI
-              << " deg in " << settle << " samples (first " << first_step * 180 / M_PI << " deg)\n";
+              << k["amplitude_rad"].get<double>() * 180 / M_PI << " deg at sample " << m
+              << " (in force from " << *at << "), written " << written_total * 180 / M_PI
+              << " deg, reference moved " << arrived * 180 / M_PI << " deg by sample " << *done
+              << " (first " << first_step * 180 / M_PI << " deg)\n";
   }
 }
 

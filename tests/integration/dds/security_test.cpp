@@ -186,7 +186,8 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
                            pki_.pki + "/operator", "--timeout", "20"}),
             0)
       << slurp(logPath("enable"));
-  ASSERT_EQ(latest().safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+  const dds::Status enabled = latest();
+  ASSERT_EQ(enabled.safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
 
   startStreaming(100.0);
   const std::int64_t track_from_ns =
@@ -195,29 +196,116 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
       waitState([&](const dds::State& s) { return s.stamp_ns > track_from_ns + 2'000'000'000; },
                 std::chrono::seconds(20)));
   stopStreaming();
-  dds::StateStats stats;
-  std::set<std::uint64_t> applied;
-  for (const auto& s : states()) {
-    if (s.setpoint_sequence != 0) {
-      applied.insert(s.setpoint_sequence);
-    }
-    if (s.stamp_ns > track_from_ns && s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
-      stats.add(s);
-    }
-  }
-  const std::size_t sent = [&] {
+  const std::uint64_t sent = [&] {
     const std::lock_guard<std::mutex> lock(sent_mutex_);
-    return sent_.size();
+    return static_cast<std::uint64_t>(sent_.size());
   }();
   ASSERT_GT(sent, 200U);
-  EXPECT_GE(static_cast<double>(applied.size()), 0.85 * static_cast<double>(sent));
+  // The last sample is in force once everything before it was taken (nothing
+  // came after it to supersede it).
+  const std::uint64_t last_sent = next_sequence_.load() - 1;
+  EXPECT_TRUE(waitState([&](const dds::State& st) { return st.setpoint_sequence == last_sent; },
+                        std::chrono::seconds(5)))
+      << "the last setpoint " << last_sent << " was never in force";
+  std::uint64_t last_sent_cycle = 0;
+  for (const auto& st : states()) {
+    if (st.setpoint_sequence == last_sent) {
+      last_sent_cycle = st.cycle;
+      break;
+    }
+  }
+  // Every sample received was accepted (the reader move to the owner's
+  // partition doubles none), and the loop applied each, or a newer one
+  // replaced it in the mailbox before a cycle took it: the streaming thread's
+  // catch-up burst after a stall on a loaded machine, counted as superseded.
+  // The loop counts applied a few cycles after the comms thread counted
+  // accepted: wait for a status of the loop after the last one's cycle.
+  const auto accounted = waitStatus(
+      [&](const dds::Status& st) {
+        const std::uint64_t in = st.setpoints_received - enabled.setpoints_received;
+        return st.cycles > last_sent_cycle &&
+               st.setpoints_accepted - enabled.setpoints_accepted >= in &&
+               st.setpoints_applied - enabled.setpoints_applied + st.setpoints_superseded -
+                       enabled.setpoints_superseded >=
+                   in;
+      },
+      kWait);
+  if (!accounted) {
+    ADD_FAILURE() << "the counts never met: " << dds::statusToText(latest());
+  }
+  const dds::Status s = accounted ? *accounted : latest();
+  const std::uint64_t accepted = s.setpoints_accepted - enabled.setpoints_accepted;
+  const std::uint64_t applied = s.setpoints_applied - enabled.setpoints_applied;
+  const std::uint64_t superseded = s.setpoints_superseded - enabled.setpoints_superseded;
+  // Not quite every sample was received: see the handover window below.
+  const std::uint64_t received = s.setpoints_received - enabled.setpoints_received;
+  EXPECT_LE(received, sent);
+  EXPECT_EQ(accepted, received) << dds::statusToText(s);
+  EXPECT_EQ(applied + superseded, accepted) << dds::statusToText(s);
+  EXPECT_EQ(s.setpoints_rejected, 0U) << dds::statusToText(s);
+  EXPECT_EQ(s.safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+
+  dds::StateStats stats;
+  std::set<std::uint64_t> seen;
+  std::uint64_t cycles_missing = 0;
+  std::uint64_t last_cycle = 0;
+  for (const auto& st : states()) {
+    if (last_cycle != 0 && st.cycle > last_cycle + 1) {
+      cycles_missing += st.cycle - last_cycle - 1;
+    }
+    last_cycle = st.cycle;
+    if (st.setpoint_sequence != 0) {
+      seen.insert(st.setpoint_sequence);
+    }
+    if (st.stamp_ns > track_from_ns && st.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
+      stats.add(st);
+    }
+  }
+  // Runs of setpoints sent but never in force (from the stream's start,
+  // length): superseded, or lost before the controller's filter. The move of
+  // the setpoint reader to the owner's partition, right after the first
+  // accepted sample, loses some on a loaded machine (under stress-ng --cpu 2:
+  // 1-8 lost in 8 of 38 runs; in the 4 whose offsets were printed, all at
+  // offsets 2-10): a known gap of the reader handover, left for a product fix. So what was not
+  // received lies in the first kHandoverWindow samples, and later ones only go missing superseded.
+  constexpr std::uint64_t kHandoverWindow = 50;  // 0.5 s at 100 Hz
+  std::uint64_t unseen_early = 0;
+  std::ostringstream unseen_runs;
+  {
+    const std::lock_guard<std::mutex> lock(sent_mutex_);
+    std::uint64_t run_start = 0;
+    std::uint64_t run_length = 0;
+    for (const auto& [seq, q] : sent_) {
+      if (seen.count(seq) == 0) {
+        unseen_early += seq - sent_.begin()->first < kHandoverWindow ? 1 : 0;
+        run_start = run_length == 0 ? seq : run_start;
+        ++run_length;
+        continue;
+      }
+      if (run_length > 0) {
+        unseen_runs << " " << run_start - sent_.begin()->first << "+" << run_length;
+      }
+      run_length = 0;
+    }
+    if (run_length > 0) {
+      unseen_runs << " " << run_start - sent_.begin()->first << "+" << run_length << "(end)";
+    }
+  }
+  EXPECT_LE(sent - received, unseen_early)
+      << "setpoints lost after the reader handover:" << unseen_runs.str();
+  // The state stream is best-effort: with no state sample lost, each setpoint
+  // the loop applied was seen in force.
+  EXPECT_LE(seen.size(), applied);
+  if (cycles_missing == 0) {
+    EXPECT_EQ(seen.size(), applied);
+  }
   ASSERT_GT(stats.trackingSamples(), 500U);
   EXPECT_LT(stats.trackingRmsRad(), 0.05) << "tracking RMS " << stats.trackingRmsRad() << " rad";
-  const dds::Status s = latest();
-  EXPECT_EQ(s.setpoints_rejected, 0U);
-  EXPECT_EQ(s.safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
-  std::cerr << "secure: applied " << applied.size() << "/" << sent << " setpoints, tracking RMS "
-            << stats.trackingRmsRad() << " rad, max " << stats.trackingMaxRad() << " rad\n";
+  std::cerr << "secure: " << sent << " setpoints sent, applied " << applied << " (seen "
+            << seen.size() << "), superseded " << superseded << ", state cycles missing "
+            << cycles_missing << ", unseen runs (from, length):" << unseen_runs.str()
+            << "; tracking RMS " << stats.trackingRmsRad() << " rad, max " << stats.trackingMaxRad()
+            << " rad\n";
 
   // A watch-only host sees the status; a host without certificate does not.
   ASSERT_EQ(cli("monitor_status", {"status", "--json", "--security", pki_.pki + "/monitor"}), 0)

@@ -175,6 +175,7 @@ int run(const SwapImproveCliOptions& o) {
   nlohmann::json stages = nlohmann::json::array();
   for (const physics::CurriculumStage& s : r.stages) {
     stages.push_back({{"alpha", s.alpha},
+                      {"reached_alpha", s.reached_alpha},
                       {"tape_period_s", o.period_s / s.alpha},
                       {"clean_runs", s.clean_runs},
                       {"runs", s.runs},

@@ -47,7 +47,7 @@ bool SpeedCurriculum::report(CurriculumStage stage) {
   stages_.push_back(stage);
   retry_.reset();
   if (stage.kept) {
-    kept_alpha_ = stage.alpha;
+    kept_alpha_ = std::max(stage.alpha, stage.reached_alpha);
     failures_in_row_ = 0;
     return true;
   }

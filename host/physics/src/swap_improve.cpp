@@ -188,7 +188,7 @@ SwapImproveResult improveSkill(
       so.seed = stage_seed++;
       so.budget = stage_budget;
       so.x0 = total.best_x;
-      so.x0[ImproveLayout::kAlpha] = std::log2(*alpha);
+      so.x0[ImproveLayout::kAlpha] = std::max(so.x0[ImproveLayout::kAlpha], std::log2(*alpha));
       so.lower[ImproveLayout::kAlpha] =
           std::min(std::log2(*alpha), so.upper[ImproveLayout::kAlpha]);
       const SuiteSearchResult r = searchOverSuite(model, so, problem, progress);
@@ -199,6 +199,7 @@ SwapImproveResult improveSkill(
       stage.clean_runs = r.best.clean_runs;
       stage.runs = r.best.runs;
       stage.swaps_per_minute = r.best.swaps_per_minute;
+      stage.reached_alpha = decodeImprove(r.best_x).alpha;
       if (curriculum.report(stage)) {
         total.best_x = r.best_x;
         total.best = r.best;

@@ -53,6 +53,25 @@ TEST(SpeedCurriculum, AFailedStageIsRetriedHalfwayInLogAlphaThenThePlanResumes) 
   EXPECT_DOUBLE_EQ(c.stages()[0].alpha, 4.0);
 }
 
+TEST(SpeedCurriculum, AStageThatWentAboveItsFloorCountsWhereItGot) {
+  physics::SpeedCurriculum c(2.5, {5.0, 6.0}, 10, 1);
+  physics::CurriculumStage s = validated(11);
+  s.reached_alpha = 5.78;  // the search raised alpha above the floor of 5
+  EXPECT_TRUE(c.report(s));
+  EXPECT_DOUBLE_EQ(c.keptAlpha(), 5.78);
+  EXPECT_DOUBLE_EQ(*c.next(), 6.0);
+  EXPECT_FALSE(c.report(validated(8)));
+  // Halfway from where it got, not from the floor: sqrt(5.78 x 6) = 5.889;
+  // a step of 1.9 %, below kMinStepRatio: over.
+  EXPECT_FALSE(c.next().has_value());
+  // Reached below the floor (a point clamped to the box): the floor counts.
+  physics::SpeedCurriculum low(2.5, {3.0}, 10, 1);
+  physics::CurriculumStage at = validated(12);
+  at.reached_alpha = 2.9;
+  EXPECT_TRUE(low.report(at));
+  EXPECT_DOUBLE_EQ(low.keptAlpha(), 3.0);
+}
+
 TEST(SpeedCurriculum, EndsAfterTheRetriesOrWhenTheStepBecomesTooSmall) {
   physics::SpeedCurriculum twice(2.5, {4.0}, 10, 1);
   EXPECT_FALSE(twice.report(validated(3)));  // 4 fails

@@ -14,6 +14,9 @@ namespace skillsynth::host::physics {
 /// One stage's outcome, as its search validated it.
 struct CurriculumStage {
   double alpha = 1.0;  ///< the stage's speed-up (the search's floor)
+  /// The speed-up of the stage's best point (the search may go above the
+  /// floor); a kept stage's retries and next stages start above it.
+  double reached_alpha = 0.0;
   int clean_runs = 0;  ///< of the best validated point
   int runs = 0;
   double swaps_per_minute = 0.0;
@@ -23,9 +26,9 @@ struct CurriculumStage {
 /// Which speed-up to train next.
 ///
 /// The planned speed-ups are tried in increasing order, each above the last
-/// kept one. A stage is kept when it has `required_clean` clean runs or more.
-/// A stage that is not kept is retried at the geometric midpoint between the
-/// last kept speed-up and its own, at most `retries` times in a row; the next
+/// kept one (the larger of its floor and the speed-up it reached). A stage is kept when it has
+/// `required_clean` clean runs or more. A stage that is not kept is retried at the geometric
+/// midpoint between the last kept speed-up and its own, at most `retries` times in a row; the next
 /// failure, or a midpoint less than kMinStepRatio above the kept speed-up,
 /// ends the curriculum. After a kept retry the failed planned speed-up is
 /// tried again from the better start.

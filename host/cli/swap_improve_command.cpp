@@ -44,6 +44,7 @@ struct SwapImproveCliOptions {
   double holdout_seconds = 60.0;
   double sigma0 = 0.15;
   int population = 0;
+  std::string start_protocol = physics::toString(physics::RunOptions{}.start);
   double loop_blend_s = 0.3;
   double sigma2_s2 = 0.1;
   double kernels_per_s = 8.0;
@@ -79,6 +80,7 @@ int run(const SwapImproveCliOptions& o) {
     options.holdout = physics::perturbationSuite(o.suite, 1);
     options.search.x0 = physics::improveStart(keyframes, o.start_alpha, o.free_keyframes);
     options.search.x0[physics::ImproveLayout::kLoopBlend] = o.loop_blend_s;
+    options.search.run_base.start = physics::parseStartProtocol(o.start_protocol);
     options.search.x0[physics::ImproveLayout::kSigma2] = o.sigma2_s2;
     options.search.x0[physics::ImproveLayout::kKernels] = o.kernels_per_s;
     if (o.free_keyframes) {
@@ -194,6 +196,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"sigma2_s2", r.best.sigma2_s2},
                                 {"kernels_per_s", r.best.kernels_per_s},
                                 {"loop_blend_s", r.best.loop_blend_s},
+                                {"start_protocol", o.start_protocol},
                                 {"free_keyframes", o.free_keyframes},
                                 {"kicks", kicks},
                                 {"stages", stages},
@@ -281,6 +284,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--population", o->population, "CMA-ES population (0: its default)")
           ->capture_default_str()
           ->check(CLI::Range(0, 1000));
+      sub.add_option("--start-protocol", o->start_protocol,
+                     "how every run starts, as swap-bench's (rest or placed)")
+          ->capture_default_str();
       sub.add_option("--loop-blend", o->loop_blend_s,
                      "the start's loop blend, s of the played tape (prepare's; searched)")
           ->capture_default_str()

@@ -11,7 +11,7 @@ namespace skillsynth::host::physics {
 
 SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tape,
                                 const std::vector<Perturbation>& suite, int seeds, double seconds,
-                                double* simulated_s) {
+                                double* simulated_s, const RunOptions& run_base) {
   SuiteValidation v;
   std::vector<Perturbation> all = nominalSuite();
   for (const Perturbation& p : suite) {
@@ -23,7 +23,7 @@ SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tap
   if (tape.samples.empty()) {
     return v;
   }
-  RunOptions run;
+  RunOptions run = run_base;
   run.seconds = seconds;
   v.min_swaps = std::numeric_limits<int>::max();
   double spm = 0.0;
@@ -93,7 +93,7 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
   double simulated = 0.0;
   result.best_x = x0;
   result.best = validateOnSuite(model, problem.tape(x0), options.suite, options.validate_seeds,
-                                options.validate_s, &simulated);
+                                options.validate_s, &simulated, options.run_base);
   if (progress) {
     SuiteSearchProgress p0;  // generation 0: the start, validated
     p0.budget = options.budget;
@@ -106,7 +106,7 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
     p0.simulated_s = simulated;
     progress(p0);
   }
-  RunOptions run;
+  RunOptions run = options.run_base;
   run.seconds = options.run_s;
   const auto pool = static_cast<int>(options.suite.size());
   int next_in_pool = 0;
@@ -159,8 +159,9 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
     const bool last = result.evaluations + lambda > options.budget;
     if (generation % options.validate_every == 0 || last) {
       p.validated = true;
-      p.validation = validateOnSuite(model, problem.tape(p.mean), options.suite,
-                                     options.validate_seeds, options.validate_s, &simulated);
+      p.validation =
+          validateOnSuite(model, problem.tape(p.mean), options.suite, options.validate_seeds,
+                          options.validate_s, &simulated, options.run_base);
       if (p.validation.merit() > result.best.merit()) {
         result.best = p.validation;
         result.best_x = p.mean;

@@ -171,7 +171,7 @@ SwapImproveResult improveSkill(
     SuiteSearchResult& total = result.search;
     const auto wall0 = std::chrono::steady_clock::now();
     result.start_training = validateOnSuite(model, problem.tape(x0), o.suite, o.validate_seeds,
-                                            o.validate_s, &total.simulated_s);
+                                            o.validate_s, &total.simulated_s, o.run_base);
     total.best_x = x0;
     total.best = result.start_training;
     SpeedCurriculum curriculum(decodeImprove(x0).alpha, options.stages,
@@ -215,10 +215,10 @@ SwapImproveResult improveSkill(
   const auto wall0 = std::chrono::steady_clock::now();
   if (!options.holdout.empty()) {
     result.start = validateOnSuite(model, problem.tape(x0), options.holdout, options.holdout_seeds,
-                                   options.holdout_s, &result.holdout_simulated_s);
-    result.holdout =
-        validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
-                        options.holdout_seeds, options.holdout_s, &result.holdout_simulated_s);
+                                   options.holdout_s, &result.holdout_simulated_s, o.run_base);
+    result.holdout = validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
+                                     options.holdout_seeds, options.holdout_s,
+                                     &result.holdout_simulated_s, o.run_base);
   }
   result.holdout_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

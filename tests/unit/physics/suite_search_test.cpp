@@ -17,6 +17,7 @@
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
 #include "skillsynth/host/physics/swap_search.hpp"
+#include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/kicks.hpp"
 
 namespace {
@@ -143,6 +144,36 @@ TEST(SwapImprove, FreeKeyframesAndTheLoopBlendReachTheTape) {
   const auto rec = physics::keyframeTape(k, 7.5, model.robot, "test");
   EXPECT_EQ(physics::keyframeParams(rec, "test").size(), physics::KeyframeLayout::dimension());
   EXPECT_NEAR(physics::keyframeParams(rec, "test")[at], keyframes[at] + 0.2, 1e-5);
+}
+
+// The tape the speed curriculum found (config/tapes/swap_faster.csv, its
+// prepare options from its swap-improve comment): one swap per 1.19 s loop
+// on the nominal condition, no drop, from the rest start it was searched
+// and judged from (from the placed start it drops: docs/physics.md).
+TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+  const Eigen::VectorXd keyframes =
+      physics::keyframeParams(skillsynth::host::readRecording(path), path);
+  Eigen::VectorXd x = physics::improveStart(keyframes, 6.284);
+  x[physics::ImproveLayout::kSigma2] = 0.2397;
+  x[physics::ImproveLayout::kKernels] = 7.986;
+  x[physics::ImproveLayout::kLoopBlend] = 0.2257;
+  const physics::ActuatorTape tape = physics::improvedTape(model, keyframes, x, 7.5);
+  ASSERT_FALSE(tape.samples.empty());
+  EXPECT_NEAR(tape.periodS(), 1.2, 0.02);
+  physics::RunOptions run;
+  run.seconds = 12.0;
+  run.start = physics::StartProtocol::kRest;
+  const physics::RunResult r = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_GE(c.swaps, 8);  // 10 loops in 12 s, the first count 0.35 rad past the half-turn
+  EXPECT_LE(c.swaps, 10);
+  EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
 }
 
 TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {

@@ -44,6 +44,8 @@ struct SuiteSearchOptions {
   /// Seeds per condition in a validation: the bench judges a tape over five
   /// seeds of 60 s, and one short seed ranked means that then failed there.
   int validate_seeds = 1;
+  /// Every run's options but its length (the start protocol, the settling).
+  RunOptions run_base;
 };
 
 /// A tape played on the nominal condition and a suite.
@@ -95,11 +97,13 @@ struct SuiteSearchResult {
 };
 
 /// Plays `tape` on the nominal condition and `suite`, `seeds` seeds each
-/// (seededConditions), for `seconds`. An empty tape scores no clean run.
-/// Adds the simulated time to *simulated_s when given.
+/// (seededConditions), for `seconds`, each run otherwise as `run_base`. An
+/// empty tape scores no clean run. Adds the simulated time to *simulated_s
+/// when given.
 [[nodiscard]] SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tape,
                                               const std::vector<Perturbation>& suite, int seeds,
-                                              double seconds, double* simulated_s = nullptr);
+                                              double seconds, double* simulated_s = nullptr,
+                                              const RunOptions& run_base = {});
 
 /// Throws std::invalid_argument for per_evaluation, validate_every or validate_seeds < 1,
 /// an empty suite, or x0 and the box of different sizes.

@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "dds_fixture.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
@@ -41,6 +43,35 @@ const skillsynth_proto_WriterCounters* writerRow(const dds::Status& s, const std
 
 class StreamOwnerTest : public DdsFixture {
  protected:
+  /// The states collected from index `from` on, for a failure message: how
+  /// many in each safety state, the setpoint sequences in force, the cycles
+  /// missing (lost state samples).
+  std::string stateSummary(std::size_t from) {
+    const auto st = states();
+    std::map<int, std::size_t> by_state;
+    std::uint64_t lo = ~0ULL;
+    std::uint64_t hi = 0;
+    std::uint64_t missing = 0;
+    for (std::size_t k = from; k < st.size(); ++k) {
+      ++by_state[st[k].safety_state];
+      lo = std::min(lo, st[k].setpoint_sequence);
+      hi = std::max(hi, st[k].setpoint_sequence);
+      if (k > from && st[k].cycle > st[k - 1].cycle + 1) {
+        missing += st[k].cycle - st[k - 1].cycle - 1;
+      }
+    }
+    std::ostringstream o;
+    o << st.size() - std::min(from, st.size()) << " states since (by safety state:";
+    for (const auto& [state, n] : by_state) {
+      o << " " << state << ":" << n;
+    }
+    o << "), setpoint sequences " << lo << ".." << hi << ", cycles missing " << missing;
+    return o.str();
+  }
+  dds::Status latestStatus() {
+    return waitStatus([](const dds::Status&) { return true; }, kWait).value_or(dds::Status{});
+  }
+
   /// A second host: its own participant and setpoint writer.
   void startSecondHost() {
     second_ = std::make_unique<dds::Domain>(domain_id_);
@@ -167,8 +198,19 @@ TEST_F(StreamOwnerTest, HostWithLowerSequenceBaseTakesOverAfterDisableEnable) {
   EXPECT_STREQ(refused->last_rejection, "not_owner");
 
   // Hand over: disable, enable; the second host's low sequences now own.
+  // The first host is gone (the story: it rebooted as the second): its last
+  // setpoint is stale, so the enable starts with no stream running. Were it
+  // still fresh, the enable would count it as the running stream and its
+  // watchdog would hold the joints once it went stale, unless the second
+  // host's first sample came before: a race on a loaded machine (measured
+  // under stress-ng --cpu 2: 2 of 95 runs held 2 cycles after the enable,
+  // all 28 samples then taken in HOLD).
+  const auto timeout_ns = static_cast<std::int64_t>(config_.safety.setpoint_timeout_s * 1e9);
+  ASSERT_TRUE(
+      waitStatus([&](const dds::Status& s) { return s.setpoint_age_ns > timeout_ns; }, kWait));
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_DISABLE).accepted);
   ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).accepted);
+  const std::size_t enabled_from = states().size();
   for (std::uint64_t seq = 2; seq < 30; ++seq) {
     second_writer_->write(makeSetpoint(seq, midPositions()));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // pacing the stream
@@ -179,7 +221,9 @@ TEST_F(StreamOwnerTest, HostWithLowerSequenceBaseTakesOverAfterDisableEnable) {
                s.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED;
       },
       kWait))
-      << "the second host's stream never applied after disable/enable";
+      << "the second host's stream never applied after disable/enable; "
+      << stateSummary(enabled_from) << "\n"
+      << dds::statusToText(latestStatus());
   const auto owned = waitStatus(
       [&](const dds::Status& s) { return dds::guidText(s.stream_owner) == second; }, kWait);
   ASSERT_TRUE(owned);

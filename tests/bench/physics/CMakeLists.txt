@@ -7,4 +7,4 @@ skillsynth_add_gtest(physics_cli_test LABEL bench
 add_dependencies(physics_cli_test skillsynth skillsynth-rt)
 target_compile_definitions(physics_cli_test PRIVATE
   SKILLSYNTH_CLI_PATH="$<TARGET_FILE:skillsynth>" SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>"
-  SKILLSYNTH_SWAP_TAPE="swap_fast.csv")
+  SKILLSYNTH_SWAP_TAPE="swap_placed.csv")

@@ -35,6 +35,21 @@ std::ptrdiff_t at(int width, int index) {
   return static_cast<std::ptrdiff_t>(width) * static_cast<std::ptrdiff_t>(index);
 }
 
+// A ball's free joint (qpos at `qpos_adr`, 7 numbers) with its centre at
+// `centre_palm_m` in the palm frame, unrotated. The palm site's pose must be
+// current (mj_kinematics).
+void setBallInPalm(mjData* data, int palm_site, int qpos_adr, const Vec3& centre_palm_m) {
+  const mjtNum* origin = data->site_xpos + at(3, palm_site);
+  const mjtNum* axes = data->site_xmat + at(9, palm_site);  // row-major: palm axes are columns
+  mjtNum* q = data->qpos + qpos_adr;
+  for (int r = 0; r < 3; ++r) {
+    q[r] = origin[r] + axes[at(3, r)] * centre_palm_m[0] + axes[at(3, r) + 1] * centre_palm_m[1] +
+           axes[at(3, r) + 2] * centre_palm_m[2];
+  }
+  q[3] = 1.0;
+  q[4] = q[5] = q[6] = 0.0;
+}
+
 }  // namespace
 
 MujocoScene MujocoScene::fromXml(const std::string& xml, const std::string& name) {
@@ -171,18 +186,10 @@ void MujocoScene::perturb(const ScenePerturbation& p) {
 void MujocoScene::reset(const std::array<Vec3, 2>& ball_start_palm_m) {
   mj_resetData(model_, data_);
   mj_kinematics(model_, data_);
-  const mjtNum* origin = data_->site_xpos + at(3, palm_site_);
-  const mjtNum* axes = data_->site_xmat + at(9, palm_site_);  // row-major: palm axes are columns
   for (int k = 0; k < 2; ++k) {
     const Vec3& s = ball_start_palm_m[static_cast<std::size_t>(k)];
-    const double local[3] = {s[0], s[1], s[2] + ballRadiusM(k)};
-    mjtNum* q = data_->qpos + ball_qpos_[k];
-    for (int r = 0; r < 3; ++r) {
-      q[r] = origin[r] + axes[at(3, r)] * local[0] + axes[at(3, r) + 1] * local[1] +
-             axes[at(3, r) + 2] * local[2];
-    }
-    q[3] = 1.0;
-    q[4] = q[5] = q[6] = 0.0;
+    setBallInPalm(data_, palm_site_, ball_qpos_[static_cast<std::size_t>(k)],
+                  Vec3{s[0], s[1], s[2] + ballRadiusM(k)});
   }
   mj_forward(model_, data_);
   bad_qacc_at_start_ = data_->warning[mjWARN_BADQACC].number;
@@ -193,15 +200,7 @@ void MujocoScene::placeBall(int ball, const Vec3& centre_palm_m) {
     throw std::out_of_range(name_ + ": placeBall: no ball " + std::to_string(ball));
   }
   mj_kinematics(model_, data_);
-  const mjtNum* origin = data_->site_xpos + at(3, palm_site_);
-  const mjtNum* axes = data_->site_xmat + at(9, palm_site_);
-  mjtNum* q = data_->qpos + ball_qpos_[ball];
-  for (int r = 0; r < 3; ++r) {
-    q[r] = origin[r] + axes[at(3, r)] * centre_palm_m[0] + axes[at(3, r) + 1] * centre_palm_m[1] +
-           axes[at(3, r) + 2] * centre_palm_m[2];
-  }
-  q[3] = 1.0;
-  q[4] = q[5] = q[6] = 0.0;
+  setBallInPalm(data_, palm_site_, ball_qpos_[static_cast<std::size_t>(ball)], centre_palm_m);
   for (int d = 0; d < 6; ++d) {
     data_->qvel[ball_dof_[ball] + d] = 0.0;
   }

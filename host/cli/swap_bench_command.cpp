@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,12 @@ struct SwapBenchOptions {
   /// 4.5 deg by default. A tape whose kicks are smaller (a searched one) needs
   /// a lower one, or prepare finds no kick to keep or to take out.
   double kick_threshold_deg = 4.5;
+  /// prepare's smoothing and loop blend for every condition (the study's
+  /// defaults when absent): a tape swap-improve prepared with other ones
+  /// plays here as it did there (its swap-improve comment gives them).
+  std::optional<double> sigma2_s2;
+  std::optional<double> kernels_per_s;
+  std::optional<double> loop_blend_s;
   double seconds = 60.0;
   int suite = 14;
   bool nominal = false;
@@ -177,6 +184,9 @@ int run(const SwapBenchOptions& o) {
     }
     for (physics::TapeCondition& c : conditions) {
       c.prepare.kick_threshold_rad = o.kick_threshold_deg * traj::kRadPerDeg;
+      c.prepare.sigma2_s2 = o.sigma2_s2.value_or(c.prepare.sigma2_s2);
+      c.prepare.kernels_per_s = o.kernels_per_s.value_or(c.prepare.kernels_per_s);
+      c.prepare.loop_blend_s = o.loop_blend_s.value_or(c.prepare.loop_blend_s);
     }
     suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
     if (!o.only.empty()) {
@@ -221,6 +231,10 @@ int run(const SwapBenchOptions& o) {
   out["seeds"] = seeds;
   out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
   out["kick_threshold_deg"] = o.kick_threshold_deg;
+  const traj::PrepareOptions& prepared_with = conditions.front().prepare;
+  out["prepare"] = {{"sigma2_s2", prepared_with.sigma2_s2},
+                    {"kernels_per_s", prepared_with.kernels_per_s},
+                    {"loop_blend_s", prepared_with.loop_blend_s}};
   out["start_protocol"] = physics::toString(run_options.start);
   nlohmann::json per_condition = nlohmann::json::array();
   int swaps = 0;
@@ -342,6 +356,17 @@ const CommandRegistration kRegistration{
                      "study's 4.5; lower for a tape with smaller kicks)")
           ->capture_default_str()
           ->check(CLI::Range(0.01, 90.0));
+      // The ranges are swap-improve's search box.
+      sub.add_option("--sigma2", o->sigma2_s2,
+                     "prepare's smoothing sigma^2 in every smoothed condition, s^2 (the study's "
+                     "0.1; a swap-improve tape's own from its comment)")
+          ->check(CLI::Range(0.02, 0.5));
+      sub.add_option("--kernels-per-s", o->kernels_per_s,
+                     "prepare's smoothing kernels per second of the tape (the study's 8)")
+          ->check(CLI::Range(4.0, 16.0));
+      sub.add_option("--loop-blend", o->loop_blend_s,
+                     "prepare's loop blend, s of the played tape (0.3 by default)")
+          ->check(CLI::Range(0.0, 0.5));
       sub.add_option("--seconds", o->seconds, "simulated seconds per run")
           ->capture_default_str()
           ->check(CLI::Range(0.5, 3600.0));

@@ -157,6 +157,39 @@ TEST_F(PhysicsCli, SwapBenchKickThresholdFindsASearchedTapesSmallKicks) {
             2);
 }
 
+TEST_F(PhysicsCli, SwapBenchPlaysASwapImproveTapeWithItsOwnPrepareOptions) {
+  // swap_faster.csv with the smoothing and loop blend of its swap-improve
+  // comment, from the rest start it was judged from: the bench plays what
+  // swap-improve played, one swap per 1.2 s loop (the unit test of the tape
+  // asserts the same run through the library).
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+  const std::string prepared =
+      " --speedup 6.284 --sigma2 0.2397 --kernels-per-s 7.986 --loop-blend 0.2257";
+  const CommandResult r =
+      run("swap-bench " + tape + prepared + " --nominal --seconds 12 --start-protocol rest --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j.at("prepare").at("sigma2_s2").get<double>(), 0.2397);
+  EXPECT_DOUBLE_EQ(j.at("prepare").at("kernels_per_s").get<double>(), 7.986);
+  EXPECT_DOUBLE_EQ(j.at("prepare").at("loop_blend_s").get<double>(), 0.2257);
+  EXPECT_EQ(j.at("drops").get<int>(), 0);
+  EXPECT_GE(j.at("swaps").get<int>(), 8);
+  EXPECT_LE(j.at("swaps").get<int>(), 10);
+  const auto& run0 = j.at("conditions").at(0).at("per_run").at(0);
+  EXPECT_NEAR(run0.at("mean_swap_period_s").get<double>(), 1.2, 0.1);
+  // Without them, the study's defaults (and another tape).
+  const CommandResult d =
+      run("swap-bench " + tape + " --speedup 6.284 --nominal --seconds 1 --json");
+  ASSERT_EQ(d.status, 0) << d.err;
+  const auto jd = nlohmann::json::parse(d.out);
+  EXPECT_DOUBLE_EQ(jd.at("prepare").at("sigma2_s2").get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(jd.at("prepare").at("loop_blend_s").get<double>(), 0.3);
+  EXPECT_EQ(run("swap-bench " + tape + " --speedup 6 --loop-blend 0.9 --nominal").status, 2);
+  EXPECT_EQ(run("swap-bench " + tape + " --speedup 6 --sigma2 0 --nominal").status, 2);
+  EXPECT_EQ(run("swap-bench " + tape + " --speedup 6 --kernels-per-s 40 --nominal").status, 2);
+}
+
 TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {
   const std::string tape =
       std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "command_registry.hpp"
 #include "skillsynth/hal/config_error.hpp"
@@ -41,6 +42,7 @@ struct SwapSearchCliOptions {
   std::string start = "tray";
   double sigma0 = 0.15;
   double speedup = 0.0;
+  std::vector<std::string> weights;  // NAME=W
   bool json = false;
 };
 
@@ -61,6 +63,9 @@ int run(const SwapSearchCliOptions& o) {
       options.x0 = physics::waveKeyframes(physics::waveStart());
     }
     options.suite = o.suite > 0 ? physics::perturbationSuite(o.suite) : physics::nominalSuite();
+    for (const std::string& w : o.weights) {
+      physics::parseConditionWeight(w, options.suite, options.weights);
+    }
   } catch (const hal::ConfigError& e) {
     std::cerr << "swap-search: " << e.what() << "\n";
     return kExitBadInput;
@@ -129,6 +134,7 @@ int run(const SwapSearchCliOptions& o) {
                                 {"min_swaps", r.best.min_swaps},
                                 {"found", found},
                                 {"family", o.family},
+                                {"weights", options.weights},
                                 {"wall_s", r.wall_s},
                                 {"simulated_s", r.simulated_s}}
                      .dump(2)
@@ -207,6 +213,9 @@ const CommandRegistration kRegistration{
                      "kicks, sped up by A) instead of the raw tape looped; periods are then "
                      "the sped-up tape's")
           ->check(CLI::Range(0.0, 20.0));
+      sub.add_option("--weight", o->weights,
+                     "NAME=W: a run of that condition (nominal or a perturbation) weighs W in "
+                     "a candidate's mean (default 1); validations count every run alike");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

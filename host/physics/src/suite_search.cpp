@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
+#include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/cma_es.hpp"
 
 namespace skillsynth::host::physics {
@@ -62,6 +65,53 @@ SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tap
   return v;
 }
 
+double weightedRunMean(const std::vector<std::string>& names, const std::vector<double>& scores,
+                       const std::map<std::string, double>& weights) {
+  if (names.size() != scores.size() || scores.empty()) {
+    throw std::invalid_argument("weightedRunMean: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(scores.size()) + " scores");
+  }
+  double sum = 0.0;
+  double total = 0.0;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const auto it = weights.find(names[i]);
+    const double w = it != weights.end() ? it->second : 1.0;
+    sum += w * scores[i];
+    total += w;
+  }
+  return sum / total;
+}
+
+namespace {
+
+bool inSuite(const std::string& name, const std::vector<Perturbation>& suite) {
+  return name == "nominal" || std::any_of(suite.begin(), suite.end(),
+                                          [&](const Perturbation& p) { return p.name == name; });
+}
+
+}  // namespace
+
+void parseConditionWeight(const std::string& text, const std::vector<Perturbation>& suite,
+                          std::map<std::string, double>& weights) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--weight '" + text + "': expected NAME=W, e.g. ball_styrofoam=3");
+  }
+  const std::string name = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  if (!inSuite(name, suite)) {
+    throw InputError("--weight '" + text + "': '" + name +
+                     "' is not the nominal condition nor a perturbation of the suite");
+  }
+  char* end = nullptr;
+  const double w = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(w) || w <= 0.0) {
+    throw InputError("--weight '" + text + "': the weight '" + value +
+                     "' must be a positive number");
+  }
+  weights[name] = w;
+}
+
 SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOptions& options,
                                   const SuiteSearchProblem& problem,
                                   const std::function<void(const SuiteSearchProgress&)>& progress) {
@@ -75,6 +125,13 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
       options.upper.size() != options.x0.size()) {
     throw std::invalid_argument("suite search: x0 has " + std::to_string(options.x0.size()) +
                                 " parameters, the box " + std::to_string(options.lower.size()));
+  }
+  for (const auto& [name, w] : options.weights) {
+    if (!inSuite(name, options.suite) || !std::isfinite(w) || w <= 0.0) {
+      throw std::invalid_argument("suite search: weight " + std::to_string(w) + " for '" + name +
+                                  "': must be > 0 and name the nominal condition or one of the "
+                                  "suite");
+    }
   }
   const Eigen::VectorXd& lower = options.lower;
   const Eigen::VectorXd& upper = options.upper;
@@ -135,13 +192,13 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
       const ActuatorTape tape = problem.tape(repaired);
       double value = 10.0;  // refused: worse than any drop
       if (!tape.samples.empty()) {
-        value = 0.0;
+        std::vector<double> scores;
         for (const RunConditions& c : conditions) {
           const RunResult r = runBench(model, tape, c, run);
           simulated += r.simulated_s;
-          value += problem.run_score(countSwaps(r.trace, 0.0), r, run.seconds);
+          scores.push_back(problem.run_score(countSwaps(r.trace, 0.0), r, run.seconds));
         }
-        value /= static_cast<double>(conditions.size());
+        value = weightedRunMean(p.conditions, scores, options.weights);
       }
       best_f = std::min(best_f, value);
       sum_f += value;

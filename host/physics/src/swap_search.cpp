@@ -60,6 +60,7 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.per_evaluation = options.per_evaluation;
   o.validate_every = options.validate_every;
   o.validate_seeds = options.validate_seeds;
+  o.weights = options.weights;
   const double played_period_s =
       options.speedup > 0.0 ? options.period_s / options.speedup : options.period_s;
   o.run_s = played_period_s * options.periods;

@@ -10,9 +10,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
+#include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
@@ -240,6 +242,50 @@ TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   EXPECT_GT(r.simulated_s, 0.0);
   o.per_evaluation = 0;
   EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
+  o.per_evaluation = 2;
+  o.weights = {{"ball_styrofoam", 2.0}};  // not in the suite of two
+  EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
+  o.weights = {{"balls_shifted_x", 0.0}};
+  EXPECT_THROW((void)physics::searchOverSuite(model, o, problem), std::invalid_argument);
+}
+
+TEST(SuiteSearch, AWeightedConditionCountsItsWeightInTheCandidatesMean) {
+  const std::vector<std::string> names{"nominal", "ball_styrofoam", "ball_large_metal"};
+  const std::vector<double> scores{-4.0, 2.7, 2.5};
+  EXPECT_DOUBLE_EQ(physics::weightedRunMean(names, scores, {}), (-4.0 + 2.7 + 2.5) / 3.0);
+  EXPECT_DOUBLE_EQ(physics::weightedRunMean(names, scores, {{"ball_styrofoam", 3.0}}),
+                   (-4.0 + 3.0 * 2.7 + 2.5) / 5.0);
+  // A Styrofoam drop 1.2 s later (0.1 in its score in a 12 s run) outranks a
+  // nominal run 0.4 half-turns further on (0.2) only when weighted.
+  const std::vector<double> later{-4.0, 2.6, 2.5};
+  const std::vector<double> further{-4.2, 2.7, 2.5};
+  EXPECT_GT(physics::weightedRunMean(names, later, {}),
+            physics::weightedRunMean(names, further, {}));
+  const std::map<std::string, double> w{{"ball_styrofoam", 3.0}, {"ball_large_metal", 3.0}};
+  EXPECT_LT(physics::weightedRunMean(names, later, w), physics::weightedRunMean(names, further, w));
+  EXPECT_THROW((void)physics::weightedRunMean(names, {1.0}, {}), std::invalid_argument);
+}
+
+TEST(SuiteSearch, AWeightNamesAConditionOfTheSuiteAndIsPositive) {
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  std::map<std::string, double> w;
+  physics::parseConditionWeight("ball_styrofoam=3", suite, w);
+  physics::parseConditionWeight("nominal=0.5", suite, w);
+  EXPECT_EQ(w, (std::map<std::string, double>{{"ball_styrofoam", 3.0}, {"nominal", 0.5}}));
+  for (const char* bad :
+       {"ball_styrofoam", "=3", "ball_styrofoam=", "ball_styrofoam=0", "ball_styrofoam=-1",
+        "ball_styrofoam=3x", "ball_styrofoam=inf", "no_such_ball=2"}) {
+    EXPECT_THROW(physics::parseConditionWeight(bad, suite, w), skillsynth::host::InputError) << bad;
+  }
+  // Suite 3 does not hold the Styrofoam balls.
+  EXPECT_THROW(physics::parseConditionWeight("ball_styrofoam=3", physics::perturbationSuite(3), w),
+               skillsynth::host::InputError);
+  try {
+    physics::parseConditionWeight("ball_styrofoam=-1", suite, w);
+  } catch (const skillsynth::host::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ball_styrofoam=-1"), std::string::npos);
+  }
+  EXPECT_EQ(w.size(), 2U);
 }
 
 TEST(SwapSearch, ACandidateJudgedAtASpeedUpPlaysTheBenchsConditionThree) {

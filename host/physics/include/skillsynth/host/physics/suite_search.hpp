@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,13 @@ struct SuiteSearchOptions {
   int validate_seeds = 1;
   /// Every run's options but its length (the start protocol, the settling).
   RunOptions run_base;
+  /// A run's weight in its candidate's mean, by its condition's name ("nominal"
+  /// or a perturbation of `suite`; absent: 1). Where every candidate drops on
+  /// a few conditions the drop's timing is their only signal, and the mean
+  /// over all conditions drowns it in the others' turn progress; weighting
+  /// them ranks by it. Validations count every run alike, so the result is
+  /// still the point clean on most of the whole suite.
+  std::map<std::string, double> weights;
 };
 
 /// A tape played on the nominal condition and a suite.
@@ -105,8 +113,21 @@ struct SuiteSearchResult {
                                               double seconds, double* simulated_s = nullptr,
                                               const RunOptions& run_base = {});
 
+/// The weighted mean of one candidate's run scores, `names[i]` the condition
+/// of `scores[i]` (a name without a weight counts 1). Throws
+/// std::invalid_argument for sizes that differ or no run.
+[[nodiscard]] double weightedRunMean(const std::vector<std::string>& names,
+                                     const std::vector<double>& scores,
+                                     const std::map<std::string, double>& weights);
+
+/// `NAME=W` (W > 0, finite, NAME "nominal" or one of `suite`) into `weights`;
+/// throws InputError naming the field for anything else.
+void parseConditionWeight(const std::string& text, const std::vector<Perturbation>& suite,
+                          std::map<std::string, double>& weights);
+
 /// Throws std::invalid_argument for per_evaluation, validate_every or validate_seeds < 1,
-/// an empty suite, or x0 and the box of different sizes.
+/// an empty suite, x0 and the box of different sizes, or a weight that is not
+/// positive or names no condition of the suite.
 [[nodiscard]] SuiteSearchResult searchOverSuite(
     const BenchModel& model, const SuiteSearchOptions& options, const SuiteSearchProblem& problem,
     const std::function<void(const SuiteSearchProgress&)>& progress = {});

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ struct SwapSearchOptions {
   int validate_every = 4;  ///< generations between validations of the mean
   double validate_periods = 4.0;
   int validate_seeds = 1;  ///< seeds per condition in a validation
+  /// A run's weight in a candidate's mean by condition (SuiteSearchOptions::weights).
+  std::map<std::string, double> weights;
   /// The start's tape, when the search started from one: named in the
   /// written tape's provenance (empty: the start option is).
   std::string from;

@@ -3,7 +3,8 @@
 // (host/physics/swap_suite.hpp). Without --speedup: the raw tape looped,
 // smoothed without kicks, smoothed with kicks and the speed-up sweep, each
 // over the suite; with --speedup A only condition 3 (smoothing + kicks) at A
-// (--ablate-kicks adds the same without kicks: what the kicks are worth at A).
+// (--ablate-kicks adds the same without kicks: what the kicks are worth at A);
+// --improved plays condition 3 prepared as swap-improve wrote into the tape.
 
 #include <algorithm>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/ball_placement.hpp"
+#include "skillsynth/host/physics/improved_preparation.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
 #include "skillsynth/host/physics/swap_streak.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
@@ -36,7 +38,8 @@ namespace traj = host::traj;
 struct SwapBenchOptions {
   std::string tape;
   std::string robot = "config/gifu_hand.yaml";
-  double speedup = 0.0;  // 0: the whole study
+  double speedup = 0.0;  // 0: the whole study (or --improved's)
+  bool improved = false;
   bool ablate_kicks = false;
   /// prepare's kick threshold for every smoothed condition; the study's
   /// 4.5 deg by default. A tape whose kicks are smaller (a searched one) needs
@@ -169,24 +172,41 @@ int run(const SwapBenchOptions& o) {
   host::Recording tape;
   std::vector<physics::TapeCondition> conditions;
   std::vector<physics::Perturbation> suite;
+  std::optional<traj::PrepareOptions> improved;
   try {
     model = physics::loadBenchModel(o.robot, o.timestep_s);
     tape = host::readRecording(o.tape);
     (void)physics::actuatorTape(tape, model.robot, o.tape);  // every column an actuator
-    conditions = o.speedup > 0.0
-                     ? std::vector<physics::TapeCondition>{physics::preparedCondition(o.speedup)}
+    if (o.improved) {
+      improved = physics::improvedPreparation(tape, o.tape);
+      if (!improved) {
+        throw host::InputError(host::locate(
+            o.tape, 0,
+            "no '# swap-improve:' line, so no preparation for --improved (swap-improve "
+            "writes it into the tapes it improves)"));
+      }
+    }
+    const double alpha = o.speedup > 0.0 ? o.speedup : improved ? improved->speedup : 0.0;
+    if (o.ablate_kicks && alpha <= 0.0) {
+      throw std::invalid_argument("--ablate-kicks needs --speedup or --improved");
+    }
+    conditions = alpha > 0.0
+                     ? std::vector<physics::TapeCondition>{physics::preparedCondition(alpha)}
                      : physics::studyConditions(o.alphas);
-    if (o.speedup > 0.0 && o.ablate_kicks) {
-      physics::TapeCondition no_kicks = physics::preparedCondition(o.speedup);
+    if (alpha > 0.0 && o.ablate_kicks) {
+      physics::TapeCondition no_kicks = physics::preparedCondition(alpha);
       no_kicks.name += "_no_kicks";
       no_kicks.prepare.kicks = false;
       conditions.push_back(no_kicks);
     }
     for (physics::TapeCondition& c : conditions) {
       c.prepare.kick_threshold_rad = o.kick_threshold_deg * traj::kRadPerDeg;
-      c.prepare.sigma2_s2 = o.sigma2_s2.value_or(c.prepare.sigma2_s2);
-      c.prepare.kernels_per_s = o.kernels_per_s.value_or(c.prepare.kernels_per_s);
-      c.prepare.loop_blend_s = o.loop_blend_s.value_or(c.prepare.loop_blend_s);
+      // Explicit options first, then the tape's swap-improve line, then
+      // prepare's defaults.
+      const traj::PrepareOptions defaults = improved.value_or(c.prepare);
+      c.prepare.sigma2_s2 = o.sigma2_s2.value_or(defaults.sigma2_s2);
+      c.prepare.kernels_per_s = o.kernels_per_s.value_or(defaults.kernels_per_s);
+      c.prepare.loop_blend_s = o.loop_blend_s.value_or(defaults.loop_blend_s);
     }
     suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
     if (!o.only.empty()) {
@@ -234,7 +254,8 @@ int run(const SwapBenchOptions& o) {
   const traj::PrepareOptions& prepared_with = conditions.front().prepare;
   out["prepare"] = {{"sigma2_s2", prepared_with.sigma2_s2},
                     {"kernels_per_s", prepared_with.kernels_per_s},
-                    {"loop_blend_s", prepared_with.loop_blend_s}};
+                    {"loop_blend_s", prepared_with.loop_blend_s},
+                    {"improved", improved.has_value()}};
   out["start_protocol"] = physics::toString(run_options.start);
   nlohmann::json per_condition = nlohmann::json::array();
   int swaps = 0;
@@ -343,14 +364,16 @@ const CommandRegistration kRegistration{
       sub.add_option("tape", o->tape, "recording CSV of the swap (a 30 Hz operator-like tape)")
           ->required();
       sub.add_option("--robot", o->robot, "robot description with physics:")->capture_default_str();
-      auto* speedup_option =
-          sub.add_option("--speedup", o->speedup,
-                         "run only condition 3 (smoothing + kicks) at this speed-up alpha")
-              ->check(CLI::Range(0.05, 20.0));
+      sub.add_option("--speedup", o->speedup,
+                     "run only condition 3 (smoothing + kicks) at this speed-up alpha")
+          ->check(CLI::Range(0.05, 20.0));
+      sub.add_flag("--improved", o->improved,
+                   "run only condition 3 prepared as the tape's '# swap-improve:' line says "
+                   "(its speed-up unless --speedup, its smoothing and loop blend): the skill "
+                   "swap-improve judged");
       sub.add_flag("--ablate-kicks", o->ablate_kicks,
-                   "with --speedup: also run the same preparation without kicks "
-                   "(speedup_A_no_kicks), the kick ablation at that speed")
-          ->needs(speedup_option);
+                   "with --speedup or --improved: also run the same preparation without kicks "
+                   "(speedup_A_no_kicks), the kick ablation at that speed");
       sub.add_option("--kick-threshold-deg", o->kick_threshold_deg,
                      "prepare's kick threshold per 30 Hz cycle in the smoothed conditions (the "
                      "study's 4.5; lower for a tape with smaller kicks)")

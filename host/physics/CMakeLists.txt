@@ -5,6 +5,7 @@ add_library(skillsynth_host_physics STATIC
   src/ball_placement.cpp
   src/bench_run.cpp
   src/hand_mjcf.cpp
+  src/improved_preparation.cpp
   src/keyframe_tape.cpp
   src/physics_config.cpp
   src/speed_curriculum.cpp

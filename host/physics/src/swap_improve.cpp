@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "skillsynth/host/physics/improved_preparation.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"
 
@@ -103,8 +104,19 @@ Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes, const Eigen:
 
 Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x,
                                double period_s, const hal::RobotConfig& robot) {
-  return keyframeTape(improvedKeyframes(keyframes, x), period_s, robot,
-                      "improved by skillsynth swap-improve");
+  Recording rec = keyframeTape(improvedKeyframes(keyframes, x), period_s, robot,
+                               "improved by skillsynth swap-improve");
+  // The preparation in full (swap-bench --improved plays it), the kicks for
+  // the reader: they are in the keyframes already.
+  const ImproveParams p = decodeImprove(x);
+  std::ostringstream note;
+  note.precision(6);
+  note << improvedPreparationComment(improvedPrepareOptions(x)) << ", kicks (rad @ period share)";
+  for (int j = 0; j < kKicks; ++j) {
+    note << " " << p.kick_amplitude_rad[j] << "@" << p.kick_instant[j];
+  }
+  rec.comments.push_back(note.str());
+  return rec;
 }
 
 traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
@@ -227,16 +239,6 @@ SwapImproveResult improveSkill(
   result.prepared = traj::prepareRecording(result.keyframe_tape, "swap-improve result",
                                            improvedPrepareOptions(result.search.best_x), false)
                         .output;
-  std::ostringstream note;
-  note.precision(6);
-  note << "swap-improve: alpha " << result.best.alpha << ", sigma2 " << result.best.sigma2_s2
-       << " s^2, " << result.best.kernels_per_s << " kernels/s, loop blend "
-       << result.best.loop_blend_s << " s, kicks (rad @ period share)";
-  for (int j = 0; j < kKicks; ++j) {
-    note << " " << result.best.kick_amplitude_rad[j] << "@" << result.best.kick_instant[j];
-  }
-  result.prepared.comments.push_back(note.str());
-  result.keyframe_tape.comments.push_back(note.str());
   return result;
 }
 

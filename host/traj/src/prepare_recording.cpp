@@ -80,7 +80,7 @@ PreparedRecording prepareRecording(const Recording& input, const std::string& na
   const PreparedTrajectory& tr = p.trajectory;
   p.output.comments = p.input.comments;
   std::ostringstream made;
-  made << "prepared by skillsynth prepare from " << name << ": T = " << number(tr.duration_s)
+  made << kPreparedComment << " from " << name << ": T = " << number(tr.duration_s)
        << " s, alpha = " << number(options.speedup) << ", rate = " << number(tr.output_rate_hz)
        << " Hz, "
        << (tr.fit ? "N = " + std::to_string(tr.fit->basis.size()) +

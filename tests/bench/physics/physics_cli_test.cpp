@@ -349,6 +349,38 @@ TEST_F(PhysicsCli, SwapImproveRaisesTheSpeedUpInStagesWithTheKeyframesFree) {
             2);
 }
 
+TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
+  // swap_faster.csv's line: alpha 6.284, sigma2 0.2397 s^2, 7.986 kernels/s,
+  // loop blend 0.2257 s.
+  const std::string tape =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+  const CommandResult r =
+      run("swap-bench " + tape + " --improved --ablate-kicks --nominal --seconds 2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("prepare").at("improved").get<bool>());
+  EXPECT_DOUBLE_EQ(j.at("prepare").at("sigma2_s2").get<double>(), 0.2397);
+  EXPECT_DOUBLE_EQ(j.at("prepare").at("loop_blend_s").get<double>(), 0.2257);
+  ASSERT_EQ(j.at("conditions").size(), 2U);
+  EXPECT_EQ(j.at("conditions").at(0).at("condition"), "speedup_6.284");
+  EXPECT_EQ(j.at("conditions").at(1).at("condition"), "speedup_6.284_no_kicks");
+  // --speedup and --loop-blend override the tape's, the rest is kept.
+  const CommandResult at3 =
+      run("swap-bench " + tape +
+          " --improved --speedup 3 --loop-blend 0.1 --nominal --seconds 1 --json");
+  ASSERT_EQ(at3.status, 0) << at3.err;
+  const auto j3 = nlohmann::json::parse(at3.out);
+  EXPECT_EQ(j3.at("conditions").at(0).at("condition"), "speedup_3");
+  EXPECT_DOUBLE_EQ(j3.at("prepare").at("loop_blend_s").get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(j3.at("prepare").at("kernels_per_s").get<double>(), 7.986);
+  // A tape without the line, named.
+  const std::string plain = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  const CommandResult none = run("swap-bench " + plain + " --improved --nominal --seconds 1");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("swap_fast.csv: no '# swap-improve:' line"), std::string::npos)
+      << none.err;
+}
+
 TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";

@@ -75,8 +75,10 @@ void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
 [[nodiscard]] Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes,
                                                 const Eigen::VectorXd& x);
 
-/// The keyframe tape with x's kicks (one period `period_s`, 30 Hz), and the
-/// prepare options of x (smoothing + kicks, looped, sped up).
+/// The keyframe tape with x's kicks (one period `period_s`, 30 Hz) and x's
+/// preparation in its comments (improved_preparation.hpp: what swap-bench
+/// --improved plays), and the prepare options of x (smoothing + kicks,
+/// looped, sped up).
 [[nodiscard]] Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes,
                                              const Eigen::VectorXd& x, double period_s,
                                              const hal::RobotConfig& robot);

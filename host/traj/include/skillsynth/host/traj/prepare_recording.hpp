@@ -13,6 +13,10 @@
 
 namespace skillsynth::host::traj {
 
+/// How the comment line prepare adds to its output starts: a tape that has
+/// it was prepared already (and must not be sped up a second time).
+inline constexpr const char* kPreparedComment = "prepared by skillsynth prepare";
+
 struct PreparedRecording {
   /// The recording prepare worked on: the input, or the input resampled to a
   /// uniform rate with `resample`.

@@ -1,0 +1,31 @@
+#pragma once
+// The preparation swap-improve found, carried in the tape it writes: one
+// comment line "# swap-improve: alpha A, sigma2 S s^2, K kernels/s, loop
+// blend B s[, ...]" beside the keyframes' "# swap-search params:" line. The
+// keyframes (with their kicks) are the tape itself; the speed-up and the
+// smoothing are prepare's, so a bench that plays the tape with prepare's
+// defaults plays another skill. The numbers are written to round-trip
+// exactly: the system is chaotic, and the last digit of alpha can decide a
+// marginal run.
+
+#include <optional>
+#include <string>
+
+#include "skillsynth/host/recording.hpp"
+#include "skillsynth/host/traj/prepare.hpp"
+
+namespace skillsynth::host::physics {
+
+inline constexpr const char* kImprovedPreparationComment = "swap-improve: ";
+
+/// The comment (without '# ') for prepare options `p`: speed-up, sigma^2,
+/// kernels per second and loop blend, at full precision.
+[[nodiscard]] std::string improvedPreparationComment(const traj::PrepareOptions& p);
+
+/// The prepare options of `tape`'s swap-improve line: looped, sped up and
+/// smoothed as written, every other option prepare's default. nullopt if the
+/// tape has no such line; InputError naming `name` if it is malformed.
+[[nodiscard]] std::optional<traj::PrepareOptions> improvedPreparation(const Recording& tape,
+                                                                      const std::string& name);
+
+}  // namespace skillsynth::host::physics

@@ -228,9 +228,14 @@ SwapImproveResult improveSkill(
   if (!options.holdout.empty()) {
     result.start = validateOnSuite(model, problem.tape(x0), options.holdout, options.holdout_seeds,
                                    options.holdout_s, &result.holdout_simulated_s, o.run_base);
-    result.holdout = validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
-                                     options.holdout_seeds, options.holdout_s,
-                                     &result.holdout_simulated_s, o.run_base);
+    // The judgement of a tape alone (--budget 0, or nothing better found):
+    // the same point, the same runs; played once (the runs are deterministic).
+    result.holdout =
+        result.search.best_x == x0
+            ? result.start
+            : validateOnSuite(model, problem.tape(result.search.best_x), options.holdout,
+                              options.holdout_seeds, options.holdout_s, &result.holdout_simulated_s,
+                              o.run_base);
   }
   result.holdout_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -178,6 +178,42 @@ TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
 }
 
+// The judgement of a tape alone (budget 0): the start is the result, so the
+// held-out suite is played once and both figures are those runs.
+TEST(SwapImprove, ABudgetOfZeroPlaysTheHeldOutSuiteOnce) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_placed.csv";
+  const Eigen::VectorXd keyframes =
+      physics::keyframeParams(skillsynth::host::readRecording(path), path);
+  physics::SwapImproveOptions o;
+  o.search.x0 = physics::improveStart(keyframes, 2.5);
+  o.search.budget = 0;
+  o.search.suite = physics::perturbationSuite(1);
+  o.search.validate_s = 1.0;
+  o.holdout = physics::perturbationSuite(1, 1);
+  o.holdout_seeds = 1;
+  o.holdout_s = 4.0;
+  const physics::SwapImproveResult r = physics::improveSkill(model, keyframes, o);
+  EXPECT_EQ(r.search.evaluations, 0);
+  EXPECT_NEAR(r.best.alpha, 2.5, 1e-12);
+  ASSERT_EQ(r.start.runs, 2);  // nominal + the one held-out perturbation
+  EXPECT_EQ(r.holdout.runs, r.start.runs);
+  EXPECT_EQ(r.holdout.clean_runs, r.start.clean_runs);
+  EXPECT_EQ(r.holdout.swaps, r.start.swaps);
+  EXPECT_EQ(r.holdout.reference_swaps, r.start.reference_swaps);
+  // Two runs of 4 s, each after its settling (1.5 s per placement try): one
+  // pass, not two.
+  EXPECT_GE(r.holdout_simulated_s, 2 * (4.0 + 1.5) - 0.01);
+  EXPECT_LT(r.holdout_simulated_s, 2 * 4.0 + 2 * 9 * 1.5);
+  double once = 0.0;
+  const physics::SuiteValidation again =
+      physics::validateOnSuite(model, physics::improvedTape(model, keyframes, o.search.x0, 7.5),
+                               o.holdout, 1, 4.0, &once, o.search.run_base);
+  EXPECT_NEAR(r.holdout_simulated_s, once, 1e-9);
+  EXPECT_EQ(again.swaps, r.holdout.swaps);
+}
+
 TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {
   const fs::path dir = fs::temp_directory_path() / ("swap_plot_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -43,6 +43,7 @@ struct SwapSearchCliOptions {
   double sigma0 = 0.15;
   double speedup = 0.0;
   std::vector<std::string> weights;  // NAME=W
+  bool checkpoint = false;
   bool json = false;
 };
 
@@ -88,6 +89,18 @@ int run(const SwapSearchCliOptions& o) {
   options.from = o.from;
   options.population = o.population;
   options.speedup = o.speedup;
+  if (o.checkpoint) {
+    options.checkpoint = [&o](const host::Recording& tape, const physics::SwapSearchProgress& p) {
+      host::Recording marked = tape;
+      marked.comments.push_back("checkpoint: the best validated point after generation " +
+                                std::to_string(p.generation) + " (" +
+                                std::to_string(p.evaluations) +
+                                " evaluations): " + std::to_string(p.validation.clean_runs) + "/" +
+                                std::to_string(p.validation.runs) + " clean, " +
+                                std::to_string(p.validation.swaps) + " swaps");
+      host::writeRecording(o.output, marked);
+    };
+  }
   const double played_period_s = o.speedup > 0.0 ? o.period_s / o.speedup : o.period_s;
   const physics::SwapSearchResult r =
       physics::searchSwapTape(model, options, [](const physics::SwapSearchProgress& p) {
@@ -216,6 +229,10 @@ const CommandRegistration kRegistration{
       sub.add_option("--weight", o->weights,
                      "NAME=W: a run of that condition (nominal or a perturbation) weighs W in "
                      "a candidate's mean (default 1); validations count every run alike");
+      sub.add_flag("--checkpoint", o->checkpoint,
+                   "write the best validated tape to --output after every validation that "
+                   "beats the earlier ones (the start's first), marked as a checkpoint, so a "
+                   "search stopped early leaves its result; the end writes it unmarked");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -36,6 +37,44 @@ SwapScore scoreSwapRun(const SwapCount& count, double run_s) {
     s.f += 2.0 + cut + 0.5 * static_cast<double>(count.swaps);  // swaps before a drop count half
   }
   return s;
+}
+
+Recording swapSearchRecording(const BenchModel& model, const SwapSearchOptions& options,
+                              const Eigen::VectorXd& point) {
+  // The provenance: every option that decides the result, as the command
+  // line that repeats it.
+  std::ostringstream how;
+  how << "found by skillsynth swap-search --seed " << options.seed << " --budget " << options.budget
+      << " --suite " << options.suite.size() << " --per-eval " << options.per_evaluation
+      << " --periods " << options.periods << " --validate-every " << options.validate_every
+      << " --validate-periods " << options.validate_periods << " --validate-seeds "
+      << options.validate_seeds << " --sigma " << options.sigma0 << " --period "
+      << options.period_s;
+  if (options.wave_family) {
+    how << " --family wave";
+  }
+  if (options.speedup > 0.0) {
+    how << " --speedup " << options.speedup;
+  }
+  if (!options.from.empty()) {
+    how << " --from " << options.from;
+  }
+  for (const auto& [name, w] : options.weights) {
+    how << " --weight " << name << "=" << w;
+  }
+  const Eigen::VectorXd keyframes = options.wave_family ? waveKeyframes(point) : point;
+  Recording tape = keyframeTape(keyframes, options.period_s, model.robot, how.str());
+  if (options.wave_family) {
+    std::ostringstream w;
+    w.precision(6);
+    w << "wave parameters (prox0 mid0 prox_amp mid_amp abd_amp abd0 theta inner_phase "
+         "abd_phase kick):";
+    for (Eigen::Index i = 0; i < point.size(); ++i) {
+      w << ' ' << point[i];
+    }
+    tape.comments.push_back(w.str());
+  }
+  return tape;
 }
 
 SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions& options,
@@ -73,7 +112,19 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s) {
     return scoreSwapRun(c, run_s).f + (r.fault != "none" || r.diverged ? 3.0 : 0.0);
   };
-  const SuiteSearchResult r = searchOverSuite(model, o, problem, progress);
+  // A validation that beats every earlier one (the start's first) is the
+  // result so far: handed out at once, so a search stopped early keeps it.
+  double checkpointed_merit = -std::numeric_limits<double>::infinity();
+  const auto on_progress = [&](const SuiteSearchProgress& p) {
+    if (options.checkpoint && p.validated && p.validation.merit() > checkpointed_merit) {
+      checkpointed_merit = p.validation.merit();
+      options.checkpoint(swapSearchRecording(model, options, p.mean), p);
+    }
+    if (progress) {
+      progress(p);
+    }
+  };
+  const SuiteSearchResult r = searchOverSuite(model, o, problem, on_progress);
   SwapSearchResult result;
   result.best_x = options.wave_family ? waveKeyframes(r.best_x) : r.best_x;
   if (options.wave_family) {
@@ -84,35 +135,7 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   result.generations = r.generations;
   result.wall_s = r.wall_s;
   result.simulated_s = r.simulated_s;
-  // The provenance: every option that decides the result, as the command
-  // line that repeats it.
-  std::ostringstream how;
-  how << "found by skillsynth swap-search --seed " << options.seed << " --budget " << options.budget
-      << " --suite " << options.suite.size() << " --per-eval " << options.per_evaluation
-      << " --periods " << options.periods << " --validate-every " << options.validate_every
-      << " --validate-periods " << options.validate_periods << " --validate-seeds "
-      << options.validate_seeds << " --sigma " << options.sigma0 << " --period "
-      << options.period_s;
-  if (options.wave_family) {
-    how << " --family wave";
-  }
-  if (options.speedup > 0.0) {
-    how << " --speedup " << options.speedup;
-  }
-  if (!options.from.empty()) {
-    how << " --from " << options.from;
-  }
-  result.tape = keyframeTape(r.best_x, options.period_s, model.robot, how.str());
-  if (options.wave_family) {
-    std::ostringstream w;
-    w.precision(6);
-    w << "wave parameters (prox0 mid0 prox_amp mid_amp abd_amp abd0 theta inner_phase "
-         "abd_phase kick):";
-    for (Eigen::Index i = 0; i < r.best_x.size(); ++i) {
-      w << ' ' << r.best_x[i];
-    }
-    result.tape.comments.push_back(w.str());
-  }
+  result.tape = swapSearchRecording(model, options, r.best_x);
   return result;
 }
 

@@ -324,6 +324,52 @@ TEST(SuiteSearch, AWeightNamesAConditionOfTheSuiteAndIsPositive) {
   EXPECT_EQ(w.size(), 2U);
 }
 
+// Checkpoints: the start's tape first, then only validations that beat every
+// earlier one, the last the result; the provenance repeats the weights.
+TEST(SwapSearch, CheckpointsHandOutEachNewBestValidatedTapeTheLastTheResult) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string from = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  physics::SwapSearchOptions o;
+  o.x0 = physics::keyframeParams(skillsynth::host::readRecording(from), from);
+  o.speedup = 2.5;
+  o.period_s = 7.5;
+  o.periods = 0.4;  // 1.2 s played
+  o.validate_periods = 0.4;
+  o.suite = physics::perturbationSuite(1);
+  o.per_evaluation = 2;
+  o.population = 2;
+  o.budget = 4;
+  o.validate_every = 1;
+  o.sigma0 = 0.2;
+  o.weights = {{"balls_shifted_x", 2.0}};
+  o.from = from;
+  std::vector<int> generations;
+  std::vector<double> merits;
+  skillsynth::host::Recording last;
+  o.checkpoint = [&](const skillsynth::host::Recording& tape,
+                     const physics::SwapSearchProgress& p) {
+    generations.push_back(p.generation);
+    merits.push_back(p.validation.merit());
+    last = tape;
+  };
+  int validations = 0;
+  const physics::SwapSearchResult r = physics::searchSwapTape(
+      model, o, [&](const physics::SwapSearchProgress& p) { validations += p.validated ? 1 : 0; });
+  EXPECT_EQ(validations, 3);  // the start and both generations
+  ASSERT_FALSE(generations.empty());
+  EXPECT_EQ(generations.front(), 0);
+  for (std::size_t i = 1; i < merits.size(); ++i) {
+    EXPECT_GT(merits[i], merits[i - 1]);
+    EXPECT_GT(generations[i], generations[i - 1]);
+  }
+  EXPECT_DOUBLE_EQ(merits.back(), r.best.merit());
+  EXPECT_EQ(physics::keyframeParams(last, "checkpoint"), r.best_x);
+  EXPECT_EQ(skillsynth::host::formatRecording(last), skillsynth::host::formatRecording(r.tape));
+  ASSERT_FALSE(r.tape.comments.empty());
+  EXPECT_NE(r.tape.comments.front().find("--weight balls_shifted_x=2"), std::string::npos);
+  EXPECT_NE(r.tape.comments.front().find("--from " + from), std::string::npos);
+}
+
 TEST(SwapSearch, ACandidateJudgedAtASpeedUpPlaysTheBenchsConditionThree) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   const Eigen::VectorXd x = physics::initialKeyframes();

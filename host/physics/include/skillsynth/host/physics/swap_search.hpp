@@ -22,6 +22,8 @@
 
 namespace skillsynth::host::physics {
 
+using SwapSearchProgress = SuiteSearchProgress;
+
 struct SwapSearchOptions {
   double period_s = 7.5;  ///< the tape's loop (one swap in the study's pace)
   double periods = 2.0;   ///< (played) tape periods per evaluation
@@ -52,6 +54,10 @@ struct SwapSearchOptions {
   /// The start's tape, when the search started from one: named in the
   /// written tape's provenance (empty: the start option is).
   std::string from;
+  /// Called with the tape of each validated point that beats every earlier
+  /// validation (the start's first, generation 0), i.e. the result so far,
+  /// and the progress it was validated in: a search stopped early keeps it.
+  std::function<void(const Recording& tape, const SuiteSearchProgress& progress)> checkpoint;
 };
 
 /// Score of one run (smaller is better): minus the swaps and the turn towards
@@ -63,8 +69,6 @@ struct SwapScore {
   SwapCount count;
 };
 [[nodiscard]] SwapScore scoreSwapRun(const SwapCount& count, double run_s);
-
-using SwapSearchProgress = SuiteSearchProgress;
 
 struct SwapSearchResult {
   Eigen::VectorXd best_x;     ///< keyframe parameters of the best validated point
@@ -82,6 +86,12 @@ struct SwapSearchResult {
 /// `speedup` when > 0; empty when prepare refuses it (idle throughout).
 [[nodiscard]] ActuatorTape keyframeCandidateTape(const BenchModel& model, const Eigen::VectorXd& x,
                                                  double period_s, double speedup = 0.0);
+
+/// The tape of a point of the search (a keyframe point, or a wave point with
+/// wave_family), its comments the command line that repeats the search.
+[[nodiscard]] Recording swapSearchRecording(const BenchModel& model,
+                                            const SwapSearchOptions& options,
+                                            const Eigen::VectorXd& point);
 
 /// Throws std::invalid_argument as searchOverSuite, or for an x0 that is no
 /// keyframe point.

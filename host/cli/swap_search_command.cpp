@@ -44,6 +44,7 @@ struct SwapSearchCliOptions {
   double speedup = 0.0;
   std::vector<std::string> weights;  // NAME=W
   bool checkpoint = false;
+  bool validate_best_draw = false;
   bool json = false;
 };
 
@@ -89,6 +90,7 @@ int run(const SwapSearchCliOptions& o) {
   options.from = o.from;
   options.population = o.population;
   options.speedup = o.speedup;
+  options.validate_best_draw = o.validate_best_draw;
   if (o.checkpoint) {
     options.checkpoint = [&o](const host::Recording& tape, const physics::SwapSearchProgress& p) {
       host::Recording marked = tape;
@@ -121,6 +123,11 @@ int run(const SwapSearchCliOptions& o) {
           std::fprintf(stderr, "; validated: %d/%d clean, %d swaps", p.validation.clean_runs,
                        p.validation.runs, p.validation.swaps);
         }
+        if (p.draw_validated) {
+          std::fprintf(stderr, "; best draw (f %.2f) validated: %d/%d clean, %d swaps", p.draw_f,
+                       p.draw_validation.clean_runs, p.draw_validation.runs,
+                       p.draw_validation.swaps);
+        }
         std::fprintf(stderr,
                      "; best %d/%d clean, %d swaps (fewest %d); %.0f s wall, %.0f s "
                      "simulated\n",
@@ -148,6 +155,7 @@ int run(const SwapSearchCliOptions& o) {
                                 {"found", found},
                                 {"family", o.family},
                                 {"weights", options.weights},
+                                {"validate_best_draw", o.validate_best_draw},
                                 {"wall_s", r.wall_s},
                                 {"simulated_s", r.simulated_s}}
                      .dump(2)
@@ -233,6 +241,9 @@ const CommandRegistration kRegistration{
                    "write the best validated tape to --output after every validation that "
                    "beats the earlier ones (the start's first), marked as a checkpoint, so a "
                    "search stopped early leaves its result; the end writes it unmarked");
+      sub.add_flag("--validate-best-draw", o->validate_best_draw,
+                   "at each validation also play the best draw since the last one (lowest f) "
+                   "on the whole suite; either validated point can be the result");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

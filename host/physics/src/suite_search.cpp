@@ -158,6 +158,7 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
     p0.validated = true;
     p0.validation = result.best;
     p0.best = result.best;
+    p0.best_x = x0;
     p0.mean = x0;
     p0.wall_s = elapsed();
     p0.simulated_s = simulated;
@@ -169,6 +170,8 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
   int next_in_pool = 0;
   int generation = 0;
   Eigen::VectorXd f(lambda);
+  Eigen::VectorXd draw;  // the best since the last validation
+  double draw_f = std::numeric_limits<double>::infinity();
   while (result.evaluations + lambda <= options.budget) {
     ++generation;
     SuiteSearchProgress p;
@@ -202,6 +205,10 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
       }
       best_f = std::min(best_f, value);
       sum_f += value;
+      if (value < draw_f) {
+        draw_f = value;
+        draw = repaired;
+      }
       f[k] = value + penalty;
     }
     es.tell(f);
@@ -223,8 +230,23 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
         result.best = p.validation;
         result.best_x = p.mean;
       }
+      if (options.validate_best_draw && draw.size() > 0) {
+        p.draw_validated = true;
+        p.draw = draw;
+        p.draw_f = draw_f;
+        p.draw_validation =
+            validateOnSuite(model, problem.tape(draw), options.suite, options.validate_seeds,
+                            options.validate_s, &simulated, options.run_base);
+        if (p.draw_validation.merit() > result.best.merit()) {
+          result.best = p.draw_validation;
+          result.best_x = draw;
+        }
+      }
+      draw.resize(0);
+      draw_f = std::numeric_limits<double>::infinity();
     }
     p.best = result.best;
+    p.best_x = result.best_x;
     p.wall_s = elapsed();
     p.simulated_s = simulated;
     if (progress) {

@@ -62,6 +62,9 @@ Recording swapSearchRecording(const BenchModel& model, const SwapSearchOptions& 
   for (const auto& [name, w] : options.weights) {
     how << " --weight " << name << "=" << w;
   }
+  if (options.validate_best_draw) {
+    how << " --validate-best-draw";
+  }
   const Eigen::VectorXd keyframes = options.wave_family ? waveKeyframes(point) : point;
   Recording tape = keyframeTape(keyframes, options.period_s, model.robot, how.str());
   if (options.wave_family) {
@@ -100,6 +103,7 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   o.validate_every = options.validate_every;
   o.validate_seeds = options.validate_seeds;
   o.weights = options.weights;
+  o.validate_best_draw = options.validate_best_draw;
   const double played_period_s =
       options.speedup > 0.0 ? options.period_s / options.speedup : options.period_s;
   o.run_s = played_period_s * options.periods;
@@ -116,9 +120,9 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
   // result so far: handed out at once, so a search stopped early keeps it.
   double checkpointed_merit = -std::numeric_limits<double>::infinity();
   const auto on_progress = [&](const SuiteSearchProgress& p) {
-    if (options.checkpoint && p.validated && p.validation.merit() > checkpointed_merit) {
-      checkpointed_merit = p.validation.merit();
-      options.checkpoint(swapSearchRecording(model, options, p.mean), p);
+    if (options.checkpoint && p.validated && p.best.merit() > checkpointed_merit) {
+      checkpointed_merit = p.best.merit();
+      options.checkpoint(swapSearchRecording(model, options, p.best_x), p);
     }
     if (progress) {
       progress(p);

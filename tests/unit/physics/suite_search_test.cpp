@@ -370,6 +370,62 @@ TEST(SwapSearch, CheckpointsHandOutEachNewBestValidatedTapeTheLastTheResult) {
   EXPECT_NE(r.tape.comments.front().find("--from " + from), std::string::npos);
 }
 
+// With validate_best_draw the best draw since the last validation is played
+// on the suite too, and can be the result.
+TEST(SuiteSearch, TheBestDrawSinceTheLastValidationIsValidatedToo) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  physics::SuiteSearchOptions o;
+  o.budget = 4;
+  o.population = 2;
+  o.per_evaluation = 2;
+  o.validate_every = 2;
+  o.run_s = 1.0;
+  o.validate_s = 1.0;
+  o.sigma0 = 0.05;
+  o.suite = physics::perturbationSuite(2);
+  o.validate_best_draw = true;
+  physics::keyframeBounds(model.robot, o.lower, o.upper);
+  o.x0 = physics::initialKeyframes();
+  physics::SuiteSearchProblem problem;
+  std::vector<Eigen::VectorXd> played;
+  problem.tape = [&](const Eigen::VectorXd& x) {
+    played.push_back(x);
+    return physics::keyframeCandidateTape(model, x, 7.5);
+  };
+  problem.run_score = [](const physics::SwapCount& c, const physics::RunResult&, double s) {
+    return physics::scoreSwapRun(c, s).f;
+  };
+  std::vector<double> best_f;
+  std::vector<physics::SuiteSearchProgress> seen;
+  const physics::SuiteSearchResult r =
+      physics::searchOverSuite(model, o, problem, [&](const physics::SuiteSearchProgress& p) {
+        if (p.generation > 0) {
+          best_f.push_back(p.generation_best_f);
+        }
+        seen.push_back(p);
+      });
+  ASSERT_EQ(seen.size(), 3U);
+  EXPECT_FALSE(seen[0].draw_validated);
+  EXPECT_FALSE(seen[1].validated);
+  EXPECT_FALSE(seen[1].draw_validated);
+  ASSERT_TRUE(seen[2].draw_validated);  // over both generations since the start
+  EXPECT_DOUBLE_EQ(seen[2].draw_f, std::min(best_f[0], best_f[1]));
+  EXPECT_EQ(seen[2].draw_validation.runs, 3);
+  EXPECT_TRUE((seen[2].draw.array() >= o.lower.array()).all());
+  EXPECT_TRUE((seen[2].draw.array() <= o.upper.array()).all());
+  // The start, 4 candidates, the mean and the draw.
+  ASSERT_EQ(played.size(), 1U + 4U + 2U);
+  EXPECT_EQ(played.back(), seen[2].draw);
+  const double merit = std::max(
+      {seen[0].validation.merit(), seen[2].validation.merit(), seen[2].draw_validation.merit()});
+  EXPECT_DOUBLE_EQ(r.best.merit(), merit);
+  EXPECT_EQ(seen[2].best_x, r.best_x);
+  if (seen[2].draw_validation.merit() == merit && seen[0].validation.merit() < merit &&
+      seen[2].validation.merit() < merit) {
+    EXPECT_EQ(r.best_x, seen[2].draw);
+  }
+}
+
 TEST(SwapSearch, ACandidateJudgedAtASpeedUpPlaysTheBenchsConditionThree) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   const Eigen::VectorXd x = physics::initialKeyframes();

@@ -54,6 +54,12 @@ struct SuiteSearchOptions {
   /// them ranks by it. Validations count every run alike, so the result is
   /// still the point clean on most of the whole suite.
   std::map<std::string, double> weights;
+  /// Also validate, beside the mean, the best draw (lowest f) since the last
+  /// validation, the same way: the mean steps a fraction of the way to the
+  /// good draws, and one draw clean where every other drops can be a gait the
+  /// mean takes generations to reach. Either validated point can be the
+  /// result; a draw's f alone never picks it.
+  bool validate_best_draw = false;
 };
 
 /// A tape played on the nominal condition and a suite.
@@ -90,7 +96,14 @@ struct SuiteSearchProgress {
   bool validated = false;               ///< the mean was validated this generation
   SuiteValidation validation;           ///< the mean's, when validated
   SuiteValidation best;                 ///< the best validated so far
+  Eigen::VectorXd best_x;               ///< its point
   Eigen::VectorXd mean;                 ///< the distribution's mean, clamped to the box
+  /// validate_best_draw: the best draw since the last validation (in the
+  /// box), its f and its validation, when validated this generation.
+  bool draw_validated = false;
+  Eigen::VectorXd draw;
+  double draw_f = 0.0;
+  SuiteValidation draw_validation;
   double wall_s = 0.0;
   double simulated_s = 0.0;
 };

@@ -51,12 +51,14 @@ struct SwapSearchOptions {
   int validate_seeds = 1;  ///< seeds per condition in a validation
   /// A run's weight in a candidate's mean by condition (SuiteSearchOptions::weights).
   std::map<std::string, double> weights;
+  bool validate_best_draw = false;  ///< SuiteSearchOptions::validate_best_draw
   /// The start's tape, when the search started from one: named in the
   /// written tape's provenance (empty: the start option is).
   std::string from;
   /// Called with the tape of each validated point that beats every earlier
-  /// validation (the start's first, generation 0), i.e. the result so far,
-  /// and the progress it was validated in: a search stopped early keeps it.
+  /// validation (the start's first, generation 0), i.e. the result so far
+  /// (the progress's best and best_x), and the progress it was validated in:
+  /// a search stopped early keeps it.
   std::function<void(const Recording& tape, const SuiteSearchProgress& progress)> checkpoint;
 };
 

@@ -38,10 +38,10 @@ BallPlacement placeBallsClear(hal::mujoco::MujocoScene& scene,
     const double radius = scene.ballRadiusM(k);
     for (double raise = 0.0;; raise += kRaiseStepM) {
       if (raise > kMaxPlacementRaiseM + 1e-9) {
-        throw std::invalid_argument("ball " + std::to_string(k) + " finds no place at (" +
-                                    std::to_string(s[0]) + ", " + std::to_string(s[1]) +
-                                    ") m clear of the hand within " +
-                                    std::to_string(kMaxPlacementRaiseM) + " m above the palm");
+        throw NoPlacement("ball " + std::to_string(k) + " finds no place at (" +
+                          std::to_string(s[0]) + ", " + std::to_string(s[1]) +
+                          ") m clear of the hand within " + std::to_string(kMaxPlacementRaiseM) +
+                          " m above the palm");
       }
       const hal::mujoco::Vec3 centre{s[0], s[1], s[2] + radius + raise};
       scene.placeBall(k, centre);

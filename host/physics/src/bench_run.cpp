@@ -392,8 +392,13 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   for (int i = 0; i <= 2 * steps && !resting; ++i) {
     const int n = (i + 1) / 2;
     const double shift = (i % 2 == 1 ? 1.0 : -1.0) * n * kPlacementShiftStepM;
-    const RunResult r = runOnce(model, tape, conditions, probe, i == 0 ? 0.0 : shift);
     ++tries;
+    RunResult r;
+    try {
+      r = runOnce(model, tape, conditions, probe, i == 0 ? 0.0 : shift);
+    } catch (const NoPlacement&) {
+      continue;  // no room for a ball there: the next place across the palm
+    }
     probes.simulated_s += r.simulated_s;
     probes.wall_s += r.wall_s;
     probes.cpu_s += r.cpu_s;
@@ -406,7 +411,17 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
       chosen = i == 0 ? 0.0 : shift;
     }
   }
-  RunResult result = runOnce(model, tape, conditions, options, chosen);
+  RunResult result;
+  try {
+    result = runOnce(model, tape, conditions, options, chosen);
+  } catch (const NoPlacement&) {
+    // The posture leaves no room for a ball at any try (a searched candidate
+    // can curl a finger over the palm): the run cannot start, a failed run
+    // (a fault to the scores and the validations), not an error of the bench.
+    result.start = options.start;
+    result.fault = kNoPlacementFault;
+    result.final_state = "not started";
+  }
   result.placement.tries = tries;
   result.placement.resting = resting;
   result.simulated_s += probes.simulated_s;

@@ -11,6 +11,21 @@
 #include "skillsynth/host/learn/cma_es.hpp"
 
 namespace skillsynth::host::physics {
+namespace {
+
+// A run whose balls could not be set down (no room in the candidate's first
+// posture) is scored as balls lost at t = 0 as well as a fault, so no search
+// can prefer a posture that leaves no place for them to one that drops them.
+SwapCount countRun(const RunResult& r) {
+  SwapCount c = countSwaps(r.trace, 0.0);
+  if (r.fault == kNoPlacementFault) {
+    c.dropped = true;
+    c.drop_t_s = 0.0;
+  }
+  return c;
+}
+
+}  // namespace
 
 SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tape,
                                 const std::vector<Perturbation>& suite, int seeds, double seconds,
@@ -38,7 +53,7 @@ SuiteValidation validateOnSuite(const BenchModel& model, const ActuatorTape& tap
       if (simulated_s != nullptr) {
         *simulated_s += r.simulated_s;
       }
-      const SwapCount c = countSwaps(r.trace, 0.0);
+      const SwapCount c = countRun(r);
       if (p.name == "nominal" && s == 1) {  // played first: the reference
         v.reference_swaps = c.swaps;
       }
@@ -199,7 +214,7 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
         for (const RunConditions& c : conditions) {
           const RunResult r = runBench(model, tape, c, run);
           simulated += r.simulated_s;
-          scores.push_back(problem.run_score(countSwaps(r.trace, 0.0), r, run.seconds));
+          scores.push_back(problem.run_score(countRun(r), r, run.seconds));
         }
         value = weightedRunMean(p.conditions, scores, options.weights);
       }

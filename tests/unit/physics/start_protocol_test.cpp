@@ -14,6 +14,7 @@
 #include "skillsynth/hal/mujoco/mujoco_scene.hpp"
 #include "skillsynth/host/physics/ball_placement.hpp"
 #include "skillsynth/host/physics/bench_run.hpp"
+#include "skillsynth/host/physics/suite_search.hpp"
 #include "skillsynth/host/physics/swap_detector.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
@@ -190,6 +191,41 @@ TEST(StartProtocol, PlacedBallsAreAtRestWhenTheTapeStartsAndTheTapeSwaps) {
   EXPECT_FALSE(c.dropped);
   EXPECT_GE(c.swaps, 3);  // one per 3 s period, the first counted at 4.1 s
   EXPECT_LT(r.max_penetration_m, 2e-3);
+}
+
+// A start with no room for a ball at any try (here on the thumb, a post
+// standing up from the palm higher than the 80 mm a ball is raised, within
+// 16 mm of every shift; in session 9 a searched candidate's curled fingers
+// did it over the palm and ended the search): the run fails with a fault
+// instead of throwing, and a validation counts it as not clean.
+TEST(StartProtocol, NoRoomForABallIsAFailedRunNotAnError) {
+  const Fixture& f = fixture();
+  mujoco::MujocoScene scene = mujoco::MujocoScene::fromXml(f.model.mjcfOf(""), "wooden");
+  mujoco::MujocoHardware hardware(f.model.robot, scene, mujoco::MujocoOptions{});
+  // The thumb's base: hand (0.030, 0.035), the palm's centre at hand
+  // (0.055, -0.002), so palm (0.037, -0.025).
+  const mujoco::Vec3 on_thumb{0.037, -0.025, 0.0005};
+  const std::array<mujoco::Vec3, 2> buried{on_thumb, mujoco::Vec3{-0.03, 0.03, 0.0005}};
+  EXPECT_THROW((void)physics::placeBallsClear(scene, buried), physics::NoPlacement);
+  physics::RunConditions c;
+  c.ball_start_offset_m[0] = mujoco::Vec3{on_thumb[0] - f.model.physics.ball_start_m[0][0],
+                                          on_thumb[1] - f.model.physics.ball_start_m[0][1], 0.0};
+  physics::RunOptions options;
+  options.seconds = 2.0;
+  const physics::RunResult r = physics::runBench(f.model, f.tape, c, options);
+  EXPECT_EQ(r.fault, physics::kNoPlacementFault);
+  EXPECT_EQ(r.start, physics::StartProtocol::kPlaced);
+  EXPECT_FALSE(r.placement.resting);
+  EXPECT_EQ(r.placement.tries, 17);  // 0, then +-2 .. +-16 mm
+  EXPECT_TRUE(r.trace.empty());
+  const physics::SuiteValidation v = physics::validateOnSuite(
+      f.model, f.tape, {physics::Perturbation{"buried", c}}, 1, 2.0, nullptr, options);
+  EXPECT_EQ(v.runs, 2);
+  EXPECT_LE(v.clean_runs, 1);  // the nominal at most
+  // The rest start puts the balls where the description says, no tries.
+  options.start = physics::StartProtocol::kRest;
+  c.ball_start_offset_m[0] = mujoco::Vec3{};
+  EXPECT_EQ(physics::runBench(f.model, f.tape, c, options).fault, "none");
 }
 
 TEST(StartProtocol, PlacedStyrofoamIsStillInTheHandWhenTheTapeStarts) {

@@ -18,6 +18,7 @@
 // Non-RT host code.
 
 #include <array>
+#include <stdexcept>
 #include <string>
 
 #include "skillsynth/hal/mujoco/mujoco_scene.hpp"
@@ -54,12 +55,23 @@ struct BallPlacement {
   bool resting = false;    ///< both at rest in the hand at t = 0 on the try taken
 };
 
+/// A ball finds no clear place at its start: the posture covers it (a
+/// finger over the palm there) all the way up. The operator's next try, the
+/// pair moved across the palm, may still find one.
+class NoPlacement : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The fault a run reports when no try could set the balls down.
+inline constexpr const char* kNoPlacementFault = "no_placement";
+
 /// Puts the balls of `scene` (the hand already in its starting posture) at
 /// rest at their starts, `starts_m` in the palm frame with z the height of
 /// the ball's bottom over the palm (as MujocoScene::reset), ball 0 first,
 /// each raised in 1 mm steps until it is at least kPlacedClearanceM from
-/// every geom, the other ball included. Throws std::invalid_argument when a
-/// ball finds no clear place within kMaxPlacementRaiseM.
+/// every geom, the other ball included. Throws NoPlacement when a ball finds
+/// no clear place within kMaxPlacementRaiseM.
 BallPlacement placeBallsClear(hal::mujoco::MujocoScene& scene,
                               const std::array<hal::mujoco::Vec3, 2>& starts_m);
 

@@ -105,8 +105,10 @@ struct RunResult {
   double tracking_max_rad = 0.0;
   double max_penetration_m = 0.0;
   std::string final_state;  ///< supervisor state at the end
-  std::string fault;        ///< "none" unless it faulted
-  bool diverged = false;    ///< MuJoCo flagged the state
+  /// "none" unless it faulted; kNoPlacementFault (placed) when no try found
+  /// room for the balls in the first posture: the run did not start.
+  std::string fault;
+  bool diverged = false;  ///< MuJoCo flagged the state
   bool stopped_early = false;
   StartProtocol start = StartProtocol::kRest;
   BallPlacement placement;  ///< placed: where the balls were set down

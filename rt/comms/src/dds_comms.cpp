@@ -45,8 +45,20 @@ constexpr std::int64_t kCounterStatusIntervalNs = 20'000'000;
 /// Accepted setpoints remembered to stamp JointState.setpoint_received_ns.
 constexpr std::size_t kReceivedHistory = 64;
 /// A reader being replaced is kept at most this long after its successor
-/// exists, waiting for the successor to match the writer it serves.
-constexpr std::int64_t kReaderHandoverNs = 2'000'000'000;
+/// exists, waiting for the successor to deliver the stream of the writer it
+/// serves (a silent writer must not keep two readers).
+constexpr std::int64_t kReaderHandoverNs = 3'000'000'000;
+/// And at least this long after the successor delivered the writer's first
+/// sample: the time the writer's side of the match may still take. Measured
+/// under stress-ng --cpu 2 (45 hand-overs): the host's writer matched the new
+/// reader up to 92 ms after the new reader had delivered its first sample.
+/// A writer silent through the old reader this long after the successor
+/// exists has no stream to lose: the old reader goes then.
+constexpr std::int64_t kWriterMatchAllowanceNs = 1'000'000'000;
+/// After the old reader is gone, copies of samples it stored may still be on
+/// their way to the remaining reader (a delivering thread preempted between
+/// the two): the gate goes on recognising them this long.
+constexpr std::int64_t kDuplicateGraceNs = 1'000'000'000;
 /// Tries to learn the partition of a new owner's writer (one per wake-up).
 constexpr int kPartitionLookups = 50;
 
@@ -186,9 +198,21 @@ struct DdsComms::Impl {
   /// Comms thread: a secure controller's setpoint reader follows the stream
   /// owner (proto/setpoint_partition.hpp): the open partition wildcard while
   /// nobody owns the stream, the owner's partition once a writer owns it.
-  /// The new reader is created first and the old one deleted once the new
-  /// one matches the writer it served (or after kReaderHandoverNs), so the
-  /// owner's stream has no gap; meanwhile the filter drops the copies.
+  /// The new reader is created first and the old one deleted only once the
+  /// new one has delivered a sample of the writer the old one served at or
+  /// beyond the newest the old one delivered, and kWriterMatchAllowanceNs
+  /// has passed since its first (or after kReaderHandoverNs in any case).
+  /// Neither that the new reader matches the writer nor that it delivers is
+  /// proof that the writer serves it: both are the reader's side of the
+  /// match. Cyclone hands what arrives from a writer to every local reader
+  /// matching it, so the new reader delivers while the writer still sends
+  /// only for the old one, and deleting the old one then lost samples until
+  /// the writer matched the new one. The writer's side is not visible here
+  /// (Cyclone 0.10.2 has no API for it), hence the allowance. Meanwhile both
+  /// readers store each sample and the gate takes one copy. Left: Cyclone
+  /// may drop the one sample that arrives just after the old reader's
+  /// deletion, sent while the writer still served the old reader (4 of 40
+  /// runs under stress-ng --cpu 2), before the topic filter.
   void followOwner(std::int64_t now_ns) noexcept;
   void run() noexcept;
   void runSetpointThread() noexcept;
@@ -228,6 +252,16 @@ struct DdsComms::Impl {
   Entity retiring_reader;          // the previous reader, until handed over
   std::uint64_t retire_writer = 0;
   std::int64_t retire_by_ns = 0;
+  std::int64_t handover_from_ns = 0;
+  std::int64_t duplicates_until_ns = 0;  // 0: the gate is not told of copies
+  // The hand-over's evidence, written by the setpoint-taking threads (under
+  // take_mutex), read by the comms thread: the newest sequence of
+  // handover_writer taken through the retiring reader and through the other.
+  std::atomic<dds_entity_t> handover_old{0};  // 0: no hand-over
+  std::atomic<std::uint64_t> handover_writer{0};
+  std::atomic<std::uint64_t> newest_via_old{0};
+  std::atomic<std::uint64_t> newest_via_new{0};
+  std::atomic<std::int64_t> first_via_new_ns{0};
   // Two readers' listeners may run at once while one retires: one taker.
   std::mutex take_mutex;
   Entity state_writer;
@@ -397,12 +431,33 @@ void DdsComms::Impl::followOwner(std::int64_t now_ns) noexcept {
     return;
   }
   if (retiring_reader.get() != 0) {
-    if (now_ns < retire_by_ns && !matches(setpoint_reader.get(), retire_writer) &&
+    const std::uint64_t via_new = newest_via_new.load(std::memory_order_acquire);
+    const std::uint64_t via_old = newest_via_old.load(std::memory_order_acquire);
+    const bool caught_up =
+        via_new != 0 && via_new >= via_old &&
+        now_ns - first_via_new_ns.load(std::memory_order_acquire) >= kWriterMatchAllowanceNs;
+    const bool silent =
+        via_old == 0 && via_new == 0 && now_ns - handover_from_ns >= kWriterMatchAllowanceNs;
+    if (now_ns < retire_by_ns && !caught_up && !silent &&
         matches(retiring_reader.get(), retire_writer)) {
-      return;  // the new reader does not serve that writer yet
+      return;  // the writer may not serve the new reader yet
+    }
+    if (via_old != 0 && via_new == 0 && now_ns >= retire_by_ns) {
+      std::fprintf(stderr,
+                   "skillsynth-rt: setpoint reader in partition %s delivered nothing of the "
+                   "stream in %lld s: the previous reader goes anyway\n",
+                   reader_partition.c_str(),
+                   static_cast<long long>(kReaderHandoverNs / 1'000'000'000));
     }
     retiring_reader.reset();  // waits for a listener call in progress
+    handover_old.store(0, std::memory_order_release);
+    duplicates_until_ns = now_ns + kDuplicateGraceNs;
+    std::fprintf(stderr, "skillsynth-rt: setpoints read in partition %s\n",
+                 reader_partition.c_str());
+  }
+  if (duplicates_until_ns != 0 && now_ns >= duplicates_until_ns) {
     gate.setDuplicateReaders(false);
+    duplicates_until_ns = 0;
   }
   const std::uint64_t owner = gate.owner();
   if (owner == narrowed_for) {
@@ -426,21 +481,30 @@ void DdsComms::Impl::followOwner(std::int64_t now_ns) noexcept {
     narrowed_for = owner;
     return;
   }
+  // All before the new reader exists: it may deliver while it is made.
+  retire_writer = owner != 0 ? owner : narrowed_for;
+  handover_writer.store(retire_writer, std::memory_order_relaxed);
+  newest_via_old.store(0, std::memory_order_relaxed);
+  newest_via_new.store(0, std::memory_order_relaxed);
+  first_via_new_ns.store(0, std::memory_order_relaxed);
+  handover_old.store(setpoint_reader.get(), std::memory_order_release);
+  gate.setDuplicateReaders(true);
+  duplicates_until_ns = 0;
   const dds_entity_t reader = newSetpointReader(want.c_str());
   if (reader <= 0) {
     std::fprintf(stderr, "skillsynth-rt: setpoint reader for partition %s: %s (keeping %s)\n",
                  want.c_str(), dds_strretcode(reader), reader_partition.c_str());
+    handover_old.store(0, std::memory_order_release);
+    duplicates_until_ns = now_ns + kDuplicateGraceNs;
     narrowed_for = owner;
     return;
   }
-  gate.setDuplicateReaders(true);
-  retire_writer = owner != 0 ? owner : narrowed_for;
+  handover_from_ns = now_ns;
   retire_by_ns = now_ns + kReaderHandoverNs;
   retiring_reader = std::move(setpoint_reader);
   setpoint_reader = Entity(reader, "dds_create_reader(setpoint)");
   reader_partition = want;
   narrowed_for = owner;
-  std::fprintf(stderr, "skillsynth-rt: setpoints read in partition %s\n", want.c_str());
 }
 
 void DdsComms::Impl::run() noexcept {
@@ -518,6 +582,7 @@ void DdsComms::Impl::followLoop() noexcept {
 
 void DdsComms::Impl::takeSetpoints(dds_entity_t reader) noexcept {
   const std::lock_guard<std::mutex> lock(take_mutex);
+  const dds_entity_t old_reader = handover_old.load(std::memory_order_acquire);
   for (std::size_t take = 0; take < kTakesPerWake; ++take) {
     std::array<void*, kTakeBatch> ptrs{};
     std::array<dds_sample_info_t, kTakeBatch> infos{};
@@ -536,6 +601,16 @@ void DdsComms::Impl::takeSetpoints(dds_entity_t reader) noexcept {
       const skillsynth_proto_JointSetpoint& sample = setpoint_buf[i];
       if (!gate.addresses(sample.robot_id)) {
         continue;  // another controller's stream (the filter dropped it already)
+      }
+      if (old_reader != 0 &&
+          infos[i].publication_handle == handover_writer.load(std::memory_order_relaxed)) {
+        std::atomic<std::uint64_t>& newest = reader == old_reader ? newest_via_old : newest_via_new;
+        if (reader != old_reader && newest_via_new.load(std::memory_order_relaxed) == 0) {
+          first_via_new_ns.store(now_ns, std::memory_order_relaxed);  // before newest: release
+        }
+        if (sample.sequence_number > newest.load(std::memory_order_relaxed)) {
+          newest.store(sample.sequence_number, std::memory_order_release);
+        }
       }
       Setpoint setpoint;
       wire::fromWire(sample, setpoint);

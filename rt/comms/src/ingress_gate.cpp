@@ -8,11 +8,13 @@ namespace skillsynth::rt::comms {
 
 namespace {
 
-/// The last setpoint one delivering thread filtered, and for which gate.
+/// The last setpoint one delivering thread filtered, for which gate, and
+/// the verdict its copy for a second reader gets.
 struct FilteredSample {
   const IngressGate* gate = nullptr;
   std::uint64_t writer = 0;
   std::uint64_t sequence = 0;
+  bool admitted = false;
 };
 
 // Constant-initialised: no allocation nor dynamic initialisation on first
@@ -99,10 +101,12 @@ bool IngressGate::admitSetpoint(const skillsynth_proto_JointSetpoint& sample, st
   FilteredSample& last = last_filtered;
   const bool copy =
       last.gate == this && last.writer == writer && last.sequence == sample.sequence_number;
-  last = FilteredSample{this, writer, sample.sequence_number};
   if (copy && duplicate_readers_.load(std::memory_order_relaxed)) {
-    return false;
+    // Both readers store what passed: the new one must be seen delivering
+    // the owner's stream before the old one goes (DdsComms' hand-over).
+    return last.admitted;
   }
+  last = FilteredSample{this, writer, sample.sequence_number, false};
   counters_.received.fetch_add(1, std::memory_order_relaxed);
   WriterSlot* slot = writers_.slotFor(writer, WriterTopic::kSetpoint);
   const std::uint64_t owner = owner_.load(std::memory_order_acquire);
@@ -123,6 +127,7 @@ bool IngressGate::admitSetpoint(const skillsynth_proto_JointSetpoint& sample, st
     reject(slot, StreamRejection::kVerdict, verdict);
     return false;
   }
+  last.admitted = true;
   return true;
 }
 
@@ -140,7 +145,24 @@ bool IngressGate::admitCommand(const skillsynth_proto_ControllerCommand& sample,
   return true;
 }
 
+bool IngressGate::judgedBefore(std::uint64_t writer, std::uint64_t sequence) noexcept {
+  for (const JudgedSample& j : judged_) {
+    if (j.writer == writer && j.sequence == sequence) {
+      return true;
+    }
+  }
+  judged_[judged_next_] = JudgedSample{writer, sequence};
+  judged_next_ = (judged_next_ + 1) % kJudgedHistory;
+  return false;
+}
+
 bool IngressGate::takeSetpoint(const Setpoint& setpoint, std::uint64_t writer) noexcept {
+  // Not cleared by openStream: the copy of a sample accepted before an
+  // enable must not open the new stream again.
+  if (judgedBefore(writer, setpoint.sequence) &&
+      duplicate_readers_.load(std::memory_order_relaxed)) {
+    return false;  // the other reader's copy of a sample judged already
+  }
   WriterSlot* slot = writers_.slotFor(writer, WriterTopic::kSetpoint);
   // owner_ first: an owner of 0 stored by openStream makes its reopened_ visible.
   const std::uint64_t owner = owner_.load(std::memory_order_acquire);

@@ -83,7 +83,8 @@ class IngressGate {
   /// The setpoint-taking thread (the comms thread, Cyclone's delivery thread
   /// in a listener, or the setpoint thread): the final decision on a
   /// setpoint that passed the filter, from `writer`. True: forward it to the
-  /// loop (and `writer` owns the stream if nobody did). One thread only.
+  /// loop (and `writer` owns the stream if nobody did). One thread at a time
+  /// (two readers' listeners take under one mutex).
   [[nodiscard]] bool takeSetpoint(const Setpoint& setpoint, std::uint64_t writer) noexcept;
 
   /// Any one thread (the comms thread, which sees the loop's enables): an
@@ -93,9 +94,14 @@ class IngressGate {
 
   /// The comms thread, while two setpoint readers match the same writers (a
   /// secure controller moving its reader between the open and the owner's
-  /// partition): the filter then drops the second copy of a sample (same
-  /// writer, same sequence as the sample the same delivering thread filtered
-  /// just before) without counting it.
+  /// partition), and for a while after (a copy may still be on its way to the
+  /// remaining reader). Each sample then reaches both readers: the filter
+  /// gives the second copy (same writer, same sequence as the sample the same
+  /// delivering thread filtered just before) the first one's verdict without
+  /// counting it again, so both readers store what passed; takeSetpoint drops
+  /// a sample it already judged (same writer and sequence) without counting
+  /// it, so the copy taken second is neither applied twice nor a stale
+  /// sequence. Meanwhile an exact repeat from a host is dropped uncounted too.
   void setDuplicateReaders(bool on) noexcept {
     duplicate_readers_.store(on, std::memory_order_relaxed);
   }
@@ -117,6 +123,20 @@ class IngressGate {
 
  private:
   void reject(WriterSlot* slot, StreamRejection why, SetpointVerdict verdict) noexcept;
+  /// True when (writer, sequence) was judged among the last kJudgedHistory
+  /// takes; records it otherwise. The taking thread only.
+  [[nodiscard]] bool judgedBefore(std::uint64_t writer, std::uint64_t sequence) noexcept;
+
+  /// Samples judged by takeSetpoint remembered to recognise the copy of one
+  /// taken through the other reader. A copy waits in a KEEP_LAST
+  /// SKILLSYNTH_SETPOINT_READER_DEPTH (8) history, and the filter keeps every
+  /// writer but the owner out of both once it owns, so 32 covers the copies
+  /// of four full histories.
+  static constexpr std::size_t kJudgedHistory = 32;
+  struct JudgedSample {
+    std::uint64_t writer = 0;
+    std::uint64_t sequence = 0;
+  };
 
   const std::string robot_;
   const SetpointLimits limits_;
@@ -128,7 +148,9 @@ class IngressGate {
   std::atomic<std::uint32_t> owner_changes_{0};
   std::atomic<bool> reopened_{false};  // openStream -> the taking thread
   std::atomic<bool> duplicate_readers_{false};
-  std::uint64_t last_sequence_ = 0;  // the taking thread only
+  std::uint64_t last_sequence_ = 0;                    // the taking thread only
+  std::array<JudgedSample, kJudgedHistory> judged_{};  // the taking thread only
+  std::size_t judged_next_ = 0;                        // the taking thread only
 };
 
 }  // namespace skillsynth::rt::comms

@@ -237,7 +237,6 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
   const std::uint64_t accepted = s.setpoints_accepted - enabled.setpoints_accepted;
   const std::uint64_t applied = s.setpoints_applied - enabled.setpoints_applied;
   const std::uint64_t superseded = s.setpoints_superseded - enabled.setpoints_superseded;
-  // Not quite every sample was received: see the handover window below.
   const std::uint64_t received = s.setpoints_received - enabled.setpoints_received;
   EXPECT_LE(received, sent);
   EXPECT_EQ(accepted, received) << dds::statusToText(s);
@@ -264,20 +263,25 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
   // Runs of setpoints sent but never in force (from the stream's start,
   // length): superseded, or lost before the controller's filter. The move of
   // the setpoint reader to the owner's partition, right after the first
-  // accepted sample, loses some on a loaded machine (under stress-ng --cpu 2:
-  // 1-8 lost in 8 of 38 runs; in the 4 whose offsets were printed, all at
-  // offsets 2-10): a known gap of the reader handover, left for a product fix. So what was not
-  // received lies in the first kHandoverWindow samples, and later ones only go missing superseded.
-  constexpr std::uint64_t kHandoverWindow = 50;  // 0.5 s at 100 Hz
-  std::uint64_t unseen_early = 0;
+  // accepted sample, loses none while both readers exist: the old one stays
+  // until the new one delivers the stream and the writer has had time to
+  // match it (it lost 1-9 in 10 of 40 runs under stress-ng --cpu 2 when it
+  // went as soon as the new reader matched on the reader's side). What is
+  // left is Cyclone's: the one sample that arrives just after the old
+  // reader's deletion may be dropped before the filter (4 of 40 runs under
+  // stress-ng --cpu 2, one sample each, about a second into the stream). So
+  // every sequence from the first one in force on was received but for at
+  // most that one.
+  ASSERT_FALSE(seen.empty());
+  std::uint64_t from_first_seen = 0;
   std::ostringstream unseen_runs;
   {
     const std::lock_guard<std::mutex> lock(sent_mutex_);
     std::uint64_t run_start = 0;
     std::uint64_t run_length = 0;
     for (const auto& [seq, q] : sent_) {
+      from_first_seen += seq >= *seen.begin() ? 1 : 0;
       if (seen.count(seq) == 0) {
-        unseen_early += seq - sent_.begin()->first < kHandoverWindow ? 1 : 0;
         run_start = run_length == 0 ? seq : run_start;
         ++run_length;
         continue;
@@ -291,8 +295,9 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
       unseen_runs << " " << run_start - sent_.begin()->first << "+" << run_length << "(end)";
     }
   }
-  EXPECT_LE(sent - received, unseen_early)
-      << "setpoints lost after the reader handover:" << unseen_runs.str();
+  EXPECT_GE(received + 1, from_first_seen)
+      << from_first_seen - received << " setpoints lost (not received) from the first in force, "
+      << sent - from_first_seen << " before it; unseen runs (from, length):" << unseen_runs.str();
   // The state stream is best-effort: with no state sample lost, each setpoint
   // the loop applied was seen in force.
   EXPECT_LE(seen.size(), applied);
@@ -301,7 +306,8 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
   }
   ASSERT_GT(stats.trackingSamples(), 500U);
   EXPECT_LT(stats.trackingRmsRad(), 0.05) << "tracking RMS " << stats.trackingRmsRad() << " rad";
-  std::cerr << "secure: " << sent << " setpoints sent, applied " << applied << " (seen "
+  std::cerr << "secure: " << sent << " setpoints sent, received " << received << " ("
+            << from_first_seen << " from the first in force), applied " << applied << " (seen "
             << seen.size() << "), superseded " << superseded << ", state cycles missing "
             << cycles_missing << ", unseen runs (from, length):" << unseen_runs.str()
             << "; tracking RMS " << stats.trackingRmsRad() << " rad, max " << stats.trackingMaxRad()

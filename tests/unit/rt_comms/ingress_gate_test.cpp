@@ -132,31 +132,91 @@ skillsynth_proto_JointSetpoint wireSetpoint(std::uint64_t sequence) {
 
 // While the comms thread moves the setpoint reader between partitions, two
 // readers match the owner and the filter sees each sample twice in a row:
-// the copy is dropped uncounted. Outside that window a repeated sample is
-// counted and left to the taking thread (stale sequence), as before.
-TEST(IngressGate, WithTwoReadersTheSecondCopyIsDroppedUncounted) {
+// the copy gets the first one's verdict (both readers store what passed, so
+// the new reader is seen delivering) and is not counted again. Outside that
+// window a repeated sample is counted and left to the taking thread (stale
+// sequence), as before.
+TEST(IngressGate, WithTwoReadersTheSecondCopyHasTheFirstsVerdictUncounted) {
   IngressGate gate("hand", twoJoints(), IngressRates{});
   ASSERT_TRUE(gate.admitSetpoint(wireSetpoint(1), kWriterA, 0));
   EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(1), kWriterA, 1));  // one reader: counted
   EXPECT_EQ(gate.setpoints().received.load(), 2U);
   gate.setDuplicateReaders(true);
   EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterA, 2));
-  EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(2), kWriterA, 2));  // the copy
-  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterB, 2));   // another writer's
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterA, 2));  // the copy
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(2), kWriterB, 2));  // another writer's
   EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 3));
   EXPECT_EQ(gate.setpoints().received.load(), 5U);
   EXPECT_EQ(gate.setpoints().rejected.load(), 0U);
-  gate.setDuplicateReaders(false);
-  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 4));
+  // A refused sample's copy is refused too, and counted once.
+  auto invalid = wireSetpoint(4);
+  invalid.joint_count = 3;
+  EXPECT_FALSE(gate.admitSetpoint(invalid, kWriterA, 4));
+  EXPECT_FALSE(gate.admitSetpoint(invalid, kWriterA, 4));
   EXPECT_EQ(gate.setpoints().received.load(), 6U);
+  EXPECT_EQ(gate.setpoints().rejected.load(), 1U);
+  EXPECT_EQ(gate.setpoints().joint_count.load(), 1U);
+  gate.setDuplicateReaders(false);
+  EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 5));
+  EXPECT_EQ(gate.setpoints().received.load(), 7U);
+}
+
+// A copy does not spend the writer's rate: with a burst of 2, two samples and
+// their copies pass, the third sample is the one limited, and its copy too.
+TEST(IngressGate, ACopyIsNotRateLimitedTwiceNorSpendsTheRate) {
+  IngressRates rates;
+  rates.setpoint = RateLimit::of(1.0, 2);
+  IngressGate gate("hand", twoJoints(), rates);
+  gate.setDuplicateReaders(true);
+  for (std::uint64_t seq = 1; seq <= 2; ++seq) {
+    EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << seq;
+    EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << "copy of " << seq;
+  }
+  EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 0));
+  EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(3), kWriterA, 0));
+  EXPECT_EQ(gate.setpoints().received.load(), 3U);
+  EXPECT_EQ(gate.setpoints().rate_limited.load(), 1U);
+}
+
+// Both readers store each sample; the taking thread sees both copies, in
+// either order and interleaved with the next samples. The second copy is
+// neither forwarded again nor a stale sequence; a rejected sample's copy is
+// not counted twice. Without two readers a repeat is stale, as before.
+TEST(IngressGate, TheSecondReadersCopyIsTakenOnceAndNeverStale) {
+  IngressGate gate("hand", twoJoints(), IngressRates{});
+  gate.setDuplicateReaders(true);
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(10), kWriterA));
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(10), kWriterA));  // the copy
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(11), kWriterA));
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(12), kWriterA));
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(11), kWriterA));  // the slower reader's
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(12), kWriterA));
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(300), kWriterB));  // not the owner: counted
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(300), kWriterB));  // its copy: not again
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(9), kWriterA));    // stale: counted
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(9), kWriterA));    // its copy: not again
+  EXPECT_EQ(gate.setpoints().accepted.load(), 3U);
+  EXPECT_EQ(gate.setpoints().rejected.load(), 2U);
+  EXPECT_EQ(gate.setpoints().not_owner.load(), 1U);
+  EXPECT_EQ(gate.setpoints().sequence.load(), 1U);
+  // An enable between a sample and its copy: the copy does not open the new
+  // stream (it would be applied twice).
+  gate.openStream();
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(12), kWriterA));
+  EXPECT_EQ(gate.owner(), 0U);
+  EXPECT_TRUE(gate.takeSetpoint(setpoint(13), kWriterA));
+  EXPECT_EQ(gate.owner(), kWriterA);
+  gate.setDuplicateReaders(false);
+  EXPECT_FALSE(gate.takeSetpoint(setpoint(13), kWriterA));  // one reader: stale
+  EXPECT_EQ(gate.setpoints().sequence.load(), 2U);
+  EXPECT_EQ(gate.setpoints().accepted.load(), 4U);
 }
 
 // Cyclone's receive threads filter other writers' samples at the same time
 // (recv and recvUC, a flooder of the same host): one of them filtered between
-// a sample and its copy must not let the copy through (it would be counted
-// twice and rejected as a stale sequence, failing the owner's stream), nor
-// may a record of the last sample shared by the threads tear (the writer of
-// one sample paired with the sequence of another).
+// a sample and its copy must not make the copy count as a sample of its own
+// (received twice), nor may a record of the last sample shared by the
+// threads tear (the writer of one sample paired with the sequence of another).
 TEST(IngressGate, ASampleFilteredOnAnotherThreadDoesNotLetTheCopyThrough) {
   IngressRates rates;
   rates.setpoint = RateLimit::of(1e12, 1'000'000);  // not about the rate
@@ -171,12 +231,12 @@ TEST(IngressGate, ASampleFilteredOnAnotherThreadDoesNotLetTheCopyThrough) {
   for (std::uint64_t seq = 1; seq <= 50; ++seq) {
     ASSERT_TRUE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << seq;
     ASSERT_TRUE(onOtherThread(1'000 + seq, kWriterB)) << seq;  // meanwhile, elsewhere
-    ASSERT_FALSE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << "copy of " << seq;
+    ASSERT_TRUE(gate.admitSetpoint(wireSetpoint(seq), kWriterA, 0)) << "copy of " << seq;
   }
   // The other thread's own copy is still recognised there.
   std::thread t([&] {
     EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(7), kWriterB, 0));
-    EXPECT_FALSE(gate.admitSetpoint(wireSetpoint(7), kWriterB, 0));
+    EXPECT_TRUE(gate.admitSetpoint(wireSetpoint(7), kWriterB, 0));
   });
   t.join();
   EXPECT_EQ(gate.setpoints().received.load(), 101U);
@@ -184,9 +244,9 @@ TEST(IngressGate, ASampleFilteredOnAnotherThreadDoesNotLetTheCopyThrough) {
 }
 
 // Two threads each filter their own writer's stream with every sample twice
-// (two readers), as fast as they can: every copy is dropped and every first
-// one passes, whatever the interleaving.
-TEST(IngressGate, ConcurrentStreamsWithTwoReadersDropEveryCopyAndNoFirst) {
+// (two readers), as fast as they can: every sample and its copy pass and
+// each sample is counted once, whatever the interleaving.
+TEST(IngressGate, ConcurrentStreamsWithTwoReadersCountEverySampleOnce) {
   constexpr std::uint64_t kSamples = 20'000;
   IngressRates rates;
   rates.setpoint = RateLimit::of(1e12, 1'000'000);  // not about the rate
@@ -199,7 +259,7 @@ TEST(IngressGate, ConcurrentStreamsWithTwoReadersDropEveryCopyAndNoFirst) {
       if (!gate.admitSetpoint(wireSetpoint(seq), writer, now)) {
         wrong.fetch_add(1);
       }
-      if (gate.admitSetpoint(wireSetpoint(seq), writer, now)) {
+      if (!gate.admitSetpoint(wireSetpoint(seq), writer, now)) {
         wrong.fetch_add(1);
       }
     }

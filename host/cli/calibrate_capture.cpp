@@ -306,6 +306,7 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
       o.postures.empty() ? tp::defaultCalibrationPostures()
                          : tp::readCalibrationPostures(o.postures);
   std::vector<std::vector<double>> q_of;
+  q_of.reserve(postures.size());
   for (const auto& p : postures) {
     q_of.push_back(tp::postureVector(p, names, limits, source));
   }

@@ -54,7 +54,7 @@ Eigen::VectorXd parseVector(const std::string& text, const std::string& option, 
         throw std::invalid_argument(item);
       }
     } catch (const std::exception&) {
-      throw InputError(option + ": '" + item + "' is not a number");
+      throw InputError((option + ": '").append(item).append("' is not a number"));
     }
   }
   if (static_cast<int>(v.size()) != size) {
@@ -132,7 +132,7 @@ int runRolloutCartesian(const DmpCliOptions& o, const std::string& text) {
   const learn::CartesianDmp dmp = learn::cartesianDmpFromJson(text, o.input);
   learn::CartesianDmpRolloutOptions ro;
   const auto pose = [](const Eigen::VectorXd& v, const std::string& option) {
-    const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+    Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);  // not const: returned by move
     if (std::abs(q.norm() - 1.0) > 1e-6) {
       throw InputError(option + ": qw,qx,qy,qz must be a unit quaternion");
     }

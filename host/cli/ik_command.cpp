@@ -129,7 +129,7 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
   const host::calib::NumericCsv csv = host::calib::readNumericCsv(o.targets);
   const int t_col = csv.require("t");
   std::vector<Track> tracks;
-  const auto addTrack = [&](const std::string& part, const std::string& prefix) {
+  const auto add_track = [&](const std::string& part, const std::string& prefix) {
     Track track;
     track.part = part;
     // Positions in metres (`x`, `x_m`) or millimetres (`x_mm`, as a
@@ -138,7 +138,7 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
     const std::string suffix = mm ? "_mm" : csv.find(prefix + "x_m") >= 0 ? "_m" : "";
     track.position_scale = mm ? 1e-3 : 1.0;
     for (const char* axis : {"x", "y", "z"}) {
-      track.columns.push_back(csv.require(prefix + axis + suffix));
+      track.columns.push_back(csv.require((prefix + axis).append(suffix)));
     }
     if (csv.find(prefix + "rx") >= 0) {
       for (const char* axis : {"rx", "ry", "rz"}) {
@@ -158,7 +158,7 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
     for (const auto& part : parts) {
       if (csv.find(part + "_x") >= 0 || csv.find(part + "_x_m") >= 0 ||
           csv.find(part + "_x_mm") >= 0) {
-        addTrack(part, part + "_");
+        add_track(part, part + "_");
       }
     }
     if (tracks.empty()) {
@@ -166,7 +166,7 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
                               "no <finger>_x,<finger>_y,<finger>_z columns (thumb, index, ...)"));
     }
   } else {
-    addTrack(o.finger, "");
+    add_track(o.finger, "");
   }
 
   host::Recording rec;

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -11,7 +12,9 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/proto/security_files.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int runMain(int argc, char** argv) {
   using namespace skillsynth::cli;
   CLI::App app{"skillsynth: turn a demonstrated skill into a smooth, fast controller"};
   app.require_subcommand(1);
@@ -50,4 +53,20 @@ int main(int argc, char** argv) {
     }
   }
   return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Whatever escapes a subcommand's handlers, the command table's and the
+  // option parser's own set-up included, is said and is exit 1, never
+  // std::terminate's abort.
+  try {
+    return runMain(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skillsynth: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "skillsynth: unknown exception\n");
+  }
+  return skillsynth::cli::kExitFailed;
 }

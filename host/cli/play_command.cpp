@@ -312,7 +312,7 @@ int runPlay(const PlayOptions& o) {
           "%splay %s: t %.2f / %.2f s  loop %llu  sent %llu  %s  tracking rms %.3f max "
           "%.3f deg  rejected %llu%s",
           tty ? "\r" : "", o.file.c_str(), t_local_s, span_s,
-          static_cast<unsigned long long>(loops + 1), static_cast<unsigned long long>(sent),
+          static_cast<unsigned long long>(loops) + 1, static_cast<unsigned long long>(sent),
           watch ? stateName(watch->latest().safety_state) : "no status",
           tracking.trackingRmsRad() * 180.0 / M_PI, tracking.trackingMaxRad() * 180.0 / M_PI,
           static_cast<unsigned long long>(watch ? watch->rejected() : 0), tty ? "\033[K" : "\n");

@@ -159,7 +159,7 @@ int runTeleop(const TeleopOptions& o) {
   // With --enable the controller is enabled when the first frame is there,
   // not before: an enabled controller without a stream goes to HOLD after its
   // setpoint timeout (0.2 s on the Gifu hand).
-  const auto enableNow = [&]() -> std::optional<dds::StreamFailure> {
+  const auto enable_now = [&]() -> std::optional<dds::StreamFailure> {
     const dds::CommandResult r =
         dds::sendCommand(domain, o.robot, skillsynth_proto_COMMAND_ENABLE, std::chrono::seconds(5));
     if (!r.accepted) {
@@ -241,12 +241,12 @@ int runTeleop(const TeleopOptions& o) {
   constexpr std::size_t kLiveFrames = 300;
   std::deque<std::int64_t> arrivals_ns;
   std::int64_t last_teleop_status_ns = 0;
-  const auto lastOf = [&](const auto& all) {
+  const auto last_of = [&](const auto& all) {
     using V = typename std::decay_t<decltype(all)>::value_type;
     return std::vector<V>(
         all.end() - static_cast<std::ptrdiff_t>(std::min(all.size(), kLiveFrames)), all.end());
   };
-  const auto publishTeleopStatus = [&](std::uint8_t phase, const char* failure_kind) {
+  const auto publish_teleop_status = [&](std::uint8_t phase, const char* failure_kind) {
     if (!status_writer) {
       return;
     }
@@ -275,10 +275,10 @@ int runTeleop(const TeleopOptions& o) {
       arrivals_ns.pop_front();
     }
     ts.frame_rate_hz = static_cast<double>(arrivals_ns.size());  // frames in the last second
-    const dds::LatencyFigures applied = dds::latencyFigures(lastOf(apply_latency_ns));
+    const dds::LatencyFigures applied = dds::latencyFigures(last_of(apply_latency_ns));
     ts.received_to_applied = {applied.p50_us, applied.p99_us, applied.max_us};
     std::vector<std::int64_t> ik_recent;
-    for (const double v : lastOf(ik_s)) {
+    for (const double v : last_of(ik_s)) {
       ik_recent.push_back(static_cast<std::int64_t>(v * 1e9));
     }
     const dds::LatencyFigures ik = dds::latencyFigures(ik_recent);
@@ -294,7 +294,7 @@ int runTeleop(const TeleopOptions& o) {
     }
     last_teleop_status_ns = ts.stamp_ns;
   };
-  publishTeleopStatus(skillsynth_proto_TELEOP_WAITING, nullptr);
+  publish_teleop_status(skillsynth_proto_TELEOP_WAITING, nullptr);
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const std::int64_t t_start = dds::monotonicNs();
@@ -334,7 +334,7 @@ int runTeleop(const TeleopOptions& o) {
         continue;
       }
       if (!last_frame && o.enable) {
-        failure = enableNow();
+        failure = enable_now();
         if (failure) {
           break;
         }
@@ -373,7 +373,7 @@ int runTeleop(const TeleopOptions& o) {
     }
     poll(false);
     if (t - last_teleop_status_ns > 200'000'000) {
-      publishTeleopStatus(
+      publish_teleop_status(
           last_frame ? skillsynth_proto_TELEOP_STREAMING : skillsynth_proto_TELEOP_WAITING,
           nullptr);
     }
@@ -387,7 +387,8 @@ int runTeleop(const TeleopOptions& o) {
                    static_cast<unsigned long long>(counters.lost_frames),
                    static_cast<unsigned long long>(counters.late_frames),
                    static_cast<unsigned long long>(counters.timeouts),
-                   static_cast<unsigned long long>(counters.tip_occluded + counters.base_occluded),
+                   static_cast<unsigned long long>(counters.tip_occluded) +
+                       static_cast<unsigned long long>(counters.base_occluded),
                    static_cast<unsigned long long>(counters.jumps),
                    static_cast<unsigned long long>(counters.unreachable),
                    static_cast<unsigned long long>(counters.held), tty ? "\033[K" : "\n");
@@ -416,13 +417,14 @@ int runTeleop(const TeleopOptions& o) {
   }
   const dds::LatencyFigures latency = dds::latencyFigures(apply_latency_ns);
   std::vector<std::int64_t> ik_ns;
+  ik_ns.reserve(ik_s.size());
   for (const double s : ik_s) {
     ik_ns.push_back(static_cast<std::int64_t>(s * 1e9));
   }
   const dds::LatencyFigures ik = dds::latencyFigures(ik_ns);
   const char* result = failure ? "failed" : was_interrupted ? "interrupted" : "done";
-  publishTeleopStatus(failure ? skillsynth_proto_TELEOP_FAILED : skillsynth_proto_TELEOP_DONE,
-                      failure ? failure->kind.c_str() : nullptr);
+  publish_teleop_status(failure ? skillsynth_proto_TELEOP_FAILED : skillsynth_proto_TELEOP_DONE,
+                        failure ? failure->kind.c_str() : nullptr);
   std::fprintf(stderr,
                "%steleop: %s after %llu frames, %llu setpoints; received -> applied p50 %.0f p99 "
                "%.0f us (%zu); IK per frame p50 %.1f p99 %.1f us\n",

@@ -9,6 +9,7 @@
 
 #include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/yaml_line.hpp"
 
 namespace skillsynth::host::calib {
 
@@ -83,31 +84,27 @@ Eigen::Matrix4d parseCalibrationYaml(const std::string& text, const std::string&
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
+    throw InputError(locate(path, yamlLine(e.mark), e.msg));
   }
   // Indexing a scalar or a sequence throws YAML::BadSubscript: check the shape first.
   if (!root.IsMap()) {
     throw InputError(
-        locate(path, root.Mark().is_null() ? 0 : static_cast<std::size_t>(root.Mark().line + 1),
-               "expected a mapping with 'm' (4 rows of 4 numbers)"));
+        locate(path, yamlLine(root), "expected a mapping with 'm' (4 rows of 4 numbers)"));
   }
   const YAML::Node m = root["m"];
   if (!m || !m.IsSequence() || m.size() != 4) {
-    throw InputError(locate(path, m ? static_cast<std::size_t>(m.Mark().line + 1) : 0,
-                            "'m' must be 4 rows of 4 numbers"));
+    throw InputError(locate(path, yamlLine(m), "'m' must be 4 rows of 4 numbers"));
   }
   Eigen::Matrix4d out;
   for (std::size_t r = 0; r < 4; ++r) {
     if (!m[r].IsSequence() || m[r].size() != 4) {
-      throw InputError(locate(path, static_cast<std::size_t>(m[r].Mark().line + 1),
-                              "'m' row must have 4 numbers"));
+      throw InputError(locate(path, yamlLine(m[r]), "'m' row must have 4 numbers"));
     }
     for (std::size_t c = 0; c < 4; ++c) {
       try {
         out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = m[r][c].as<double>();
       } catch (const YAML::Exception&) {
-        throw InputError(locate(path, static_cast<std::size_t>(m[r][c].Mark().line + 1),
-                                "'m' entry is not a number"));
+        throw InputError(locate(path, yamlLine(m[r][c]), "'m' entry is not a number"));
       }
     }
   }

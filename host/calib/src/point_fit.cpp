@@ -72,7 +72,7 @@ FitResult fitCalibration(const Eigen::MatrixX3d& h_mm, const Eigen::MatrixX3d& g
   result.model = options.model;
   const Eigen::MatrixXd h = homogeneous(h_mm);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd_h(h);
-  const Eigen::VectorXd sv = svd_h.singularValues();
+  const Eigen::VectorXd& sv = svd_h.singularValues();
   result.condition_h = sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
 
   const Eigen::RowVector3d centroid = h_mm.colwise().mean();

@@ -76,6 +76,9 @@ struct WebServer::Impl {
   static void wsReady(mg_connection* conn, void* cbdata) {
     auto* self = static_cast<Impl*>(cbdata);
     const std::uint64_t id = self->next_client++;
+    // CivetWeb's one per-connection slot is a void*: the id is kept in it by
+    // value and only ever read back as an integer, never dereferenced.
+    // NOLINTNEXTLINE(performance-no-int-to-ptr)
     mg_set_user_connection_data(conn, reinterpret_cast<void*>(static_cast<std::uintptr_t>(id)));
     {
       const std::lock_guard<std::mutex> lock(self->mutex);

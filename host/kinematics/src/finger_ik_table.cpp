@@ -12,7 +12,9 @@
 namespace skillsynth::host::kinematics {
 namespace {
 
-/// nanoflann's dataset interface over the packed float xyz array.
+/// nanoflann's dataset interface over the packed float xyz array. The
+/// method names are the ones nanoflann's adaptor calls.
+// NOLINTBEGIN(readability-identifier-naming)
 struct PointCloud {
   std::vector<float> xyz;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return xyz.size() / 3; }
@@ -24,6 +26,7 @@ struct PointCloud {
     return false;
   }
 };
+// NOLINTEND(readability-identifier-naming)
 
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud>,
                                                    PointCloud, 3, std::uint32_t>;
@@ -137,15 +140,18 @@ FingerIkTable::FingerIkTable(const FingerGeometry& geometry,
 
   // The flexion plane does not depend on abduction: compute the planar reach
   // and height once per (prox, mid) and rotate them for each abduction bin.
-  std::vector<float> reach(static_cast<std::size_t>(nf * nf));
+  const auto flex_bins = static_cast<std::size_t>(nf);
+  std::vector<float> reach(flex_bins * flex_bins);
   std::vector<float> height(reach.size());
   for (int ip = 0; ip < nf; ++ip) {
     for (int im = 0; im < nf; ++im) {
       const Eigen::Vector3d q(0.0, geometry.lower_rad[1] + ip * impl_->step_rad[1],
                               geometry.lower_rad[2] + im * impl_->step_rad[2]);
       const Eigen::Vector3d tip = fingerTip(geometry, q);
-      reach[static_cast<std::size_t>(ip * nf + im)] = static_cast<float>(tip.x());
-      height[static_cast<std::size_t>(ip * nf + im)] = static_cast<float>(tip.z());
+      const std::size_t cell =
+          static_cast<std::size_t>(ip) * flex_bins + static_cast<std::size_t>(im);
+      reach[cell] = static_cast<float>(tip.x());
+      height[cell] = static_cast<float>(tip.z());
     }
   }
   auto& xyz = impl_->cloud.xyz;

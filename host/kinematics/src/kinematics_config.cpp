@@ -6,6 +6,7 @@
 
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/kinematics/ur_ik.hpp"
+#include "skillsynth/host/yaml_line.hpp"
 
 namespace skillsynth::host::kinematics {
 namespace {
@@ -15,7 +16,7 @@ class Reader {
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
-    const auto line = node.IsDefined() ? static_cast<std::size_t>(node.Mark().line + 1) : 0U;
+    const auto line = yamlLine(node);
     throw InputError(locate(file_, line, what));
   }
 
@@ -126,7 +127,7 @@ RobotKinematics loadRobotKinematics(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw InputError(locate(path, 0, "cannot read the file"));
   } catch (const YAML::Exception& e) {
-    throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
+    throw InputError(locate(path, yamlLine(e.mark), e.msg));
   }
   const Reader reader(path);
   RobotKinematics robot;
@@ -191,7 +192,7 @@ RobotKinematics loadRobotKinematics(const std::string& path) {
       reader.fail(kin, "model: expected ur, chain or gifu_hand, got '" + model + "'");
     }
   } catch (const std::invalid_argument& e) {
-    throw InputError(locate(path, static_cast<std::size_t>(kin.Mark().line + 1), e.what()));
+    throw InputError(locate(path, yamlLine(kin), e.what()));
   }
   return robot;
 }

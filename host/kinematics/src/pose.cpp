@@ -60,7 +60,8 @@ Target parseTarget(const std::string& text, const std::string& what) {
       ++used;
     }
     if (item.empty() || used != item.size() || !std::isfinite(value)) {
-      throw InputError(what + ": '" + item + "' is not a number in '" + text + "'");
+      throw InputError(
+          (what + ": '").append(item).append("' is not a number in '").append(text).append("'"));
     }
     values.push_back(value);
   }

@@ -9,8 +9,8 @@
 namespace skillsynth::host::kinematics {
 namespace {
 
-constexpr double kPositionTolerance_m = 1e-6;
-constexpr double kOrientationTolerance_rad = 1e-6;
+constexpr double kPositionToleranceM = 1e-6;
+constexpr double kOrientationToleranceRad = 1e-6;
 
 JointVector toJoint(const Eigen::VectorXd& v) {
   return JointVector(v);
@@ -38,8 +38,8 @@ RobotIk::RobotIk(const RobotKinematics& robot, const std::string& part, Use use)
   Impl& s = *impl_;
   s.robot = &robot;
   ChainIkOptions options;
-  options.position_tolerance_m = kPositionTolerance_m;
-  options.orientation_tolerance_rad = kOrientationTolerance_rad;
+  options.position_tolerance_m = kPositionToleranceM;
+  options.orientation_tolerance_rad = kOrientationToleranceRad;
   if (robot.model == KinematicsModel::kGifuHand) {
     if (part.empty()) {
       throw InputError(robot.source_file +
@@ -70,7 +70,7 @@ RobotIk::RobotIk(const RobotKinematics& robot, const std::string& part, Use use)
       s.finger = &robot.hand.finger;
       if (use == Use::kSolve) {
         FingerRefineOptions refine;
-        refine.reachable_tolerance_m = kPositionTolerance_m;
+        refine.reachable_tolerance_m = kPositionToleranceM;
         s.table = std::make_unique<FingerIkTable>(robot.hand.finger, robot.hand.table, refine);
       }
       names_ = fingerActuatorNames(part);
@@ -189,8 +189,8 @@ IkAnswer RobotIk::solveWith(const Target& target, const Eigen::VectorXd* seed,
       const Pose back = s.chain->forward(toJoint(answer.q_rad));
       answer.position_error_m = (back.translation() - target.pose.translation()).norm();
       answer.orientation_error_rad = rotationDistance(back.linear(), target.pose.linear());
-      answer.reachable = answer.position_error_m < kPositionTolerance_m &&
-                         answer.orientation_error_rad < kOrientationTolerance_rad;
+      answer.reachable = answer.position_error_m < kPositionToleranceM &&
+                         answer.orientation_error_rad < kOrientationToleranceRad;
       return answer;
     }
     // No closed-form solution inside the limits: report the numerical best effort.

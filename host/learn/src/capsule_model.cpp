@@ -8,12 +8,13 @@
 #include <limits>
 
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/yaml_line.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const YAML::Node& node, const std::string& what) {
-  const auto line = node.IsDefined() ? static_cast<std::size_t>(node.Mark().line + 1) : 0U;
+  const auto line = yamlLine(node);
   throw InputError(locate(path, line, "collision: " + what));
 }
 
@@ -42,7 +43,7 @@ CapsuleModel loadCapsuleModel(const std::string& path, int dof) {
   } catch (const YAML::BadFile&) {
     throw InputError(locate(path, 0, "cannot read the file"));
   } catch (const YAML::Exception& e) {
-    throw InputError(locate(path, static_cast<std::size_t>(e.mark.line + 1), e.msg));
+    throw InputError(locate(path, yamlLine(e.mark), e.msg));
   }
   CapsuleModel model;
   const YAML::Node collision = root["kinematics"] ? root["kinematics"]["collision"] : YAML::Node();
@@ -104,7 +105,7 @@ CapsuleModel loadCapsuleModel(const std::string& path, int dof) {
 std::vector<kinematics::Pose> chainFrames(const kinematics::DhChain& chain,
                                           const kinematics::JointVector& q) {
   std::vector<kinematics::Pose> frames;
-  frames.reserve(static_cast<std::size_t>(chain.dof() + 1));
+  frames.reserve(static_cast<std::size_t>(chain.dof()) + 1);
   frames.push_back(chain.base());
   for (int i = 0; i < chain.dof(); ++i) {
     frames.push_back(frames.back() * kinematics::DhChain::linkTransform(

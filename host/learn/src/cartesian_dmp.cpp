@@ -173,7 +173,7 @@ Eigen::Quaterniond quaternionField(const nlohmann::json& j, const char* key,
     }
     c[i] = j[key][i].get<double>();
   }
-  const Eigen::Quaterniond q(c[0], c[1], c[2], c[3]);
+  Eigen::Quaterniond q(c[0], c[1], c[2], c[3]);  // not const: returned by move
   if (std::abs(q.norm() - 1.0) > 1e-6) {
     throw InputError(locate(source, 0, std::string(key) + ": not a unit quaternion"));
   }

@@ -141,7 +141,7 @@ DmpRollout rolloutDmp(const Dmp& dmp, const DmpRolloutOptions& options) {
                                 const Eigen::VectorXd& f) -> Eigen::VectorXd {
     return (a * (b * (g - y) - tau * v) + f) / (tau * tau);
   };
-  const auto forcingAt = [&](double t) -> Eigen::VectorXd {
+  const auto forcing_at = [&](double t) -> Eigen::VectorXd {
     return dmp.weights * basis.weightedActivations(dmpPhase(t, tau, dmp.parameters.final_phase));
   };
   // Sample times 0, dt, ... while t <= run (numpy's arange(0, run + dt, dt)).
@@ -159,9 +159,9 @@ DmpRollout rolloutDmp(const Dmp& dmp, const DmpRolloutOptions& options) {
   const double dt = options.dt_s;
   for (std::size_t k = 1; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const Eigen::VectorXd f0 = forcingAt(t);
-    const Eigen::VectorXd f1 = forcingAt(t + 0.5 * dt);
-    const Eigen::VectorXd f2 = forcingAt(t + dt);
+    const Eigen::VectorXd f0 = forcing_at(t);
+    const Eigen::VectorXd f1 = forcing_at(t + 0.5 * dt);
+    const Eigen::VectorXd f2 = forcing_at(t + dt);
     const Eigen::VectorXd k0 = acceleration(y, v, f0);
     const Eigen::VectorXd c1 = v + 0.5 * dt * k0;
     const Eigen::VectorXd k1 = acceleration(y + 0.5 * dt * v, c1, f1);

@@ -10,6 +10,7 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/kinematics/chain_ik.hpp"
 #include "skillsynth/host/kinematics/ur_ik.hpp"
+#include "skillsynth/host/yaml_line.hpp"
 
 namespace skillsynth::host::learn {
 
@@ -56,22 +57,21 @@ EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
   const YAML::Node root = YAML::LoadFile(path);
   if (const YAML::Node acc = root["kinematics"]["acceleration_max_rad_s2"]) {
     if (!acc.IsSequence() || static_cast<int>(acc.size()) != chain.dof()) {
-      throw InputError(locate(path, static_cast<std::size_t>(acc.Mark().line + 1),
-                              "acceleration_max_rad_s2: expected one value per joint"));
+      throw InputError(
+          locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected one value per joint"));
     }
     target.acceleration_max_rad_s2.resize(chain.dof());
     for (int i = 0; i < chain.dof(); ++i) {
       try {
         target.acceleration_max_rad_s2[i] = acc[static_cast<std::size_t>(i)].as<double>();
       } catch (const YAML::Exception&) {
-        throw InputError(locate(path, static_cast<std::size_t>(acc.Mark().line + 1),
-                                "acceleration_max_rad_s2: expected numbers"));
+        throw InputError(locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected numbers"));
       }
     }
   }
   if (const YAML::Node emb = root["kinematics"]["embodiment"]) {
     const auto numbers = [&](const YAML::Node& n, const char* field, int count) {
-      const auto line = static_cast<std::size_t>(n.Mark().line + 1);
+      const auto line = yamlLine(n);
       if (!n.IsSequence() || static_cast<int>(n.size()) != count) {
         throw InputError(locate(path, line,
                                 std::string("embodiment: ") + field + ": expected " +
@@ -89,14 +89,14 @@ EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
       return v;
     };
     if (!emb.IsMap()) {
-      throw InputError(locate(path, static_cast<std::size_t>(emb.Mark().line + 1),
-                              "embodiment: expected a map (seed_rad, tool_rotvec_rad)"));
+      throw InputError(
+          locate(path, yamlLine(emb), "embodiment: expected a map (seed_rad, tool_rotvec_rad)"));
     }
     for (const auto& kv : emb) {
       const auto key = kv.first.as<std::string>();
       if (key != "seed_rad" && key != "tool_rotvec_rad") {
         throw InputError(
-            locate(path, static_cast<std::size_t>(kv.first.Mark().line + 1),
+            locate(path, yamlLine(kv.first),
                    "embodiment: unknown field '" + key + "' (seed_rad, tool_rotvec_rad)"));
       }
     }
@@ -105,7 +105,7 @@ EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
       for (int i = 0; i < chain.dof(); ++i) {
         if (target.seed_rad[i] < chain.lower()[i] || target.seed_rad[i] > chain.upper()[i]) {
           throw InputError(
-              locate(path, static_cast<std::size_t>(seed.Mark().line + 1),
+              locate(path, yamlLine(seed),
                      "embodiment: seed_rad: " + target.joint_names[static_cast<std::size_t>(i)] +
                          " outside its range"));
         }

@@ -34,7 +34,7 @@ std::string writeSpeedupPlotFiles(const std::vector<SpeedupPoint>& points, const
     << gnuplotQuoted(data_path)
     << " using 1:3 axes x1y2 with linespoints lw 1 dt 2 pt 5 title 'clean runs'\n"
     << "set output\n";
-  const std::string script = s.str();
+  std::string script = s.str();  // not const: returned by move
   writeGnuplotFile((dir / "plot.gp").string(), script);
   return script;
 }

@@ -10,13 +10,10 @@
 #include <sstream>
 
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/yaml_line.hpp"
 
 namespace skillsynth::host::teleop {
 namespace {
-
-std::size_t lineOf(const YAML::Node& n) {
-  return n.Mark().is_null() ? 0 : static_cast<std::size_t>(n.Mark().line + 1);
-}
 
 /// All four fingers at one (abd, prox, mid) set, the thumb at its own.
 CalibrationPosture hand(std::string name, std::string say, const double abd[4], double prox,
@@ -78,23 +75,23 @@ std::vector<CalibrationPosture> parseCalibrationPostures(const std::string& text
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(locate(name, static_cast<std::size_t>(e.mark.line + 1), e.msg));
+    throw InputError(locate(name, yamlLine(e.mark), e.msg));
   }
   if (!root.IsMap() || !root["postures"] || !root["postures"].IsSequence()) {
-    throw InputError(locate(name, root.IsDefined() ? lineOf(root) : 0,
-                            "expected 'postures:', a list of {name, say, joints}"));
+    throw InputError(
+        locate(name, yamlLine(root), "expected 'postures:', a list of {name, say, joints}"));
   }
   std::vector<CalibrationPosture> out;
   std::set<std::string> seen;
   for (const YAML::Node& p : root["postures"]) {
-    const std::size_t line = lineOf(p);
+    const std::size_t line = yamlLine(p);
     if (!p.IsMap()) {
       throw InputError(locate(name, line, "a posture must be a mapping {name, say, joints}"));
     }
     for (const auto& kv : p) {
       const auto key = kv.first.as<std::string>();
       if (key != "name" && key != "say" && key != "joints") {
-        throw InputError(locate(name, lineOf(kv.first),
+        throw InputError(locate(name, yamlLine(kv.first),
                                 "unknown key '" + key + "' (expected name, say, joints)"));
       }
     }
@@ -119,11 +116,11 @@ std::vector<CalibrationPosture> parseCalibrationPostures(const std::string& text
       try {
         v = kv.second.as<double>();
       } catch (const YAML::Exception&) {
-        throw InputError(locate(name, lineOf(kv.second),
+        throw InputError(locate(name, yamlLine(kv.second),
                                 "posture '" + c.name + "': joints." + joint + " is not a number"));
       }
       if (!std::isfinite(v)) {
-        throw InputError(locate(name, lineOf(kv.second),
+        throw InputError(locate(name, yamlLine(kv.second),
                                 "posture '" + c.name + "': joints." + joint + " is not finite"));
       }
       c.joints_rad[joint] = v;
@@ -131,7 +128,7 @@ std::vector<CalibrationPosture> parseCalibrationPostures(const std::string& text
     out.push_back(std::move(c));
   }
   if (out.empty()) {
-    throw InputError(locate(name, lineOf(root["postures"]), "no postures"));
+    throw InputError(locate(name, yamlLine(root["postures"]), "no postures"));
   }
   return out;
 }
@@ -143,7 +140,7 @@ std::vector<double> postureVector(const CalibrationPosture& posture,
   const std::string where = locate(source, posture.line, "posture '" + posture.name + "'");
   for (const auto& [joint, v] : posture.joints_rad) {
     if (std::find(names.begin(), names.end(), joint) == names.end()) {
-      throw InputError(where + ": no joint '" + joint + "' on this robot");
+      throw InputError((where + ": no joint '").append(joint).append("' on this robot"));
     }
   }
   std::vector<double> q(names.size(), 0.0);
@@ -171,8 +168,10 @@ FingertipKinematics::FingertipKinematics(const kinematics::RobotKinematics& robo
     for (const std::string& j : parts_.back()->jointNames()) {
       const auto it = std::find(joint_names.begin(), joint_names.end(), j);
       if (it == joint_names.end()) {
-        throw InputError("finger " + f + " has joint '" + j +
-                         "', which the controller does not have");
+        throw InputError(("finger " + f)
+                             .append(" has joint '")
+                             .append(j)
+                             .append("', which the controller does not have"));
       }
       idx.push_back(static_cast<std::size_t>(it - joint_names.begin()));
     }

@@ -284,7 +284,7 @@ std::string writeCsvFigureFiles(const CsvFigureData& d, const std::string& title
       << "plot 'series.dat' using 1:" << 2 + 4 * n << " with steps lw 2 lc rgb 'black' notitle\n";
   }
   s << "unset multiplot\nset output\n";
-  const std::string script = s.str();
+  std::string script = s.str();  // not const: returned by move
   writeGnuplotFile((dir / "plot.gp").string(), script);
   return script;
 }

@@ -32,19 +32,19 @@ void kicksOfJoint(Eigen::VectorXd col, Eigen::Index joint, const KickDetection& 
   const Eigen::Index n = col.size();
   const double window_threshold = d.threshold_rad / w.scale;
   const double speed_threshold = window_threshold / static_cast<double>(w.samples);
-  const auto windowChange = [&](Eigen::Index i) {
+  const auto window_change = [&](Eigen::Index i) {
     return col[i] - col[std::max<Eigen::Index>(0, i - w.samples)];
   };
   Eigen::Index i = 1;
   while (i < n) {
-    const double c = windowChange(i);
+    const double c = window_change(i);
     if (std::abs(c) <= window_threshold) {
       ++i;
       continue;
     }
     const double sign = c > 0.0 ? 1.0 : -1.0;
     Eigen::Index run_end = i;
-    while (run_end + 1 < n && sign * windowChange(run_end + 1) > window_threshold) {
+    while (run_end + 1 < n && sign * window_change(run_end + 1) > window_threshold) {
       ++run_end;
     }
     // The rise: from the first to the last sample of the run's cycles that

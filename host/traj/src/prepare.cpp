@@ -267,12 +267,12 @@ PreparedTrajectory prepareTrajectory(const Eigen::VectorXd& t_s, const Eigen::Ma
     out.loop_window_start = w;
   }
   const double s_w = out.t_s[std::min(w, count - 1)];
-  const auto inWindow = [&](const PlacedKick& pk) {
+  const auto in_window = [&](const PlacedKick& pk) {
     return options.loop && pk.start_s + pk.kick.duration_s > s_w + 1e-12;
   };
   if (options.kicks) {
     for (const PlacedKick& pk : out.kicks) {
-      if (!inWindow(pk)) {
+      if (!in_window(pk)) {
         for (Eigen::Index m = 0; m < count; ++m) {
           out.values_rad(m, pk.kick.joint) += increment(pk, m);
         }
@@ -284,7 +284,7 @@ PreparedTrajectory prepareTrajectory(const Eigen::VectorXd& t_s, const Eigen::Ma
     for (Eigen::Index j = 0; j < a.cols(); ++j) {
       double to = out.values_rad(0, j);
       for (const PlacedKick& pk : out.kicks) {
-        if (options.kicks && inWindow(pk) && pk.kick.joint == j) {
+        if (options.kicks && in_window(pk) && pk.kick.joint == j) {
           to -= pk.kick.amplitudeRad();
         }
       }
@@ -296,7 +296,7 @@ PreparedTrajectory prepareTrajectory(const Eigen::VectorXd& t_s, const Eigen::Ma
   }
   if (options.kicks) {
     for (const PlacedKick& pk : out.kicks) {
-      if (inWindow(pk)) {
+      if (in_window(pk)) {
         for (Eigen::Index m = 0; m < count; ++m) {
           out.values_rad(m, pk.kick.joint) += increment(pk, m);
         }

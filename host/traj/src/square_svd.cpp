@@ -8,6 +8,8 @@
 
 // Reference LAPACK's Fortran entry points (liblapack-dev); the trailing
 // std::size_t are the hidden character-argument lengths of gfortran's ABI.
+// The names are the library's symbols, not ours to choose.
+// NOLINTBEGIN(readability-identifier-naming)
 extern "C" {
 void dgebrd_(const int* m, const int* n, double* a, const int* lda, double* d, double* e,
              double* tauq, double* taup, double* work, const int* lwork, int* info);
@@ -21,6 +23,7 @@ void dbdsqr_(const char* uplo, const int* n, const int* ncvt, const int* nru, co
              double* d, double* e, double* vt, const int* ldvt, double* u, const int* ldu,
              double* c, const int* ldc, double* work, int* info, std::size_t uplo_len);
 }
+// NOLINTEND(readability-identifier-naming)
 
 namespace skillsynth::host::traj {
 

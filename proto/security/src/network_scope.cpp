@@ -118,7 +118,10 @@ NetworkScope ddsNetworkScopeOf(const std::string& uri) {
                               : key == "address" ? isLoopbackAddress(value)
                                                  : value != "true";
         if (!loopback) {
-          scope.why = "CYCLONEDDS_URI selects " + key + "=\"" + value + "\", not loopback";
+          scope.why = ("CYCLONEDDS_URI selects " + key)
+                          .append("=\"")
+                          .append(value)
+                          .append("\", not loopback");
           return scope;
         }
       }

@@ -196,15 +196,25 @@ std::string checkGrant(const std::string& permissions_xml, const std::string& pa
     if (dnParts(element(body, "subject_name")) != want) {
       continue;
     }
-    const std::string name = (*it)[1].str();
+    std::string name = (*it)[1].str();  // not const: returned by move
     const std::string now = utcNowIso();
     const std::string not_before = element(body, "not_before");
     const std::string not_after = element(body, "not_after");
     if (!not_before.empty() && now < not_before) {
-      fail(path, "grant " + name + " is not valid before " + not_before + " (now " + now + " UTC)");
+      fail(path, ("grant " + name)
+                     .append(" is not valid before ")
+                     .append(not_before)
+                     .append(" (now ")
+                     .append(now)
+                     .append(" UTC)"));
     }
     if (!not_after.empty() && now > not_after) {
-      fail(path, "grant " + name + " expired at " + not_after + " (now " + now + " UTC)");
+      fail(path, ("grant " + name)
+                     .append(" expired at ")
+                     .append(not_after)
+                     .append(" (now ")
+                     .append(now)
+                     .append(" UTC)"));
     }
     return name;
   }

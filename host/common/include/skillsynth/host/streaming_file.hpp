@@ -19,7 +19,7 @@ class StreamingFile {
  public:
   /// Opens `<path>.part` (truncating). `flush_bytes`: the buffer bound.
   /// Throws std::runtime_error naming the path.
-  explicit StreamingFile(std::string path, std::size_t flush_bytes = 64 * 1024);
+  explicit StreamingFile(std::string path, std::size_t flush_bytes = std::size_t{64} * 1024);
   StreamingFile(const StreamingFile&) = delete;
   StreamingFile& operator=(const StreamingFile&) = delete;
   /// Flushes what is buffered; leaves `<path>.part` if finish() was not called.

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "skillsynth/host/input_error.hpp"
+#include "skillsynth/host/physics/improved_preparation.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
@@ -174,6 +175,39 @@ TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   EXPECT_FALSE(c.dropped);
   EXPECT_EQ(r.fault, "none");
   EXPECT_GE(c.swaps, 8);  // 10 loops in 12 s, the first count 0.35 rad past the half-turn
+  EXPECT_LE(c.swaps, 10);
+  EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
+}
+
+// The placed-start curriculum's tape (config/tapes/swap_placed_fast.csv,
+// session 9), prepared as its swap-improve line says: one swap per 1.2 s
+// loop on the nominal condition from the placed start it was searched and
+// judged from, no drop.
+TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path =
+      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_placed_fast.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto prepare = physics::improvedPreparation(rec, path);
+  ASSERT_TRUE(prepare.has_value());
+  EXPECT_NEAR(prepare->speedup, 6.356, 1e-3);
+  EXPECT_NEAR(prepare->sigma2_s2, 0.0865, 1e-4);
+  EXPECT_NEAR(prepare->kernels_per_s, 8.150, 1e-3);
+  EXPECT_NEAR(prepare->loop_blend_s, 0.1289, 1e-4);
+  const physics::ActuatorTape tape = physics::prepareForBench(
+      rec, path, physics::TapeCondition{"improved", *prepare}, model.robot);
+  // 7.5 s / 6.356 = 1.18 s, played in whole 30 Hz samples: 36 of them.
+  EXPECT_NEAR(tape.periodS(), 1.2, 1e-9);
+  physics::RunOptions run;
+  run.seconds = 12.0;
+  run.start = physics::StartProtocol::kPlaced;
+  const physics::RunResult r = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  EXPECT_TRUE(r.placement.resting);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_GE(c.swaps, 8);  // 10 loops in 12 s, the first counted at 1.5 s (measured: 9)
   EXPECT_LE(c.swaps, 10);
   EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
 }

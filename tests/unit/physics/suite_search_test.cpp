@@ -30,6 +30,23 @@ namespace fs = std::filesystem;
 
 const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
 
+// A search in miniature: two candidates per generation, one short run each
+// on a suite of two, from the initial keyframes, validated every generation.
+physics::SuiteSearchOptions miniatureSearch(const physics::BenchModel& model) {
+  physics::SuiteSearchOptions o;
+  o.budget = 4;
+  o.population = 2;
+  o.per_evaluation = 2;
+  o.validate_every = 1;
+  o.run_s = 1.0;
+  o.validate_s = 1.0;
+  o.sigma0 = 0.05;
+  o.suite = physics::perturbationSuite(2);
+  physics::keyframeBounds(model.robot, o.lower, o.upper);
+  o.x0 = physics::initialKeyframes();
+  return o;
+}
+
 physics::SwapCount counted(int swaps, double turn_half_turns, int reverse = 0) {
   physics::SwapCount c;
   c.swaps = swaps;
@@ -269,17 +286,7 @@ TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {
 // on a suite of two; every point is played for real.
 TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  physics::SuiteSearchOptions o;
-  o.budget = 4;
-  o.population = 2;
-  o.per_evaluation = 2;
-  o.validate_every = 1;
-  o.run_s = 1.0;
-  o.validate_s = 1.0;
-  o.sigma0 = 0.05;
-  o.suite = physics::perturbationSuite(2);
-  physics::keyframeBounds(model.robot, o.lower, o.upper);
-  o.x0 = physics::initialKeyframes();
+  physics::SuiteSearchOptions o = miniatureSearch(model);
   physics::SuiteSearchProblem problem;
   int tapes = 0;
   problem.tape = [&](const Eigen::VectorXd& x) {
@@ -408,18 +415,9 @@ TEST(SwapSearch, CheckpointsHandOutEachNewBestValidatedTapeTheLastTheResult) {
 // on the suite too, and can be the result.
 TEST(SuiteSearch, TheBestDrawSinceTheLastValidationIsValidatedToo) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  physics::SuiteSearchOptions o;
-  o.budget = 4;
-  o.population = 2;
-  o.per_evaluation = 2;
+  physics::SuiteSearchOptions o = miniatureSearch(model);
   o.validate_every = 2;
-  o.run_s = 1.0;
-  o.validate_s = 1.0;
-  o.sigma0 = 0.05;
-  o.suite = physics::perturbationSuite(2);
   o.validate_best_draw = true;
-  physics::keyframeBounds(model.robot, o.lower, o.upper);
-  o.x0 = physics::initialKeyframes();
   physics::SuiteSearchProblem problem;
   std::vector<Eigen::VectorXd> played;
   problem.tape = [&](const Eigen::VectorXd& x) {

@@ -214,7 +214,7 @@ SuiteSearchResult searchOverSuite(const BenchModel& model, const SuiteSearchOpti
         for (const RunConditions& c : conditions) {
           const RunResult r = runBench(model, tape, c, run);
           simulated += r.simulated_s;
-          scores.push_back(problem.run_score(countRun(r), r, run.seconds));
+          scores.push_back(problem.run_score(countRun(r), r, run.seconds, tape.periodS()));
         }
         value = weightedRunMean(p.conditions, scores, options.weights);
       }

@@ -141,8 +141,23 @@ ActuatorTape improvedTape(const BenchModel& model, const Eigen::VectorXd& keyfra
   }
 }
 
-double improveRunScore(const SwapCount& count, const RunResult& run, double run_s) {
-  double f = -count.swaps_per_minute / 10.0;
+double improveSwapShortfall(const SwapCount& count, double run_s, double tape_period_s) {
+  if (run_s <= 0.0 || tape_period_s <= 0.0) {
+    return 0.0;
+  }
+  const auto shortfall = [&](int swaps, double span_s) {
+    const double needed = kImprovePaceShare * span_s / tape_period_s;
+    return std::clamp(1.0 - swaps / needed, 0.0, 1.0);
+  };
+  const auto late = std::count_if(count.events.begin(), count.events.end(),
+                                  [&](const SwapEvent& e) { return e.t_s >= 0.5 * run_s; });
+  return std::max(shortfall(count.swaps, run_s), shortfall(static_cast<int>(late), 0.5 * run_s));
+}
+
+double improveRunScore(const SwapCount& count, const RunResult& run, double run_s,
+                       double tape_period_s) {
+  double f = -count.swaps_per_minute / 10.0 +
+             kImproveStallScore * improveSwapShortfall(count, run_s, tape_period_s);
   if (count.dropped) {
     const double cut = run_s > 0.0 ? std::clamp(1.0 - count.drop_t_s / run_s, 0.0, 1.0) : 1.0;
     f = 10.0 + 5.0 * cut;  // pace before a drop is worth nothing

@@ -113,7 +113,7 @@ SwapSearchResult searchSwapTape(const BenchModel& model, const SwapSearchOptions
     return keyframeCandidateTape(model, options.wave_family ? waveKeyframes(x) : x,
                                  options.period_s, options.speedup);
   };
-  problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s) {
+  problem.run_score = [](const SwapCount& c, const RunResult& r, double run_s, double) {
     return scoreSwapRun(c, run_s).f + (r.fault != "none" || r.diverged ? 3.0 : 0.0);
   };
   // A validation that beats every earlier one (the start's first) is the

@@ -76,23 +76,109 @@ TEST(SwapSearchScore, MoreSwapsAndProgressScoreBetterAndADropWorseThanAny) {
   EXPECT_GT(physics::scoreSwapRun(early, 15.0).f, physics::scoreSwapRun(drop, 15.0).f);
 }
 
+// `swaps` swaps at first_s, first_s + period_s, ... (the detector's events),
+// swaps per minute over a run of run_s as the detector counts them.
+physics::SwapCount swapsAt(int swaps, double first_s, double period_s, double run_s) {
+  physics::SwapCount c = counted(swaps, swaps);
+  for (int i = 0; i < swaps; ++i) {
+    c.events.push_back({first_s + i * period_s, i + 1});
+  }
+  c.swaps_per_minute = 60.0 * swaps / run_s;
+  return c;
+}
+
 TEST(SwapImproveScore, PaceCountsOnlyWithoutADrop) {
   physics::RunResult ok;
   ok.fault = "none";
-  physics::SwapCount fast = counted(20, 20.0);
-  fast.swaps_per_minute = 40.0;
-  physics::SwapCount slow = counted(8, 8.0);
-  slow.swaps_per_minute = 8.0;
-  EXPECT_DOUBLE_EQ(physics::improveRunScore(fast, ok, 30.0), -4.0);
-  EXPECT_LT(physics::improveRunScore(fast, ok, 30.0), physics::improveRunScore(slow, ok, 30.0));
+  // 30 s of a 1.5 s loop: 20 loops, 10 swaps needed for the pace alone.
+  const physics::SwapCount fast = swapsAt(20, 0.75, 1.5, 30.0);
+  const physics::SwapCount slow = swapsAt(10, 1.5, 3.0, 30.0);
+  EXPECT_DOUBLE_EQ(fast.swaps_per_minute, 40.0);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(fast, ok, 30.0, 1.5), -4.0);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(slow, ok, 30.0, 1.5), -2.0);
   physics::SwapCount dropped = fast;
   dropped.dropped = true;
   dropped.drop_t_s = 29.0;
-  EXPECT_GT(physics::improveRunScore(dropped, ok, 30.0),
-            physics::improveRunScore(counted(0, 0), ok, 30.0));
+  EXPECT_GT(physics::improveRunScore(dropped, ok, 30.0, 1.5),
+            physics::improveRunScore(counted(0, 0), ok, 30.0, 1.5));
   physics::RunResult fault = ok;
   fault.fault = "tracking";
-  EXPECT_DOUBLE_EQ(physics::improveRunScore(slow, fault, 30.0), 15.0);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(slow, fault, 30.0, 1.5), 15.0);
+}
+
+// Session 9's case, stage 6.8 (a 1.10 s loop, runs of 8 s): a candidate that
+// swaps at swap_placed_fast.csv's 49 a minute in three runs and loses a ball
+// at once in the fourth must beat one that holds the balls still in all four.
+TEST(SwapImproveScore, HoldingTheBallsStillLosesToSwappingWithOneDrop) {
+  physics::RunResult ok;
+  ok.fault = "none";
+  const double run_s = 8.0;
+  const double loop_s = 7.5 / 6.8;
+  physics::SwapCount swapping = swapsAt(6, 1.2, 1.2, run_s);
+  swapping.swaps_per_minute = 49.0;
+  physics::SwapCount lost = counted(0, 0.0);
+  lost.dropped = true;
+  lost.drop_t_s = 0.0;
+  const physics::SwapCount still = counted(0, 0.0);
+  const auto mean4 = [](double a, double b, double c, double d) { return (a + b + c + d) / 4.0; };
+
+  // Without the loop's pace (a period of 0 asks for none): the defect. Still
+  // scores 0, the swapping candidate (3 x -4.9 + 15) / 4 = +0.075.
+  const double swap_old = physics::improveRunScore(swapping, ok, run_s, 0.0);
+  const double lost_old = physics::improveRunScore(lost, ok, run_s, 0.0);
+  EXPECT_DOUBLE_EQ(swap_old, -4.9);
+  EXPECT_DOUBLE_EQ(lost_old, 15.0);
+  EXPECT_NEAR(mean4(swap_old, swap_old, swap_old, lost_old), 0.075, 1e-12);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(still, ok, run_s, 0.0), 0.0);
+
+  // With it: 8 s of a 1.10 s loop need 3.6 swaps; six swaps spread over the
+  // run need nothing more, no swap scores the stall's 8.
+  const double swap_new = physics::improveRunScore(swapping, ok, run_s, loop_s);
+  const double still_new = physics::improveRunScore(still, ok, run_s, loop_s);
+  EXPECT_DOUBLE_EQ(physics::improveSwapShortfall(swapping, run_s, loop_s), 0.0);
+  EXPECT_DOUBLE_EQ(swap_new, -4.9);
+  EXPECT_DOUBLE_EQ(still_new, physics::kImproveStallScore);
+  EXPECT_LT(mean4(swap_new, swap_new, swap_new, physics::improveRunScore(lost, ok, run_s, loop_s)),
+            mean4(still_new, still_new, still_new, still_new));
+  // No drop still outweighs any pace: a ball lost in the run's last instant
+  // (10) is worse than a run that never swaps.
+  physics::SwapCount late = swapping;
+  late.dropped = true;
+  late.drop_t_s = run_s;
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(late, ok, run_s, loop_s), 10.0);
+  EXPECT_GT(physics::improveRunScore(late, ok, run_s, loop_s), still_new);
+}
+
+// The ways to game a count over the whole run: swap fast and then hold still,
+// or swap in fewer loops than the tape plays.
+TEST(SwapImproveScore, TooFewSwapsFailInProportionAndAStallLateCounts) {
+  physics::RunResult ok;
+  ok.fault = "none";
+  const double run_s = 8.0;
+  const double loop_s = 1.0;  // 8 loops: 4 swaps needed, 2 of them in the last 4 s
+  // Five swaps in the first 4 s, then none: the whole run has enough, its
+  // second half none, so it scores the full stall less its pace.
+  const physics::SwapCount stalled = swapsAt(5, 0.5, 0.8, run_s);
+  EXPECT_DOUBLE_EQ(physics::improveSwapShortfall(stalled, run_s, loop_s), 1.0);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(stalled, ok, run_s, loop_s), 8.0 - 3.75);
+  // Four swaps a loop apart from 1 s: enough in both halves, the pace alone.
+  const physics::SwapCount steady = swapsAt(4, 1.0, 2.0, run_s);
+  EXPECT_DOUBLE_EQ(physics::improveSwapShortfall(steady, run_s, loop_s), 0.0);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(steady, ok, run_s, loop_s), -3.0);
+  EXPECT_LT(physics::improveRunScore(steady, ok, run_s, loop_s),
+            physics::improveRunScore(stalled, ok, run_s, loop_s));
+  // One swap (at 5 s) where four are needed: 3/4 short over the run, 1/2 in
+  // its second half; the larger counts: 8 x 0.75 - 0.75.
+  const physics::SwapCount one = swapsAt(1, 5.0, 1.0, run_s);
+  EXPECT_DOUBLE_EQ(physics::improveSwapShortfall(one, run_s, loop_s), 0.75);
+  EXPECT_DOUBLE_EQ(physics::improveRunScore(one, ok, run_s, loop_s), 6.0 - 0.75);
+  // Every swap more scores better, from none to enough.
+  double previous = physics::improveRunScore(counted(0, 0.0), ok, run_s, loop_s);
+  for (int n = 1; n <= 8; ++n) {
+    const double f = physics::improveRunScore(swapsAt(n, 0.5, 1.0, run_s), ok, run_s, loop_s);
+    EXPECT_LT(f, previous) << n << " swaps";
+    previous = f;
+  }
 }
 
 TEST(SwapImprove, ParametersReachTheTapeAndThePrepareOptions) {
@@ -295,8 +381,11 @@ TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   };
   std::vector<std::vector<std::string>> seen;
   int runs = 0;
-  problem.run_score = [&](const physics::SwapCount& c, const physics::RunResult&, double s) {
+  std::vector<double> periods_s;
+  problem.run_score = [&](const physics::SwapCount& c, const physics::RunResult&, double s,
+                          double tape_period_s) {
     ++runs;
+    periods_s.push_back(tape_period_s);
     return physics::scoreSwapRun(c, s).f;
   };
   std::vector<int> generations;
@@ -311,6 +400,11 @@ TEST(SuiteSearch, PlaysTheStartAndTheMeanOnTheWholeSuiteAndKeepsTheBest) {
   EXPECT_EQ(generations, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(r.evaluations, 4);
   EXPECT_EQ(runs, 4 * 2);  // per candidate: nominal + one of the suite in turn
+  // Each run's score is told the loop of the tape it played (7.5 s at alpha 1).
+  ASSERT_EQ(periods_s.size(), 8U);
+  for (const double p : periods_s) {
+    EXPECT_NEAR(p, 7.5, 0.1);
+  }
   ASSERT_EQ(seen.size(), 3U);
   EXPECT_EQ(seen[1], (std::vector<std::string>{"nominal", "balls_shifted_x"}));
   EXPECT_EQ(seen[2], (std::vector<std::string>{"nominal", "balls_staggered_y"}));
@@ -424,7 +518,7 @@ TEST(SuiteSearch, TheBestDrawSinceTheLastValidationIsValidatedToo) {
     played.push_back(x);
     return physics::keyframeCandidateTape(model, x, 7.5);
   };
-  problem.run_score = [](const physics::SwapCount& c, const physics::RunResult&, double s) {
+  problem.run_score = [](const physics::SwapCount& c, const physics::RunResult&, double s, double) {
     return physics::scoreSwapRun(c, s).f;
   };
   std::vector<double> best_f;

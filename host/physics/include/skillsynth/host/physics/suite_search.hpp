@@ -78,10 +78,13 @@ struct SuiteValidation {
 };
 
 /// How a point becomes a tape (empty: a point the tape's making refuses,
-/// scored worse than any drop) and how one run scores (smaller is better).
+/// scored worse than any drop) and how one run scores (smaller is better;
+/// `tape_period_s` is one loop of the tape played, ActuatorTape::periodS).
 struct SuiteSearchProblem {
   std::function<ActuatorTape(const Eigen::VectorXd& x)> tape;
-  std::function<double(const SwapCount& count, const RunResult& run, double run_s)> run_score;
+  std::function<double(const SwapCount& count, const RunResult& run, double run_s,
+                       double tape_period_s)>
+      run_score;
 };
 
 /// Once for the start (generation 0, validated) and then once per generation.

@@ -88,10 +88,32 @@ void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
 [[nodiscard]] ActuatorTape improvedTape(const BenchModel& model, const Eigen::VectorXd& keyframes,
                                         const Eigen::VectorXd& x, double period_s);
 
-/// One run's score (smaller is better): minus swaps per minute / 10; a drop
-/// adds 10 plus 5 times the share of the run it cut short (a drop outweighs
-/// any pace), a fault or divergence 15.
-[[nodiscard]] double improveRunScore(const SwapCount& count, const RunResult& run, double run_s);
+/// A run without a drop needs this share of the swaps its tape implies (one
+/// per loop) to be scored on its pace alone: half, as a clean run needs half
+/// the nominal run's swaps (requiredSwaps).
+inline constexpr double kImprovePaceShare = 0.5;
+/// What a run that keeps its balls and never swaps scores more than one at
+/// the pace: below a drop's 10, so no drop still outweighs any pace, and far
+/// above a fast candidate that drops once in four runs (about 0).
+inline constexpr double kImproveStallScore = 8.0;
+
+/// How far a run without a drop falls short of kImprovePaceShare of the
+/// swaps one per `tape_period_s` implies in `run_s`: 0 (enough) .. 1 (none),
+/// the larger of the whole run's and its second half's, so a run that swaps
+/// fast and then holds the balls still falls short too. 0 when either time
+/// is not positive.
+[[nodiscard]] double improveSwapShortfall(const SwapCount& count, double run_s,
+                                          double tape_period_s);
+
+/// One run's score (smaller is better): minus swaps per minute / 10, plus
+/// kImproveStallScore times improveSwapShortfall (a run that swaps too
+/// little fails in part: before this, holding the balls still scored 0 and
+/// beat swapping 49 a minute in three runs with a drop in the fourth, and
+/// the search's mean drifted there); a drop scores 10 plus 5 times the share
+/// of the run it cut short (a drop outweighs any pace and any shortfall), a
+/// fault or divergence 15. `tape_period_s`: one loop of the tape played.
+[[nodiscard]] double improveRunScore(const SwapCount& count, const RunResult& run, double run_s,
+                                     double tape_period_s);
 
 struct SwapImproveOptions {
   SuiteSearchOptions search;  ///< x0 and the box filled by improveSkill when empty

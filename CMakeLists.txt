@@ -9,11 +9,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # ccache, when installed, makes repeated and parallel-worktree builds cheap; the
-# cache lives outside the tree (CCACHE_DIR, default ~/.cache/ccache).
+# cache lives outside the tree (CCACHE_DIR, default ~/.cache/ccache). The paths
+# are hashed relative to this tree (base_dir, and not the build directory
+# itself, hash_dir off): otherwise the absolute paths on every command line
+# and in the debug information make two clones of the tree miss each other's
+# objects, and CI builds a fresh clone every time. The cost: an object
+# shared from another clone names that clone's build directory as its
+# DW_AT_comp_dir.
 find_program(SKILLSYNTH_CCACHE ccache)
 if(SKILLSYNTH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_C_COMPILER_LAUNCHER ${SKILLSYNTH_CCACHE})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${SKILLSYNTH_CCACHE})
+  set(_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+              ${SKILLSYNTH_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_ccache})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_ccache})
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

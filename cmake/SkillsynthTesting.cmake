@@ -35,10 +35,11 @@ function(skillsynth_add_gtest name)
     set(ARG_TIMEOUT 120)
   endif()
   math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${SKILLSYNTH_TEST_TIMEOUT_SCALE}")
-  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/test_environment.cpp)
-  target_compile_definitions(${name} PRIVATE
-    SKILLSYNTH_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SKILLSYNTH_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  add_executable(${name} ${ARG_SOURCES})
+  # The source and build directories: skillsynth_test_environment
+  # (tests/support/test_dirs.hpp), not a definition on every source.
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} skillsynth_test_environment GTest::gtest
+                                        GTest::gmock GTest::gtest_main)
   skillsynth_target(${name})
   set_property(GLOBAL APPEND PROPERTY SKILLSYNTH_TESTS_${ARG_LABEL} ${name})
   gtest_discover_tests(${name}

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "test_dirs.hpp"
+
 namespace skillsynth::test {
 
 struct CommandResult {
@@ -31,7 +33,7 @@ class CliFixture : public ::testing::Test {
     namespace fs = std::filesystem;
     const char* bin = std::getenv("SKILLSYNTH_BINARY_DIR");
     exe_ = bin != nullptr ? (fs::path(bin) / "host" / "cli" / "skillsynth").string()
-                          : std::string(SKILLSYNTH_CLI_PATH);
+                          : std::string(skillsynth::test::hostProgram());
     ASSERT_TRUE(fs::exists(exe_)) << exe_;
     dir_ = fs::temp_directory_path() /
            (tag_ + "_" + std::to_string(::getpid()) + "_" +

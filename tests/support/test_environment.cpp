@@ -4,11 +4,13 @@
 
 #include <cstdlib>
 
+#include "test_dirs.hpp"
+
 namespace {
 
 const bool kEnvironmentSet = [] {
-  ::setenv("SKILLSYNTH_SOURCE_DIR", SKILLSYNTH_TEST_SOURCE_DIR, 0);
-  ::setenv("SKILLSYNTH_BINARY_DIR", SKILLSYNTH_TEST_BINARY_DIR, 0);
+  ::setenv("SKILLSYNTH_SOURCE_DIR", skillsynth::test::sourceDir(), 0);
+  ::setenv("SKILLSYNTH_BINARY_DIR", skillsynth::test::binaryDir(), 0);
   return true;
 }();
 

@@ -10,6 +10,3 @@ skillsynth_add_gtest(can_cli_test LABEL bench THREADS
   SOURCES cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(can_cli_test skillsynth-rt skillsynth-drive-sim)
-target_compile_definitions(can_cli_test PRIVATE
-  SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>"
-  SKILLSYNTH_DRIVE_SIM_BINARY="$<TARGET_FILE:skillsynth-drive-sim>")

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "test_dirs.hpp"
+
 namespace {
 
 struct ProcessResult {
@@ -40,8 +42,8 @@ ProcessResult run(const std::string& binary, const std::string& args) {
   return r;
 }
 
-const std::string kRt = SKILLSYNTH_RT_BINARY;
-const std::string kSim = SKILLSYNTH_DRIVE_SIM_BINARY;
+const std::string kRt = skillsynth::test::rtProgram();
+const std::string kSim = skillsynth::test::driveSimProgram();
 
 TEST(CanCli, EmulatedUr5DrivesTrackTheBuiltInSine) {
   const ProcessResult r =

@@ -5,6 +5,4 @@ skillsynth_add_gtest(physics_cli_test LABEL bench
   LIBS skillsynth_host_common nlohmann_json::nlohmann_json
   TIMEOUT 300)
 add_dependencies(physics_cli_test skillsynth skillsynth-rt)
-target_compile_definitions(physics_cli_test PRIVATE
-  SKILLSYNTH_CLI_PATH="$<TARGET_FILE:skillsynth>" SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>"
-  SKILLSYNTH_SWAP_TAPE="swap_placed.csv")
+target_compile_definitions(physics_cli_test PRIVATE SKILLSYNTH_SWAP_TAPE="swap_placed.csv")

@@ -13,6 +13,7 @@
 
 #include "../../support/cli_fixture.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ class PhysicsCli : public skillsynth::test::CliFixture {
   PhysicsCli() : CliFixture("skillsynth_physics_cli") {}
   CommandResult runRt(const std::string& args) const {
     const std::string err = path("rt.err");
-    const std::string cmd = std::string(SKILLSYNTH_RT_BINARY) + " " + args + " >'" +
+    const std::string cmd = std::string(skillsynth::test::rtProgram()) + " " + args + " >'" +
                             path("rt.out") + "' 2>'" + err + "'";
     const int raw = std::system(cmd.c_str());
     CommandResult r;
@@ -133,7 +134,8 @@ TEST_F(PhysicsCli, SwapBenchKickThresholdFindsASearchedTapesSmallKicks) {
   // 1.3 deg, no faster than the motion itself) are under the study's 4.5 deg:
   // prepare finds none, so there is nothing to ablate. At 2 deg it finds the
   // ring's and the little finger's, and nothing else.
-  const std::string tape = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  const std::string tape =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_fast.csv";
   const CommandResult at_study =
       run("swap-bench " + tape + " --speedup 2.5 --ablate-kicks --nominal --seconds 1 --json");
   ASSERT_EQ(at_study.status, 0) << at_study.err;
@@ -163,7 +165,7 @@ TEST_F(PhysicsCli, SwapBenchPlaysASwapImproveTapeWithItsOwnPrepareOptions) {
   // swap-improve played, one swap per 1.2 s loop (the unit test of the tape
   // asserts the same run through the library).
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_faster.csv";
   const std::string prepared =
       " --speedup 6.284 --sigma2 0.2397 --kernels-per-s 7.986 --loop-blend 0.2257";
   const CommandResult r =
@@ -192,7 +194,7 @@ TEST_F(PhysicsCli, SwapBenchPlaysASwapImproveTapeWithItsOwnPrepareOptions) {
 
 TEST_F(PhysicsCli, ShippedTapeIsAKeyframeTapeThatSwaps) {
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const skillsynth::host::Recording rec = skillsynth::host::readRecording(tape);
   EXPECT_EQ(rec.sampleCount(), 225U);  // 7.5 s at 30 Hz
   EXPECT_EQ(rec.jointCount(), 16U);
@@ -211,7 +213,7 @@ TEST_F(PhysicsCli, SwapBenchStartProtocolsAndTargetBFigures) {
   // The shipped tape from its first posture with the balls placed in it, and
   // the streak and window figures per run (target B), 12 s of the nominal.
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const CommandResult r =
       run("swap-bench " + tape +
           " --speedup 2.5 --nominal --seconds 12 --start-protocol placed --json");
@@ -285,7 +287,7 @@ TEST_F(PhysicsCli, SwapSearchWritesAThirtyHertzTapeThatCanBeResumed) {
 
 TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const CommandResult r = run("swap-improve " + tape + " -o " + path("improved.csv") +
                               " --budget 2 --population 2 --suite 1 --per-eval 1 --seconds 1 "
                               "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 1 "
@@ -315,7 +317,7 @@ TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
 
 TEST_F(PhysicsCli, SwapImproveRaisesTheSpeedUpInStagesWithTheKeyframesFree) {
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const CommandResult r =
       run("swap-improve " + tape + " -o " + path("staged.csv") + " --keyframes-out " +
           path("staged_keyframes.csv") +
@@ -353,7 +355,7 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
   // swap_faster.csv's line: alpha 6.284, sigma2 0.2397 s^2, 7.986 kernels/s,
   // loop blend 0.2257 s.
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_faster.csv";
   const CommandResult r =
       run("swap-bench " + tape + " --improved --ablate-kicks --nominal --seconds 2 --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -374,7 +376,8 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
   EXPECT_DOUBLE_EQ(j3.at("prepare").at("loop_blend_s").get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(j3.at("prepare").at("kernels_per_s").get<double>(), 7.986);
   // A tape without the line, named.
-  const std::string plain = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  const std::string plain =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_fast.csv";
   const CommandResult none = run("swap-bench " + plain + " --improved --nominal --seconds 1");
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("swap_fast.csv: no '# swap-improve:' line"), std::string::npos)
@@ -386,7 +389,7 @@ TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
     GTEST_SKIP() << "gnuplot not installed";
   }
   const std::string tape =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + SKILLSYNTH_SWAP_TAPE;
   const CommandResult r = run("swap-bench " + tape + " --speedup 2 --nominal --seconds 1 --plot " +
                               path("speedup.png") + " --json");
   ASSERT_EQ(r.status, 0) << r.err;

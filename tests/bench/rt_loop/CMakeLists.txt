@@ -15,7 +15,6 @@ skillsynth_add_gtest(rt_cli_test LABEL bench THREADS
   SOURCES skillsynth_rt_cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(rt_cli_test skillsynth-rt)
-target_compile_definitions(rt_cli_test PRIVATE SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>")
 
 # Hard-stop homing on the bench plant: random start offsets, missing stop,
 # jammed joint, fault during homing, enable refused while unreferenced.

@@ -13,12 +13,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "test_dirs.hpp"
+
 namespace {
 
-// The build passes the program's path (SKILLSYNTH_RT_BINARY, a generator
-// expression), so the test runs the binary of its own build tree.
+// The program of this test's own build tree (test_dirs.hpp).
 std::string binary() {
-  return SKILLSYNTH_RT_BINARY;
+  return skillsynth::test::rtProgram();
 }
 
 struct ProcessResult {

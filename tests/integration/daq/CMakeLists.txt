@@ -11,4 +11,3 @@ skillsynth_add_gtest(daq_cli_test LABEL integration THREADS
   SOURCES daq_cli_test.cpp
   LIBS)
 add_dependencies(daq_cli_test skillsynth-rt)
-target_compile_definitions(daq_cli_test PRIVATE SKILLSYNTH_RT_BINARY="$<TARGET_FILE:skillsynth-rt>")

@@ -12,6 +12,8 @@
 #include <regex>
 #include <string>
 
+#include "test_dirs.hpp"
+
 namespace {
 
 struct ProcessResult {
@@ -22,8 +24,8 @@ struct ProcessResult {
 ProcessResult run(const std::string& args) {
   const std::filesystem::path err_file = std::filesystem::temp_directory_path() /
                                          ("daq_cli_test." + std::to_string(::getpid()) + ".err");
-  const std::string cmd =
-      std::string(SKILLSYNTH_RT_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
+  const std::string cmd = std::string(skillsynth::test::rtProgram()) + " " + args +
+                          " >/dev/null 2>" + err_file.string();
   const int raw = std::system(cmd.c_str());
   ProcessResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

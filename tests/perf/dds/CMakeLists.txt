@@ -30,9 +30,8 @@ target_link_libraries(skillsynth_ablation_types PUBLIC CycloneDDS::ddsc)
 add_executable(setpoint_ablation setpoint_ablation.cpp)
 # The ingress gate is rt/comms' private part: the ablation times the real one.
 target_include_directories(setpoint_ablation PRIVATE ${PROJECT_SOURCE_DIR}/rt/comms/src)
-target_compile_definitions(setpoint_ablation PRIVATE SKILLSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(setpoint_ablation PRIVATE skillsynth_host_dds skillsynth_rt_comms
-                      skillsynth_ablation_types skillsynth_proto)
+                      skillsynth_ablation_types skillsynth_proto skillsynth_test_environment)
 skillsynth_target(setpoint_ablation)
 
 # Built, not measured in ctest: --help, and the ablation's two-process path

@@ -58,6 +58,7 @@
 #include "skillsynth/host/dds/state_stats.hpp"
 #include "skillsynth/proto/entity.hpp"
 #include "skillsynth/proto/topics.h"
+#include "test_dirs.hpp"
 
 namespace {
 
@@ -1313,7 +1314,10 @@ int main(int argc, char** argv) {
     }
   }
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
-    ::setenv("CYCLONEDDS_URI", "file://" SKILLSYNTH_SOURCE_DIR "/config/dds/loopback.xml", 1);
+    ::setenv("CYCLONEDDS_URI",
+             (std::string("file://") + skillsynth::test::sourceDir() + "/config/dds/loopback.xml")
+                 .c_str(),
+             1);
   }
   if (!domain_set) {
     o.domain = 10 + static_cast<std::uint32_t>(::getpid() % 30);

@@ -11,7 +11,5 @@ if(TARGET skillsynth-rt AND NOT CMAKE_CROSSCOMPILING)
   skillsynth_add_gtest(rt_box_command_test LABEL unit
     SOURCES box_command_test.cpp
     LIBS nlohmann_json::nlohmann_json)
-  target_compile_definitions(rt_box_command_test PRIVATE
-    SKILLSYNTH_RT_PATH="$<TARGET_FILE:skillsynth-rt>")
   add_dependencies(rt_box_command_test skillsynth-rt)
 endif()

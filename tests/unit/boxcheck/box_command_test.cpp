@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fake_box.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
@@ -20,7 +21,7 @@ struct RtRun {
 };
 
 RtRun runRt(const std::string& args) {
-  const std::string cmd = std::string("'") + SKILLSYNTH_RT_PATH + "' " + args + " 2>&1";
+  const std::string cmd = std::string("'") + skillsynth::test::rtProgram() + "' " + args + " 2>&1";
   RtRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) {

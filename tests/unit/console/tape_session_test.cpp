@@ -11,6 +11,7 @@
 
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/input_error.hpp"
+#include "test_dirs.hpp"
 
 namespace skillsynth::host::console {
 namespace {
@@ -28,7 +29,8 @@ Recording tape(double amplitude_deg) {
 }
 
 hal::RobotConfig robot() {
-  return hal::loadRobotConfig(std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml");
+  return hal::loadRobotConfig(std::string(skillsynth::test::sourceDir()) +
+                              "/config/gifu_hand.yaml");
 }
 
 TEST(TapeSession, PreparesAndSendsInTheControllersOrderHoldingTheRest) {
@@ -97,7 +99,7 @@ TEST(TapeSession, TheShippedTapePreparesAtSpeedupTwo) {
     joints.push_back(a.name);
   }
   TapeSession s(joints, r);
-  s.load(readRecording(std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_seed1.csv"),
+  s.load(readRecording(std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_seed1.csv"),
          "swap_seed1.csv");
   TapeOptions o;
   o.speedup = 2.0;

@@ -6,5 +6,4 @@ find_package(nlohmann_json CONFIG REQUIRED)
 skillsynth_add_gtest(kin_cli_tests LABEL unit
   SOURCES kin_cli_test.cpp
   LIBS skillsynth_host_kinematics nlohmann_json::nlohmann_json)
-target_compile_definitions(kin_cli_tests PRIVATE SKILLSYNTH_CLI="$<TARGET_FILE:skillsynth>")
 add_dependencies(kin_cli_tests skillsynth)

@@ -20,6 +20,7 @@
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
 #include "skillsynth/host/kinematics/pose.hpp"
 #include "skillsynth/host/kinematics/robot_ik.hpp"
+#include "test_dirs.hpp"
 
 namespace kin = skillsynth::host::kinematics;
 namespace fs = std::filesystem;
@@ -55,8 +56,8 @@ class KinCliTest : public ::testing::Test {
   CliRun run(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt";
     const fs::path err = dir_ / "stderr.txt";
-    const std::string command = "timeout 120 " + std::string(SKILLSYNTH_CLI) + " " + args + " >" +
-                                out.string() + " 2>" + err.string();
+    const std::string command = "timeout 120 " + std::string(skillsynth::test::hostProgram()) +
+                                " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     CliRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

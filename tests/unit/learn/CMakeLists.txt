@@ -8,4 +8,3 @@ skillsynth_add_gtest(test_host_learn_cli LABEL unit
   SOURCES cli_test.cpp
   LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(test_host_learn_cli skillsynth)
-target_compile_definitions(test_host_learn_cli PRIVATE SKILLSYNTH_CLI_PATH="$<TARGET_FILE:skillsynth>")

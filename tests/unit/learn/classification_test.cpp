@@ -9,12 +9,13 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/nearest_neighbour.hpp"
 #include "skillsynth/host/learn/segment_features.hpp"
+#include "test_dirs.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
 
 std::string sourceFile(const std::string& relative) {
-  return std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/" + relative;
+  return std::string(skillsynth::test::sourceDir()) + "/" + relative;
 }
 
 LabelledExample example(const std::string& label, double x, double y) {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "../../support/cli_fixture.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
@@ -29,8 +30,8 @@ class CliTest : public skillsynth::test::CliFixture {
   /// The shipped run and its manual segmentation copied into demos/ as
   /// <name>.tsv and <name>_manually_segmented.json; returns the folder.
   fs::path copyShippedRun(const std::string& name = "subject1_run1") const {
-    const std::string shipped =
-        std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/tests/data/pick_and_place_mocap/subject1_run1";
+    const std::string shipped = std::string(skillsynth::test::sourceDir()) +
+                                "/tests/data/pick_and_place_mocap/subject1_run1";
     const fs::path data = dir_ / "demos";
     fs::create_directories(data);
     fs::copy_file(shipped + ".tsv", data / (name + ".tsv"));
@@ -184,7 +185,7 @@ TEST_F(CliTest, EmbodyACsvSegmentOnUr5AndRefuseAnUnreachableOne) {
     seg += std::to_string(a) + "," + std::to_string(0.3 * a) + "," +
            std::to_string(0.1 * std::sin(M_PI * a)) + ",0\n";
   }
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string root = skillsynth::test::sourceDir();
   const auto r =
       run("embody " + write("seg.csv", seg) + " --robot " + root + "/config/ur5.yaml -o " +
           path("joints.csv") + " --json --plot " + path("embody.png"));
@@ -225,7 +226,7 @@ TEST_F(CliTest, EmbodyACsvSegmentOnUr5AndRefuseAnUnreachableOne) {
 }
 
 TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string root = skillsynth::test::sourceDir();
   const fs::path data = dir_ / "demos";
   fs::create_directories(data);
   fs::copy_file(root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv", data / "run1.tsv");
@@ -295,7 +296,7 @@ TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {
 }
 
 TEST_F(CliTest, SegmentRefusesBadInputWithExit2) {
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string root = skillsynth::test::sourceDir();
   const std::string tsv = root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv";
   EXPECT_EQ(run("segment --help").status, 0);
   const auto method = run("segment " + tsv + " --method kmeans");
@@ -322,7 +323,7 @@ TEST_F(CliTest, SegmentPlotWritesAPng) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";
   }
-  const std::string root = SKILLSYNTH_TEST_SOURCE_DIR;
+  const std::string root = skillsynth::test::sourceDir();
   const auto r = run("segment " + root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv" +
                      " -q --plot " + path("seg.png"));
   ASSERT_EQ(r.status, 0) << r.err;

@@ -14,12 +14,13 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/learn/capsule_model.hpp"
 #include "skillsynth/host/learn/hand_pose_trajectory.hpp"
+#include "test_dirs.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
 
 std::string sourceFile(const std::string& relative) {
-  return std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/" + relative;
+  return std::string(skillsynth::test::sourceDir()) + "/" + relative;
 }
 
 PoseTrajectory line(int n, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {

@@ -14,6 +14,7 @@
 #include "skillsynth/host/learn/manual_segmentation.hpp"
 #include "skillsynth/host/learn/marker_frame.hpp"
 #include "skillsynth/host/mocap_tsv.hpp"
+#include "test_dirs.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
@@ -21,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string sourceFile(const std::string& relative) {
-  return std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/" + relative;
+  return std::string(skillsynth::test::sourceDir()) + "/" + relative;
 }
 
 class TsvFile : public ::testing::Test {

@@ -19,12 +19,13 @@
 #include "skillsynth/host/learn/vmci.hpp"
 #include "skillsynth/host/learn/vmci_preprocessing.hpp"
 #include "skillsynth/host/mocap_tsv.hpp"
+#include "test_dirs.hpp"
 
 namespace skillsynth::host::learn {
 namespace {
 
 std::string sourceFile(const std::string& relative) {
-  return std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/" + relative;
+  return std::string(skillsynth::test::sourceDir()) + "/" + relative;
 }
 
 std::vector<double> linspace(double a, double b, int n) {

@@ -15,13 +15,14 @@
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/traj/prepare_recording.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace host = skillsynth::host;
 namespace physics = skillsynth::host::physics;
 
-const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+const std::string kRobot = std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand.yaml";
 
 // Through the CSV text, as a user's file goes.
 host::Recording throughCsv(const host::Recording& rec) {
@@ -66,7 +67,7 @@ TEST(ImprovedPreparation, RoundTripsToTheLastBit) {
 }
 
 TEST(ImprovedPreparation, ReadsTheShippedFastTape) {
-  const host::Recording tape = host::readRecording(std::string(SKILLSYNTH_TEST_SOURCE_DIR) +
+  const host::Recording tape = host::readRecording(std::string(skillsynth::test::sourceDir()) +
                                                    "/config/tapes/swap_faster.csv");
   const auto got = physics::improvedPreparation(tape, "swap_faster.csv");
   ASSERT_TRUE(got.has_value());

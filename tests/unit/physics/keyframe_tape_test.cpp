@@ -12,12 +12,13 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/wave_gait.hpp"
 #include "skillsynth/host/traj/kicks.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
 
-const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+const std::string kRobot = std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand.yaml";
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 TEST(KeyframeTape, ThirtyHertzLoopWithEveryActuator) {

@@ -16,13 +16,14 @@
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
 #include "skillsynth/host/physics/hand_mjcf.hpp"
 #include "skillsynth/host/physics/physics_config.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace hal = skillsynth::hal;
 namespace mujoco = skillsynth::hal::mujoco;
 
-const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+const std::string kRobot = std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand.yaml";
 
 class MujocoHardwareTest : public ::testing::Test {
  protected:

@@ -19,13 +19,14 @@
 #include "skillsynth/host/physics/hand_mjcf.hpp"
 #include "skillsynth/host/physics/physics_config.hpp"
 #include "skillsynth/host/physics/swap_detector.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
 namespace mujoco = skillsynth::hal::mujoco;
 
-const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+const std::string kRobot = std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand.yaml";
 
 std::string generated(const std::string& balls = {}) {
   const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
@@ -37,7 +38,7 @@ std::string generated(const std::string& balls = {}) {
 TEST(PhysicsModel, CommittedModelIsTheGeneratorsOutput) {
   // config/gifu_hand_mujoco.xml (what skillsynth-rt --hal mujoco loads) must
   // not drift from the description it is generated from.
-  std::ifstream in(std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand_mujoco.xml");
+  std::ifstream in(std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand_mujoco.xml");
   std::stringstream s;
   s << in.rdbuf();
   // The generator names its source file in the header comment; compare the rest.

@@ -18,13 +18,14 @@
 #include "skillsynth/host/physics/swap_detector.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
 namespace mujoco = skillsynth::hal::mujoco;
 
-const std::string kSource = SKILLSYNTH_TEST_SOURCE_DIR;
+const std::string kSource = skillsynth::test::sourceDir();
 const std::string kRobot = kSource + "/config/gifu_hand.yaml";
 // The tape the start protocol was made for: its first posture curls index
 // and middle over the palm's far end.

@@ -22,13 +22,14 @@
 #include "skillsynth/host/physics/swap_search.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/kicks.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
 namespace fs = std::filesystem;
 
-const std::string kRobot = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/gifu_hand.yaml";
+const std::string kRobot = std::string(skillsynth::test::sourceDir()) + "/config/gifu_hand.yaml";
 
 // A search in miniature: two candidates per generation, one short run each
 // on a suite of two, from the initial keyframes, validated every generation.
@@ -259,7 +260,7 @@ TEST(SwapImprove, FreeKeyframesAndTheLoopBlendReachTheTape) {
 TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   const std::string path =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_faster.csv";
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_faster.csv";
   const Eigen::VectorXd keyframes =
       physics::keyframeParams(skillsynth::host::readRecording(path), path);
   Eigen::VectorXd x = physics::improveStart(keyframes, 6.284);
@@ -289,7 +290,7 @@ TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
 TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   const std::string path =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_placed_fast.csv";
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_fast.csv";
   const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
   const auto prepare = physics::improvedPreparation(rec, path);
   ASSERT_TRUE(prepare.has_value());
@@ -320,7 +321,7 @@ TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
 TEST(SwapImprove, ABudgetOfZeroPlaysTheHeldOutSuiteOnce) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
   const std::string path =
-      std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_placed.csv";
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed.csv";
   const Eigen::VectorXd keyframes =
       physics::keyframeParams(skillsynth::host::readRecording(path), path);
   physics::SwapImproveOptions o;
@@ -463,7 +464,8 @@ TEST(SuiteSearch, AWeightNamesAConditionOfTheSuiteAndIsPositive) {
 // earlier one, the last the result; the provenance repeats the weights.
 TEST(SwapSearch, CheckpointsHandOutEachNewBestValidatedTapeTheLastTheResult) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string from = std::string(SKILLSYNTH_TEST_SOURCE_DIR) + "/config/tapes/swap_fast.csv";
+  const std::string from =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_fast.csv";
   physics::SwapSearchOptions o;
   o.x0 = physics::keyframeParams(skillsynth::host::readRecording(from), from);
   o.speedup = 2.5;

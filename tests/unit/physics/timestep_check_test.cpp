@@ -14,12 +14,13 @@
 #include "skillsynth/host/physics/swap_detector.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
 
-const std::string kSource = SKILLSYNTH_TEST_SOURCE_DIR;
+const std::string kSource = skillsynth::test::sourceDir();
 const std::string kRobot = kSource + "/config/gifu_hand.yaml";
 const std::string kTape = kSource + "/config/tapes/" SKILLSYNTH_SWAP_TAPE;
 // The placed start is checked on the tape searched for alpha 2.5 (at that

@@ -11,4 +11,3 @@ skillsynth_add_gtest(rt_receive_threads_test LABEL unit THREADS
   SOURCES receive_threads_test.cpp
   LIBS skillsynth_rt_comms skillsynth_proto)
 target_include_directories(rt_receive_threads_test PRIVATE ${_comms_dir}/src)
-target_compile_definitions(rt_receive_threads_test PRIVATE SKILLSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

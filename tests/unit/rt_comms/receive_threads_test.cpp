@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "test_dirs.hpp"
+
 namespace {
 
 namespace comms = skillsynth::rt::comms;
@@ -54,7 +56,8 @@ TEST(ReceiveThreads, WithoutAParticipantThereIsNoneToRaise) {
 }
 
 TEST(ReceiveThreads, RaisesCyclonesReceiveThreadsAndNoOther) {
-  const std::string uri = "file://" SKILLSYNTH_SOURCE_DIR "/config/dds/loopback.xml";
+  const std::string uri =
+      std::string("file://") + skillsynth::test::sourceDir() + "/config/dds/loopback.xml";
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   const dds_entity_t pp = dds_create_participant(kDomain, nullptr, nullptr);
   ASSERT_GT(pp, 0) << dds_strretcode(pp);

@@ -8,5 +8,3 @@ skillsynth_add_gtest(test_host_traj_cli LABEL unit
   SOURCES cli_test.cpp
   LIBS skillsynth_host_common nlohmann_json::nlohmann_json)
 add_dependencies(test_host_traj_cli skillsynth)
-# The program's path, in case the environment from ctest lacks SKILLSYNTH_BINARY_DIR.
-target_compile_definitions(test_host_traj_cli PRIVATE SKILLSYNTH_CLI_PATH="$<TARGET_FILE:skillsynth>")

@@ -54,6 +54,7 @@ struct SwapImproveCliOptions {
   int stage_slack = 1;
   int stage_retries = 1;
   std::string keyframes_out;
+  bool validate_best_draw = false;
   bool json = false;
 };
 
@@ -128,6 +129,7 @@ int run(const SwapImproveCliOptions& o) {
   options.search.run_s = o.seconds;
   options.search.validate_s = o.validate_seconds;
   options.search.validate_seeds = o.validate_seeds;
+  options.search.validate_best_draw = o.validate_best_draw;
   const physics::SwapImproveResult r = physics::improveSkill(
       model, keyframes, options,
       [](const physics::SuiteSearchProgress& p) {
@@ -144,6 +146,12 @@ int run(const SwapImproveCliOptions& o) {
         if (p.validated) {
           std::fprintf(stderr, "; validated %d/%d clean, %.1f swaps/min", p.validation.clean_runs,
                        p.validation.runs, p.validation.swaps_per_minute);
+        }
+        if (p.draw_validated) {
+          std::fprintf(stderr,
+                       "; best draw (f %.2f, alpha %.2f) validated %d/%d clean, %.1f swaps/min",
+                       p.draw_f, physics::decodeImprove(p.draw).alpha, p.draw_validation.clean_runs,
+                       p.draw_validation.runs, p.draw_validation.swaps_per_minute);
         }
         std::fprintf(stderr, "; best %d/%d clean, %.1f swaps/min; %.0f s wall, %.0f s simulated\n",
                      p.best.clean_runs, p.best.runs, p.best.swaps_per_minute, p.wall_s,
@@ -198,6 +206,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"loop_blend_s", r.best.loop_blend_s},
                                 {"start_protocol", o.start_protocol},
                                 {"free_keyframes", o.free_keyframes},
+                                {"validate_best_draw", o.validate_best_draw},
                                 {"kicks", kicks},
                                 {"stages", stages},
                                 {"training_start", validationJson(r.start_training)},
@@ -319,6 +328,9 @@ const CommandRegistration kRegistration{
       sub.add_option("--keyframes-out", o->keyframes_out,
                      "also write the improved keyframe tape before prepare (its parameters in it; "
                      "after every kept stage too)");
+      sub.add_flag("--validate-best-draw", o->validate_best_draw,
+                   "at each validation also play the best draw since the last one (lowest f); "
+                   "either validated point can be a stage's result");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

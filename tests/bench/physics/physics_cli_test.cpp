@@ -291,10 +291,14 @@ TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
   const CommandResult r = run("swap-improve " + tape + " -o " + path("improved.csv") +
                               " --budget 2 --population 2 --suite 1 --per-eval 1 --seconds 1 "
                               "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 1 "
-                              "--alpha 2 --json");
+                              "--alpha 2 --validate-best-draw --json");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;  // 1: a drop on the held-out suite
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("evaluations").get<long>(), 2);
+  EXPECT_TRUE(j.at("validate_best_draw").get<bool>());
+  // The one generation is the last, so its mean and its best draw are validated.
+  EXPECT_NE(r.err.find("; best draw (f "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(") validated "), std::string::npos) << r.err;
   EXPECT_GE(j.at("alpha").get<double>(), 1.0);
   EXPECT_NEAR(j.at("tape_period_s").get<double>(), 7.5 / j.at("alpha").get<double>(), 1e-9);
   EXPECT_EQ(j.at("holdout").at("runs").get<int>(), 2);  // nominal + the other suite's one

@@ -248,7 +248,8 @@ void addCaptureOptions(CLI::App& sub, CaptureOptions& o) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--timeout", o.timeout_s,
-                 "seconds a posture may take to be held still before the session fails")
+                 "seconds a posture may take to be held still, from its first marker frame, "
+                 "before the session fails")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub.add_option("--settle", o.settle_s,
@@ -378,6 +379,10 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
     } phase = o.auto_start ? Phase::kSettle : Phase::kWaitEnter;
     tp::StillnessDetector still(fingers.size(), o.still);
     std::int64_t hold_start_ns = 0;
+    // The hold's clock runs from its first frame: an operator cannot hold a
+    // posture still for a camera whose stream has not reached us yet (a
+    // stream that starts late, or stops, is reported as such below).
+    std::int64_t hold_first_frame_ns = 0;
     std::int64_t last_progress_ns = 0;
     bool left_previous = captured.empty();
     const std::int64_t posture_start_ns = dds::monotonicNs();
@@ -410,6 +415,7 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
         if (r > 0) {
           phase = Phase::kHold;
           hold_start_ns = now;
+          hold_first_frame_ns = 0;
           still.reset();
         }
       } else if (phase == Phase::kSettle) {
@@ -418,11 +424,15 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
         if (now >= ready) {
           phase = Phase::kHold;
           hold_start_ns = now;
+          hold_first_frame_ns = 0;
           still.reset();
         }
       }
-      if (phase == Phase::kHold &&
-          now - hold_start_ns > static_cast<std::int64_t>(o.timeout_s * 1e9)) {
+      const std::int64_t hold_clock_ns =
+          hold_first_frame_ns != 0 ? hold_first_frame_ns : hold_start_ns;
+      // Before the first packet of the session, --wait is the limit.
+      if (phase == Phase::kHold && last_frame &&
+          now - hold_clock_ns > static_cast<std::int64_t>(o.timeout_s * 1e9)) {
         std::ostringstream why;
         why.precision(3);
         why << "posture " << k + 1 << " '" << posture.name << "': ";
@@ -480,6 +490,9 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
       if (phase != Phase::kHold) {
         continue;
       }
+      if (hold_first_frame_ns == 0) {
+        hold_first_frame_ns = received_ns;
+      }
       still.add(tips.tips_mm);
       if (!left_previous && still.frames() > 0) {
         // The hold must be this posture's, not the last one's still held.
@@ -496,7 +509,7 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
         c.g_mm = g;
         c.frames = still.frames();
         c.spread_mm = still.spreadMm();
-        const double held_s = static_cast<double>(received_ns - hold_start_ns) * 1e-9;
+        const double held_s = static_cast<double>(received_ns - hold_first_frame_ns) * 1e-9;
         std::fprintf(stderr, "%s  captured '%s': %zu frames, spread %.2f mm, after %.1f s\n",
                      tty ? "\r\033[K" : "", posture.name.c_str(), c.frames, c.spread_mm, held_s);
         posture_report.push_back({{"name", c.name},

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "dds_fixture.hpp"
 #include "process_log.hpp"
@@ -233,6 +234,30 @@ TEST_F(CaptureFixture, AHandThatNeverHoldsStillTimesOutNamingThePosture) {
       << log;
   EXPECT_EQ(lastJson(path("capture"))["result"], "failed");
   EXPECT_FALSE(std::filesystem::exists(calib));
+}
+
+// The hold's --timeout runs from the hold's first marker frame: a stream that
+// starts after the timeout (within --wait) still gives the operator the
+// whole hold. Before, the clock ran from the posture's start and the session
+// failed at once ("no marker packets"); under load a slow start of the
+// stream cost the wander test above its stillness window.
+TEST_F(CaptureFixture, AStreamThatStartsLateStillGetsTheWholeHold) {
+  ASSERT_NO_FATAL_FAILURE(withoutController());
+  auto capture =
+      startCapture("capture", {"--listen", "127.0.0.1:22381", "--no-robot", "--settle", "0",
+                               "--timeout", "1", "--wait", "20", "-o", path("calib") + ".yaml"});
+  ASSERT_FALSE(HasFailure());
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  auto op = start("operator",
+                  {"mocap-operator", "--to", "127.0.0.1:22381", "--no-robot", "--duration", "30"});
+  const int rc = finish(*capture, "capture");
+  op->signal(SIGTERM);
+  const std::string log = slurp(path("capture"));
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_NE(log.find("captured 'flat'"), std::string::npos) << log;
+  // The operator's hand never moves on: the second posture is where it fails.
+  EXPECT_NE(log.find("posture 2 "), std::string::npos) << log;
+  EXPECT_EQ(log.find("no marker packets"), std::string::npos) << log;
 }
 
 TEST_F(CaptureFixture, AFingertipThatStaysOccludedTimesOutNamingIt) {

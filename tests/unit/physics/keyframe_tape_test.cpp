@@ -88,6 +88,32 @@ TEST(KeyframeTape, ParametersTravelInTheTapeAndBack) {
   EXPECT_THROW((void)physics::keyframeParams(plain, "plain.csv"), skillsynth::host::InputError);
 }
 
+// The target-A tape (session 10) is swap_placed.csv's parameters with two
+// changed by hand, and its samples are what those parameters make, so
+// `swap-search --from` it starts from exactly the tape the bench judged.
+TEST(KeyframeTape, TheTargetATapeIsSwapPlacedWithTwoParametersChanged) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  const std::string dir = std::string(skillsynth::test::sourceDir()) + "/config/tapes/";
+  const auto placed = skillsynth::host::readRecording(dir + "swap_placed.csv");
+  const auto a = skillsynth::host::readRecording(dir + "swap_placed_a.csv");
+  const Eigen::VectorXd xp = physics::keyframeParams(placed, "swap_placed.csv");
+  const Eigen::VectorXd xa = physics::keyframeParams(a, "swap_placed_a.csv");
+  ASSERT_EQ(xa.size(), physics::KeyframeLayout::dimension());
+  Eigen::VectorXd d = xa - xp;
+  const int index_prox_0 = physics::KeyframeLayout::angle(0, 1);
+  const int ring_abd_3 = physics::KeyframeLayout::angle(3, 6);
+  EXPECT_NEAR(d[index_prox_0], -0.12, 1e-12);
+  EXPECT_NEAR(d[ring_abd_3], -0.06, 1e-12);
+  d[index_prox_0] = 0.0;
+  d[ring_abd_3] = 0.0;
+  EXPECT_EQ(d.cwiseAbs().maxCoeff(), 0.0);
+  const auto made = skillsynth::host::valuesRad(physics::keyframeTape(xa, 7.5, robot, "test"));
+  const auto shipped = skillsynth::host::valuesRad(a);
+  ASSERT_EQ(made.rows(), shipped.rows());
+  ASSERT_EQ(made.cols(), shipped.cols());
+  EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 }  // namespace
 
 // The wave family: ten parameters become a keyframe point whose groups move

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "skillsynth/hal/mujoco/mujoco_hardware.hpp"
 #include "skillsynth/hal/mujoco/mujoco_scene.hpp"
@@ -240,6 +241,38 @@ TEST(StartProtocol, PlacedStyrofoamIsStillInTheHandWhenTheTapeStarts) {
   EXPECT_FALSE(c.dropped);
   EXPECT_LT(r.start_speed_mps[0], 0.005);
   EXPECT_LT(r.start_speed_mps[1], 0.005);
+}
+
+// Target A (docs/physics.md, session 10): swap_placed.csv drops the large
+// metal pair in its first cycle in every seed (seed 1: below at 3.35 s);
+// swap_placed_a.csv, the same parameters with the index curled 6.9 deg less
+// at keyframe 0 and the ring's abduction 3.4 deg smaller at keyframe 3,
+// keeps them and swaps once per 3 s period.
+TEST(StartProtocol, TargetATapeKeepsTheLargeMetalPairSwapPlacedDrops) {
+  const physics::BenchModel& model = fixture().model;
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
+    return p.name == "ball_large_metal";
+  });
+  ASSERT_NE(large, suite.end());
+  const physics::RunConditions conditions = physics::seededConditions(*large, 1);
+  physics::RunOptions options;
+  options.seconds = 12.0;
+  ASSERT_EQ(options.start, physics::StartProtocol::kPlaced);
+  const auto play = [&](const std::string& name) {
+    const std::string path = kSource + "/config/tapes/" + name;
+    const physics::ActuatorTape tape = physics::prepareForBench(
+        skillsynth::host::readRecording(path), path, physics::preparedCondition(2.5), model.robot);
+    return physics::countSwaps(physics::runBench(model, tape, conditions, options).trace, 0.0);
+  };
+  const physics::SwapCount before = play("swap_placed.csv");
+  EXPECT_TRUE(before.dropped);
+  EXPECT_NEAR(before.drop_t_s, 3.35, 0.15);
+  EXPECT_EQ(before.swaps, 0);
+  const physics::SwapCount after = play("swap_placed_a.csv");
+  EXPECT_FALSE(after.dropped);
+  EXPECT_GE(after.swaps, 3);  // the first counted at about 4.1 s
+  EXPECT_NEAR(after.mean_period_s, 3.0, 0.1);
 }
 
 }  // namespace

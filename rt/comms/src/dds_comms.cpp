@@ -209,10 +209,13 @@ struct DdsComms::Impl {
   /// only for the old one, and deleting the old one then lost samples until
   /// the writer matched the new one. The writer's side is not visible here
   /// (Cyclone 0.10.2 has no API for it), hence the allowance. Meanwhile both
-  /// readers store each sample and the gate takes one copy. Left: Cyclone
-  /// may drop the one sample that arrives just after the old reader's
-  /// deletion, sent while the writer still served the old reader (4 of 40
-  /// runs under stress-ng --cpu 2), before the topic filter.
+  /// readers store each sample and the gate takes one copy. The deletion
+  /// loses nothing only because the governance does not protect the setpoint
+  /// payload on its own (toolchain/security/make-pki): Cyclone decrypts a
+  /// protected payload through the writer's first matched reader, the old
+  /// one, and drops a sample arriving between its removal from the entity
+  /// index and its unmatching on the garbage collector's thread
+  /// (docs/security.md, Flood).
   void followOwner(std::int64_t now_ns) noexcept;
   void run() noexcept;
   void runSetpointThread() noexcept;

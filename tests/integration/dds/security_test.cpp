@@ -263,15 +263,13 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
   // Runs of setpoints sent but never in force (from the stream's start,
   // length): superseded, or lost before the controller's filter. The move of
   // the setpoint reader to the owner's partition, right after the first
-  // accepted sample, loses none while both readers exist: the old one stays
-  // until the new one delivers the stream and the writer has had time to
-  // match it (it lost 1-9 in 10 of 40 runs under stress-ng --cpu 2 when it
-  // went as soon as the new reader matched on the reader's side). What is
-  // left is Cyclone's: the one sample that arrives just after the old
-  // reader's deletion may be dropped before the filter (4 of 40 runs under
-  // stress-ng --cpu 2, one sample each, about a second into the stream). So
-  // every sequence from the first one in force on was received but for at
-  // most that one.
+  // accepted sample, loses none: the old reader stays until the new one
+  // delivers the stream and the writer has had time to match it, and with
+  // the setpoint submessage encrypted rather than the payload (make-pki's
+  // governance) Cyclone no longer drops the sample that arrives while the
+  // old reader is being deleted (one in 7 of 40 runs under stress-ng
+  // --cpu 2 with the payload encrypted, none in 40 now; docs/security.md,
+  // Flood). So every sequence from the first one in force on was received.
   ASSERT_FALSE(seen.empty());
   std::uint64_t from_first_seen = 0;
   std::ostringstream unseen_runs;
@@ -295,7 +293,7 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
       unseen_runs << " " << run_start - sent_.begin()->first << "+" << run_length << "(end)";
     }
   }
-  EXPECT_GE(received + 1, from_first_seen)
+  EXPECT_GE(received, from_first_seen)
       << from_first_seen - received << " setpoints lost (not received) from the first in force, "
       << sent - from_first_seen << " before it; unseen runs (from, length):" << unseen_runs.str();
   // The state stream is best-effort: with no state sample lost, each setpoint

@@ -1,5 +1,6 @@
 #include "skillsynth/proto/security_files.hpp"
 
+#include <fnmatch.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -17,6 +18,8 @@
 #include <regex>
 #include <sstream>
 #include <vector>
+
+#include "skillsynth/proto/topics.h"
 
 namespace skillsynth::proto {
 namespace {
@@ -281,11 +284,34 @@ SecurityFiles checkSecurityDir(const std::string& dir_arg) {
     }
   }
   const X509Ptr permissions_ca = readCertificate(f.permissions_ca);
-  (void)verifySmime(f.governance, permissions_ca.get(), f.permissions_ca);
+  f.setpoint_payload_protected = governanceProtectsPayload(
+      verifySmime(f.governance, permissions_ca.get(), f.permissions_ca), SKILLSYNTH_TOPIC_SETPOINT);
   const std::string permissions =
       verifySmime(f.permissions, permissions_ca.get(), f.permissions_ca);
   f.grant = checkGrant(permissions, f.permissions, f.subject);
   return f;
+}
+
+bool governanceProtectsPayload(const std::string& governance_xml, const std::string& topic) {
+  const std::regex domain_rule(R"(<domain_rule>([\s\S]*?)</domain_rule>)");
+  const std::regex topic_rule(R"(<topic_rule>([\s\S]*?)</topic_rule>)");
+  for (auto d = std::sregex_iterator(governance_xml.begin(), governance_xml.end(), domain_rule);
+       d != std::sregex_iterator(); ++d) {
+    const std::string rules = (*d)[1].str();
+    for (auto t = std::sregex_iterator(rules.begin(), rules.end(), topic_rule);
+         t != std::sregex_iterator(); ++t) {
+      const std::string rule = (*t)[1].str();
+      if (fnmatch(element(rule, "topic_expression").c_str(), topic.c_str(), 0) != 0) {
+        continue;
+      }
+      const std::string kind = element(rule, "data_protection_kind");
+      if (!kind.empty() && kind != "NONE") {
+        return true;
+      }
+      break;  // the first matching rule applies
+    }
+  }
+  return false;
 }
 
 }  // namespace skillsynth::proto

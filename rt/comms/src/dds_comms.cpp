@@ -353,6 +353,15 @@ void DdsComms::Impl::createEntities() {
       setpoint_reader = Entity(r, "dds_create_reader(setpoint)");
       reader_partition = proto::kSetpointPartitionAny;
       narrowing = true;
+      if (participant->files().setpoint_payload_protected) {
+        std::fprintf(stderr,
+                     "skillsynth-rt: warning: %s protects the setpoint payload on its own "
+                     "(data_protection_kind): Cyclone DDS 0.10.2 may then drop a setpoint each "
+                     "time the setpoint reader follows a new owner; make the governance again "
+                     "with toolchain/security/make-pki, for every participant "
+                     "(docs/security.md, Flood)\n",
+                     participant->files().governance.c_str());
+      }
     } else {
       std::fprintf(stderr,
                    "skillsynth-rt: warning: %s: the controller's grant names no setpoint "

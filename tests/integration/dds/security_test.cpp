@@ -311,6 +311,11 @@ TEST_F(SecurityTest, OperatorEnablesAndPlaysWithTracking) {
             << "; tracking RMS " << stats.trackingRmsRad() << " rad, max " << stats.trackingMaxRad()
             << " rad\n";
 
+  // make-pki's governance leaves the setpoint payload to the submessage's
+  // encryption, so the controller does not warn of the hand-over's loss.
+  EXPECT_EQ(slurp(logPath("rt")).find("protects the setpoint payload"), std::string::npos)
+      << slurp(logPath("rt"));
+
   // A watch-only host sees the status; a host without certificate does not.
   ASSERT_EQ(cli("monitor_status", {"status", "--json", "--security", pki_.pki + "/monitor"}), 0)
       << slurp(logPath("monitor_status"));

@@ -11,3 +11,9 @@ skillsynth_add_gtest(rt_receive_threads_test LABEL unit THREADS
   SOURCES receive_threads_test.cpp
   LIBS skillsynth_rt_comms skillsynth_proto)
 target_include_directories(rt_receive_threads_test PRIVATE ${_comms_dir}/src)
+
+# Which governance protects the setpoint payload on its own (the controller
+# warns: Cyclone 0.10.2 may drop a setpoint at the reader hand-over).
+skillsynth_add_gtest(proto_governance_test LABEL unit
+  SOURCES governance_test.cpp
+  LIBS skillsynth_proto_security)

@@ -30,6 +30,11 @@ struct SecurityFiles {
   std::string subject;         ///< the certificate's subject, RFC 2253 ("CN=operator,O=...,C=NL")
   std::string grant;           ///< the name of the permissions grant for that subject
   std::string not_after;       ///< the certificate's expiry (openssl's text form)
+  /// The governance protects the setpoint payload on its own (a make-pki
+  /// governance of before 2026-12-25): Cyclone 0.10.2 may then drop a
+  /// setpoint when the controller replaces its setpoint reader
+  /// (docs/security.md, Flood).
+  bool setpoint_payload_protected = false;
 };
 
 /// The profile's file name inside a security folder.
@@ -45,5 +50,11 @@ inline constexpr const char* kSecurityDirVariable = "SKILLSYNTH_SECURITY_DIR";
 /// a grant for the certificate's subject whose validity covers now. Throws
 /// SecurityConfigError naming the file and the problem.
 SecurityFiles checkSecurityDir(const std::string& dir);
+
+/// True when, in some domain rule of `governance_xml` (the signed content),
+/// the first topic rule whose topic_expression matches `topic` (fnmatch, as
+/// the access control plugin matches it) has a data_protection_kind other
+/// than NONE.
+bool governanceProtectsPayload(const std::string& governance_xml, const std::string& topic);
 
 }  // namespace skillsynth::proto

@@ -316,6 +316,37 @@ TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
 }
 
+// Session 10's curriculum from swap_placed_fast.csv: one swap per 1.03 s loop
+// from the placed start.
+TEST(SwapImprove, TheSecondPlacedCurriculumsTapeSwapsOncePerLoopAtAlpha7) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_faster.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto prepare = physics::improvedPreparation(rec, path);
+  ASSERT_TRUE(prepare.has_value());
+  EXPECT_NEAR(prepare->speedup, 7.262, 1e-3);
+  EXPECT_NEAR(prepare->sigma2_s2, 0.1054, 1e-4);
+  EXPECT_NEAR(prepare->kernels_per_s, 8.157, 1e-3);
+  EXPECT_NEAR(prepare->loop_blend_s, 0.0994, 1e-4);
+  const physics::ActuatorTape tape = physics::prepareForBench(
+      rec, path, physics::TapeCondition{"improved", *prepare}, model.robot);
+  // 7.5 s / 7.262 = 1.033 s, played in whole 30 Hz samples: 31 of them.
+  EXPECT_NEAR(tape.periodS(), 31.0 / 30.0, 1e-9);
+  physics::RunOptions run;
+  run.seconds = 12.0;
+  run.start = physics::StartProtocol::kPlaced;
+  const physics::RunResult r = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  EXPECT_TRUE(r.placement.resting);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_GE(c.swaps, 10);  // 11.6 loops in 12 s, the first counted at 1.3 s (measured: 11)
+  EXPECT_LE(c.swaps, 12);
+  EXPECT_NEAR(c.mean_period_s, 31.0 / 30.0, 0.05);
+}
+
 // The judgement of a tape alone (budget 0): the start is the result, so the
 // held-out suite is played once and both figures are those runs.
 TEST(SwapImprove, ABudgetOfZeroPlaysTheHeldOutSuiteOnce) {

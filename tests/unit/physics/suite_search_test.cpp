@@ -283,68 +283,75 @@ TEST(SwapImprove, TheCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
   EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
 }
 
-// The placed-start curriculum's tape (config/tapes/swap_placed_fast.csv,
-// session 9), prepared as its swap-improve line says: one swap per 1.2 s
-// loop on the nominal condition from the placed start it was searched and
-// judged from, no drop.
-TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
-  const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string path =
-      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_fast.csv";
+/// A shipped improved tape prepared as its `# swap-improve:` line says, and
+/// its nominal run of 12 s from the placed start it was searched from.
+struct ImprovedNominalRun {
+  skillsynth::host::traj::PrepareOptions prepare;
+  physics::ActuatorTape tape;
+  physics::RunResult run;
+  physics::SwapCount count;
+};
+
+ImprovedNominalRun playImprovedNominal(const physics::BenchModel& model, const std::string& file) {
+  const std::string path = std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + file;
   const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  ImprovedNominalRun out;
   const auto prepare = physics::improvedPreparation(rec, path);
-  ASSERT_TRUE(prepare.has_value());
-  EXPECT_NEAR(prepare->speedup, 6.356, 1e-3);
-  EXPECT_NEAR(prepare->sigma2_s2, 0.0865, 1e-4);
-  EXPECT_NEAR(prepare->kernels_per_s, 8.150, 1e-3);
-  EXPECT_NEAR(prepare->loop_blend_s, 0.1289, 1e-4);
-  const physics::ActuatorTape tape = physics::prepareForBench(
-      rec, path, physics::TapeCondition{"improved", *prepare}, model.robot);
-  // 7.5 s / 6.356 = 1.18 s, played in whole 30 Hz samples: 36 of them.
-  EXPECT_NEAR(tape.periodS(), 1.2, 1e-9);
+  if (!prepare) {
+    ADD_FAILURE() << path << " has no swap-improve line";
+    return out;
+  }
+  out.prepare = *prepare;
+  out.tape = physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *prepare},
+                                      model.robot);
   physics::RunOptions run;
   run.seconds = 12.0;
   run.start = physics::StartProtocol::kPlaced;
-  const physics::RunResult r = physics::runBench(
-      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
-  EXPECT_TRUE(r.placement.resting);
-  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
-  EXPECT_FALSE(c.dropped);
-  EXPECT_EQ(r.fault, "none");
-  EXPECT_GE(c.swaps, 8);  // 10 loops in 12 s, the first counted at 1.5 s (measured: 9)
-  EXPECT_LE(c.swaps, 10);
-  EXPECT_NEAR(c.mean_period_s, 1.2, 0.1);
+  out.run = physics::runBench(model, out.tape,
+                              physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  out.count = physics::countSwaps(out.run.trace, 0.0);
+  return out;
+}
+
+// The placed-start curriculum's tape (config/tapes/swap_placed_fast.csv,
+// session 9): one swap per 1.2 s loop on the nominal condition from the
+// placed start it was searched and judged from, no drop.
+TEST(SwapImprove, ThePlacedCurriculumsTapeSwapsOncePerLoopAtAlpha6) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const ImprovedNominalRun p = playImprovedNominal(model, "swap_placed_fast.csv");
+  ASSERT_FALSE(HasFailure());
+  EXPECT_NEAR(p.prepare.speedup, 6.356, 1e-3);
+  EXPECT_NEAR(p.prepare.sigma2_s2, 0.0865, 1e-4);
+  EXPECT_NEAR(p.prepare.kernels_per_s, 8.150, 1e-3);
+  EXPECT_NEAR(p.prepare.loop_blend_s, 0.1289, 1e-4);
+  // 7.5 s / 6.356 = 1.18 s, played in whole 30 Hz samples: 36 of them.
+  EXPECT_NEAR(p.tape.periodS(), 1.2, 1e-9);
+  EXPECT_TRUE(p.run.placement.resting);
+  EXPECT_FALSE(p.count.dropped);
+  EXPECT_EQ(p.run.fault, "none");
+  EXPECT_GE(p.count.swaps, 8);  // 10 loops in 12 s, the first counted at 1.5 s (measured: 9)
+  EXPECT_LE(p.count.swaps, 10);
+  EXPECT_NEAR(p.count.mean_period_s, 1.2, 0.1);
 }
 
 // Session 10's curriculum from swap_placed_fast.csv: one swap per 1.03 s loop
 // from the placed start.
 TEST(SwapImprove, TheSecondPlacedCurriculumsTapeSwapsOncePerLoopAtAlpha7) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string path =
-      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_faster.csv";
-  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
-  const auto prepare = physics::improvedPreparation(rec, path);
-  ASSERT_TRUE(prepare.has_value());
-  EXPECT_NEAR(prepare->speedup, 7.262, 1e-3);
-  EXPECT_NEAR(prepare->sigma2_s2, 0.1054, 1e-4);
-  EXPECT_NEAR(prepare->kernels_per_s, 8.157, 1e-3);
-  EXPECT_NEAR(prepare->loop_blend_s, 0.0994, 1e-4);
-  const physics::ActuatorTape tape = physics::prepareForBench(
-      rec, path, physics::TapeCondition{"improved", *prepare}, model.robot);
+  const ImprovedNominalRun p = playImprovedNominal(model, "swap_placed_faster.csv");
+  ASSERT_FALSE(HasFailure());
+  EXPECT_NEAR(p.prepare.speedup, 7.262, 1e-3);
+  EXPECT_NEAR(p.prepare.sigma2_s2, 0.1054, 1e-4);
+  EXPECT_NEAR(p.prepare.kernels_per_s, 8.157, 1e-3);
+  EXPECT_NEAR(p.prepare.loop_blend_s, 0.0994, 1e-4);
   // 7.5 s / 7.262 = 1.033 s, played in whole 30 Hz samples: 31 of them.
-  EXPECT_NEAR(tape.periodS(), 31.0 / 30.0, 1e-9);
-  physics::RunOptions run;
-  run.seconds = 12.0;
-  run.start = physics::StartProtocol::kPlaced;
-  const physics::RunResult r = physics::runBench(
-      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
-  EXPECT_TRUE(r.placement.resting);
-  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
-  EXPECT_FALSE(c.dropped);
-  EXPECT_EQ(r.fault, "none");
-  EXPECT_GE(c.swaps, 10);  // 11.6 loops in 12 s, the first counted at 1.3 s (measured: 11)
-  EXPECT_LE(c.swaps, 12);
-  EXPECT_NEAR(c.mean_period_s, 31.0 / 30.0, 0.05);
+  EXPECT_NEAR(p.tape.periodS(), 31.0 / 30.0, 1e-9);
+  EXPECT_TRUE(p.run.placement.resting);
+  EXPECT_FALSE(p.count.dropped);
+  EXPECT_EQ(p.run.fault, "none");
+  EXPECT_GE(p.count.swaps, 10);  // 11.6 loops in 12 s, the first counted at 1.3 s (measured: 11)
+  EXPECT_LE(p.count.swaps, 12);
+  EXPECT_NEAR(p.count.mean_period_s, 31.0 / 30.0, 0.05);
 }
 
 // The judgement of a tape alone (budget 0): the start is the result, so the

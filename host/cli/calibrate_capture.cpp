@@ -436,7 +436,7 @@ int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
         std::ostringstream why;
         why.precision(3);
         why << "posture " << k + 1 << " '" << posture.name << "': ";
-        if (!last_frame || now - last_packet_ns > 1'000'000'000) {
+        if (now - last_packet_ns > 1'000'000'000) {  // a stream that stopped
           why << "no marker packets for " << static_cast<double>(now - last_packet_ns) * 1e-9
               << " s";
         } else if (still.frames() < o.still.window_frames) {

@@ -1,6 +1,9 @@
 # skillsynth_rt_comms: the non-RT DDS comms thread of skillsynth-rt.
 add_library(skillsynth_rt_comms STATIC
   src/dds_comms.cpp
+  src/dds_comms_commands.cpp
+  src/dds_comms_setpoints.cpp
+  src/dds_comms_status.cpp
   src/ingress_gate.cpp
   src/receive_threads.cpp
   src/wire.cpp

@@ -205,29 +205,26 @@ class Console {
     }
     latest_status_ = status;
     names_ = dds::jointNamesOf(*status);
-    std::vector<double> lo(names_.size(), -M_PI);
-    std::vector<double> hi(names_.size(), M_PI);
-    try {
-      const hal::RobotConfig cfg = hal::loadRobotConfig(o_.description);
-      for (std::size_t j = 0; j < names_.size(); ++j) {
-        for (const auto& a : cfg.actuators) {
-          if (a.name == names_[j]) {
-            lo[j] = a.limits.position_min_rad;
-            hi[j] = a.limits.position_max_rad;
-          }
-        }
-      }
-    } catch (const std::exception& e) {
-      std::cerr << "skillsynth console: " << e.what() << "; sliders span +-pi\n";
-    }
-    min_ = lo;
-    max_ = hi;
+    // Without the description the sliders span +-pi and tapes are checked
+    // by the controller alone.
     std::optional<hal::RobotConfig> robot;
     try {
       robot = hal::loadRobotConfig(o_.description);
-    } catch (const std::exception&) {
-      // said above; tapes are then checked by the controller alone
+    } catch (const std::exception& e) {
+      std::cerr << "skillsynth console: " << e.what() << "; sliders span +-pi\n";
     }
+    std::vector<double> lo(names_.size(), -M_PI);
+    std::vector<double> hi(names_.size(), M_PI);
+    for (std::size_t j = 0; robot && j < names_.size(); ++j) {
+      for (const auto& a : robot->actuators) {
+        if (a.name == names_[j]) {
+          lo[j] = a.limits.position_min_rad;
+          hi[j] = a.limits.position_max_rad;
+        }
+      }
+    }
+    min_ = lo;
+    max_ = hi;
     tape_ = std::make_unique<hc::TapeSession>(names_, robot);
     slider_ = std::make_unique<hc::SliderStream>(lo, hi, o_.slider_rate_rad_s);
     return true;

@@ -45,77 +45,200 @@ void printSteps(const RtSetupReport& report) {
   }
 }
 
-}  // namespace
+/// A refusal before anything is opened: said as "skillsynth-rt: <what>",
+/// exit kExitBadInput.
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
-int runController(const RtArguments& args) {
+/// What the run reads before it opens anything, each section only for the
+/// backend that needs it, the command line's overrides applied.
+struct RunInputs {
   hal::RobotConfig config;
+  daq::DaqConfig daq;
+  hal::StoredOffsets offsets;
+  can::CanConfig can;
+};
+
+RunInputs loadInputs(const RtArguments& args) {
+  RunInputs in;
   try {
-    config = hal::loadRobotConfig(args.robot);
-  } catch (const hal::ConfigError& e) {
-    std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
-    return kExitBadInput;
-  }
-  daq::DaqConfig daq_config;
-  if (args.hal == "daq") {
-    try {
-      daq_config = daq::loadDaqConfig(config);
-    } catch (const hal::ConfigError& e) {
-      std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
-      return kExitBadInput;
+    in.config = hal::loadRobotConfig(args.robot);
+    if (args.hal == "daq") {
+      in.daq = daq::loadDaqConfig(in.config);
     }
+  } catch (const hal::ConfigError& e) {
+    throw BadInput(e.what());
   }
-  hal::StoredOffsets stored_offsets;
   if (!args.offsets_path.empty()) {
     try {
-      stored_offsets = hal::loadStoredOffsets(args.offsets_path, config);
+      in.offsets = hal::loadStoredOffsets(args.offsets_path, in.config);
     } catch (const hal::ConfigError& e) {
-      std::fprintf(stderr, "skillsynth-rt: --offsets: %s\n", e.what());
-      return kExitBadInput;
+      throw BadInput(std::string("--offsets: ") + e.what());
     }
   }
-  can::CanConfig can_config;
   if (args.hal == "can") {
     try {
-      can_config = can::loadCanConfig(args.robot, config);
+      in.can = can::loadCanConfig(args.robot, in.config);
     } catch (const hal::ConfigError& e) {
-      std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
-      return kExitBadInput;
+      throw BadInput(e.what());
     }
   }
   if (args.priority >= 0) {
-    config.rt_priority = args.priority;
+    in.config.rt_priority = args.priority;
   }
   if (args.cpu >= -1) {
-    config.cpu = args.cpu;
+    in.config.cpu = args.cpu;
   }
   // The loop must preempt every other thread of the process, wherever they run
   // (with cpu: -1 they share its CPUs).
-  if (args.receive_priority > 0 && args.receive_priority >= config.rt_priority) {
-    std::fprintf(stderr,
-                 "skillsynth-rt: --dds-receive-priority %d: must be below the loop's SCHED_FIFO "
-                 "priority %d (rt_priority, --priority)\n",
-                 args.receive_priority, config.rt_priority);
-    return kExitBadInput;
+  if (args.receive_priority > 0 && args.receive_priority >= in.config.rt_priority) {
+    throw BadInput("--dds-receive-priority " + std::to_string(args.receive_priority) +
+                   ": must be below the loop's SCHED_FIFO priority " +
+                   std::to_string(in.config.rt_priority) + " (rt_priority, --priority)");
   }
+  return in;
+}
 
+ReferenceOptions referenceOptions(const RtArguments& args) {
   // --source reference enables the robot by itself: on the bench mock (and
   // the simulated CAN buses) by default, on real hardware only when the
   // operator says so.
   const bool auto_enable =
       args.hal == "mock" || args.hal == "mujoco" || args.can_sim || args.auto_enable;
   if (args.source == "reference" && !auto_enable) {
+    throw BadInput("--source reference on --hal " + args.hal +
+                   " enables the robot by itself: pass --auto-enable to allow it");
+  }
+  ReferenceOptions ref;
+  ref.auto_enable = auto_enable;
+  ref.kind = args.reference == "sine" ? ReferenceKind::kSine : ReferenceKind::kStep;
+  ref.step_rad = args.step_rad;
+  ref.amplitude_rad = args.sine_amplitude_rad;
+  ref.frequency_hz = args.sine_hz;
+  return ref;
+}
+
+/// Security before anything is opened: a controller with bad security files
+/// never starts, and one without any says so whenever it is reachable.
+void checkDdsSecurity(const RtArguments& args) {
+  if (!args.security_dir.empty()) {
+    try {
+      const proto::SecurityFiles f = proto::checkSecurityDir(args.security_dir);
+      std::fprintf(stderr, "skillsynth-rt: DDS Security on: %s (grant %s, certificate until %s)\n",
+                   f.subject.c_str(), f.grant.c_str(), f.not_after.c_str());
+    } catch (const proto::SecurityConfigError& e) {
+      throw BadInput(std::string("--security: ") + e.what());
+    }
+    return;
+  }
+  const proto::NetworkScope scope = proto::ddsNetworkScope();
+  if (!scope.loopback_only && !args.allow_insecure) {
+    throw BadInput("not starting without DDS Security beyond loopback (" + scope.why +
+                   "): any host on the network could command the robot; pass --security DIR "
+                   "(toolchain/security/make-pki), or --allow-insecure to run plain anyway");
+  }
+  if (!scope.loopback_only) {
     std::fprintf(stderr,
-                 "skillsynth-rt: --source reference on --hal %s enables the robot by itself: "
-                 "pass --auto-enable to allow it\n",
-                 args.hal.c_str());
+                 "skillsynth-rt: WARNING: DDS without security beyond loopback (%s, "
+                 "--allow-insecure): any host on the network can command the robot\n",
+                 scope.why.c_str());
+  }
+}
+
+DdsCommsOptions commsOptions(const RtArguments& args, const hal::RobotConfig& config) {
+  DdsCommsOptions o;
+  o.domain_id = args.domain;
+  o.state_decimation = args.state_decimation;
+  o.status_rate_hz = args.status_rate_hz;
+  o.security_dir = args.security_dir;
+  o.setpoint_take = args.setpoint_take == "comms"    ? SetpointTake::kCommsThread
+                    : args.setpoint_take == "thread" ? SetpointTake::kThread
+                                                     : SetpointTake::kListener;
+  o.setpoint_priority =
+      args.setpoint_priority >= 0 ? args.setpoint_priority : std::max(1, config.rt_priority - 10);
+  o.receive_priority = args.receive_priority;
+  return o;
+}
+
+ExecutiveOptions executiveOptions(const RtArguments& args, const hal::RobotConfig& config) {
+  ExecutiveOptions o;
+  o.mode = args.free_run ? ClockMode::kFreeRun : ClockMode::kRealTime;
+  o.period_ns = config.period_ns;
+  // The mock plant (and the MuJoCo scene) advances exactly one period per
+  // write, whatever the wall clock did: the controller must see the same
+  // grid, or wake-up jitter on a loaded machine differentiates into false
+  // velocity-limit faults. The CAN drives sample on SYNC, which goes out on
+  // the same grid. The DAQ boards are read when the loop wakes, and stamp the
+  // frame themselves.
+  o.control_time = args.hal == "daq" ? ControlTime::kWake : ControlTime::kDeadline;
+  o.status_every_cycles = args.status_every;
+  o.rt.priority = config.rt_priority;
+  o.rt.cpu = config.cpu;
+  o.rt.other_threads_off_rt_cpu = !args.share_rt_cpu;
+  o.rt.hold_cpu_dma_latency = !args.no_cpu_dma_latency;
+  if (args.no_memory_lock) {
+    o.rt.lock_memory = false;
+    o.rt.stack_prefault_bytes = 0;
+  }
+  if (args.free_run) {
+    const auto duration_ns = static_cast<std::int64_t>(args.duration_s * 1e9);
+    o.max_cycles =
+        static_cast<std::uint64_t>((duration_ns + config.period_ns - 1) / config.period_ns);
+  }
+  return o;
+}
+
+/// False (said, and the run ends with kExitFailed) when a step was refused
+/// and --allow-non-rt was not given.
+bool acceptSetup(const RtSetupReport& report, bool allow_non_rt) {
+  if (report.allOk()) {
+    return true;
+  }
+  printSteps(report);
+  if (!allow_non_rt) {
+    std::fprintf(stderr,
+                 "skillsynth-rt: not running without real-time guarantees "
+                 "(pass --allow-non-rt for bench work)\n");
+    return false;
+  }
+  return true;
+}
+
+void reportReceiveThreads(const DdsComms& comms, int priority) {
+  // Said once, on stderr: the run's log shows what the setpoint path ran with.
+  if (comms.receiveThreadsError().empty() && comms.receiveThreadsRaised() > 0) {
+    std::fprintf(stderr, "skillsynth-rt: %d DDS receive thread(s) at SCHED_FIFO %d\n",
+                 comms.receiveThreadsRaised(), priority);
+  } else {
+    std::fprintf(stderr,
+                 "skillsynth-rt: warning: DDS receive threads left SCHED_OTHER (%d raised)%s%s\n",
+                 comms.receiveThreadsRaised(), comms.receiveThreadsError().empty() ? "" : ": ",
+                 comms.receiveThreadsError().c_str());
+  }
+}
+
+}  // namespace
+
+int runController(const RtArguments& args) {
+  const bool use_dds = args.source == "dds";
+  RunInputs in;
+  ReferenceOptions ref_options;
+  try {
+    in = loadInputs(args);
+    ref_options = referenceOptions(args);
+    if (use_dds && args.free_run) {
+      throw BadInput("--free-run needs --source reference");
+    }
+    if (use_dds) {
+      checkDdsSecurity(args);
+    }
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "skillsynth-rt: %s\n", e.what());
     return kExitBadInput;
   }
-  ReferenceOptions ref_options;
-  ref_options.auto_enable = auto_enable;
-  ref_options.kind = args.reference == "sine" ? ReferenceKind::kSine : ReferenceKind::kStep;
-  ref_options.step_rad = args.step_rad;
-  ref_options.amplitude_rad = args.sine_amplitude_rad;
-  ref_options.frequency_hz = args.sine_hz;
+  const hal::RobotConfig& config = in.config;
   ControllerOptions controller_options;
   controller_options.interpolation =
       args.interpolation == "linear" ? InterpolationMode::kLinear : InterpolationMode::kHold;
@@ -126,58 +249,13 @@ int runController(const RtArguments& args) {
   auto channels = std::make_unique<ControllerChannels>();
   std::unique_ptr<ReferenceSource> reference;
   std::unique_ptr<DdsComms> comms;
-  const bool use_dds = args.source == "dds";
-  if (use_dds && args.free_run) {
-    std::fprintf(stderr, "skillsynth-rt: --free-run needs --source reference\n");
-    return kExitBadInput;
-  }
-  // Security before anything is opened: a controller with bad security files
-  // never starts, and one without any says so whenever it is reachable.
-  if (use_dds && !args.security_dir.empty()) {
-    try {
-      const proto::SecurityFiles f = proto::checkSecurityDir(args.security_dir);
-      std::fprintf(stderr, "skillsynth-rt: DDS Security on: %s (grant %s, certificate until %s)\n",
-                   f.subject.c_str(), f.grant.c_str(), f.not_after.c_str());
-    } catch (const proto::SecurityConfigError& e) {
-      std::fprintf(stderr, "skillsynth-rt: --security: %s\n", e.what());
-      return kExitBadInput;
-    }
-  } else if (use_dds) {
-    const proto::NetworkScope scope = proto::ddsNetworkScope();
-    if (!scope.loopback_only && !args.allow_insecure) {
-      std::fprintf(stderr,
-                   "skillsynth-rt: not starting without DDS Security beyond loopback (%s): any "
-                   "host on the network could command the robot; pass --security DIR "
-                   "(toolchain/security/make-pki), or --allow-insecure to run plain anyway\n",
-                   scope.why.c_str());
-      return kExitBadInput;
-    }
-    if (!scope.loopback_only) {
-      std::fprintf(stderr,
-                   "skillsynth-rt: WARNING: DDS without security beyond loopback (%s, "
-                   "--allow-insecure): any host on the network can command the robot\n",
-                   scope.why.c_str());
-    }
-  }
   try {
-    backend = std::make_unique<HalBackend>(args, config, daq_config, can_config);
+    backend = std::make_unique<HalBackend>(args, config, in.daq, in.can);
     controller = std::make_unique<Controller>(config, controller_options);
-    controller->setStoredOffsets(stored_offsets);
+    controller->setStoredOffsets(in.offsets);
     reference = std::make_unique<ReferenceSource>(config, ref_options, *channels);
     if (use_dds) {
-      DdsCommsOptions comms_options;
-      comms_options.domain_id = args.domain;
-      comms_options.state_decimation = args.state_decimation;
-      comms_options.status_rate_hz = args.status_rate_hz;
-      comms_options.security_dir = args.security_dir;
-      comms_options.setpoint_take = args.setpoint_take == "comms"    ? SetpointTake::kCommsThread
-                                    : args.setpoint_take == "thread" ? SetpointTake::kThread
-                                                                     : SetpointTake::kListener;
-      comms_options.setpoint_priority = args.setpoint_priority >= 0
-                                            ? args.setpoint_priority
-                                            : std::max(1, config.rt_priority - 10);
-      comms_options.receive_priority = args.receive_priority;
-      comms = std::make_unique<DdsComms>(*channels, config, comms_options);
+      comms = std::make_unique<DdsComms>(*channels, config, commsOptions(args, config));
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "skillsynth-rt: %s: %s\n", args.robot.c_str(), e.what());
@@ -188,30 +266,7 @@ int runController(const RtArguments& args) {
     return kExitFailed;
   }
   hal::HardwareInterface& hardware = backend->hardware();
-
-  ExecutiveOptions exec_options;
-  exec_options.mode = args.free_run ? ClockMode::kFreeRun : ClockMode::kRealTime;
-  exec_options.period_ns = config.period_ns;
-  // The mock plant (and the MuJoCo scene) advances exactly one period per write, whatever the wall
-  // clock did: the controller must see the same grid, or wake-up jitter on a
-  // loaded machine differentiates into false velocity-limit faults. The CAN
-  // drives sample on SYNC, which goes out on the same grid. The DAQ boards
-  // are read when the loop wakes, and stamp the frame themselves.
-  exec_options.control_time = args.hal == "daq" ? ControlTime::kWake : ControlTime::kDeadline;
-  exec_options.status_every_cycles = args.status_every;
-  exec_options.rt.priority = config.rt_priority;
-  exec_options.rt.cpu = config.cpu;
-  exec_options.rt.other_threads_off_rt_cpu = !args.share_rt_cpu;
-  exec_options.rt.hold_cpu_dma_latency = !args.no_cpu_dma_latency;
-  if (args.no_memory_lock) {
-    exec_options.rt.lock_memory = false;
-    exec_options.rt.stack_prefault_bytes = 0;
-  }
-  const auto duration_ns = static_cast<std::int64_t>(args.duration_s * 1e9);
-  if (args.free_run) {
-    exec_options.max_cycles =
-        static_cast<std::uint64_t>((duration_ns + config.period_ns - 1) / config.period_ns);
-  }
+  const ExecutiveOptions exec_options = executiveOptions(args, config);
   auto executive =
       std::make_unique<CyclicExecutive>(*controller, hardware, *channels, exec_options);
   if (args.free_run) {
@@ -225,14 +280,8 @@ int runController(const RtArguments& args) {
   // thread's mask, which this takes the RT CPU out of.
   CpuDmaLatencyHold dma_hold;
   RtSetupReport setup = setUpProcess(exec_options.rt, dma_hold);
-  if (!setup.allOk()) {
-    printSteps(setup);
-    if (!args.allow_non_rt) {
-      std::fprintf(stderr,
-                   "skillsynth-rt: not running without real-time guarantees "
-                   "(pass --allow-non-rt for bench work)\n");
-      return kExitFailed;
-    }
+  if (!acceptSetup(setup, args.allow_non_rt)) {
+    return kExitFailed;
   }
 
   try {
@@ -248,14 +297,8 @@ int runController(const RtArguments& args) {
   for (const RtStepResult& s : thread_setup.steps) {
     setup.steps.push_back(s);
   }
-  if (!thread_setup.allOk()) {
-    printSteps(thread_setup);
-    if (!args.allow_non_rt) {
-      std::fprintf(stderr,
-                   "skillsynth-rt: not running without real-time guarantees "
-                   "(pass --allow-non-rt for bench work)\n");
-      return kExitFailed;
-    }
+  if (!acceptSetup(thread_setup, args.allow_non_rt)) {
+    return kExitFailed;
   }
   if (!setup.allOk()) {
     std::fprintf(stderr,
@@ -266,17 +309,7 @@ int runController(const RtArguments& args) {
     if (use_dds) {
       comms->start();  // non-RT thread; throws naming the DDS call that failed
       if (args.receive_priority > 0) {
-        // Said once, on stderr: the run's log shows what the setpoint path ran with.
-        if (comms->receiveThreadsError().empty() && comms->receiveThreadsRaised() > 0) {
-          std::fprintf(stderr, "skillsynth-rt: %d DDS receive thread(s) at SCHED_FIFO %d\n",
-                       comms->receiveThreadsRaised(), args.receive_priority);
-        } else {
-          std::fprintf(
-              stderr,
-              "skillsynth-rt: warning: DDS receive threads left SCHED_OTHER (%d raised)%s%s\n",
-              comms->receiveThreadsRaised(), comms->receiveThreadsError().empty() ? "" : ": ",
-              comms->receiveThreadsError().c_str());
-        }
+        reportReceiveThreads(*comms, args.receive_priority);
       }
     } else if (!args.free_run) {
       reference->start();
@@ -295,13 +328,14 @@ int runController(const RtArguments& args) {
     return kExitFailed;
   }
 
-  const auto t_end = std::chrono::steady_clock::now() + std::chrono::nanoseconds(duration_ns);
+  const auto t_end = std::chrono::steady_clock::now() +
+                     std::chrono::nanoseconds(static_cast<std::int64_t>(args.duration_s * 1e9));
+  const bool until_signal = use_dds && !args.duration_given;
   int stop_signal = 0;
   while (stop_signal == 0) {
     if (executive->waitForEnd(std::chrono::milliseconds(1))) {
       break;
     }
-    const bool until_signal = use_dds && !args.duration_given;
     if (!args.free_run && !until_signal && std::chrono::steady_clock::now() >= t_end) {
       break;
     }

@@ -1,7 +1,7 @@
 # `skillsynth`: every *_command.cpp in this folder registers one subcommand
 # (see command_registry.hpp), so subcommands land without editing a list.
 file(GLOB SKILLSYNTH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
-add_executable(skillsynth main.cpp command_registry.cpp marker_options.cpp domain_options.cpp calibrate_capture.cpp ${SKILLSYNTH_COMMAND_SOURCES})
+add_executable(skillsynth main.cpp command_registry.cpp marker_options.cpp domain_options.cpp calibrate_capture.cpp calibrate_robot_stream.cpp ${SKILLSYNTH_COMMAND_SOURCES})
 target_include_directories(skillsynth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skillsynth PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The host libraries the commands use; an area that has not landed yet is skipped.

@@ -15,9 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,16 +24,15 @@
 #include <string>
 #include <vector>
 
+#include "calibrate_robot_stream.hpp"
 #include "calibration_fit_json.hpp"
 #include "command_registry.hpp"
 #include "domain_options.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/robot_config_loader.hpp"
 #include "skillsynth/host/calib/calibration_file.hpp"
-#include "skillsynth/host/dds/controller_client.hpp"
+#include "skillsynth/host/dds/domain.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
-#include "skillsynth/host/dds/status_text.hpp"
-#include "skillsynth/host/dds/stream_watch.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
 #include "skillsynth/host/teleop/calibration_postures.hpp"
@@ -57,148 +54,6 @@ std::string fmt(double v) {
   s << v;
   return s.str();
 }
-
-constexpr std::int64_t kSetpointPeriodNs = 20'000'000;  // 50 Hz: the 0.2 s watchdog sees 10
-
-/// The robot side of the session: a setpoint stream to the controller.
-class RobotStream {
- public:
-  RobotStream(const CaptureOptions& o, const std::vector<std::string>& names)
-      : o_(o),
-        domain_(o.domain, o.security),
-        writer_(domain_),
-        status_reader_(domain_),
-        state_reader_(domain_) {
-    const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(o.wait_s));
-    const auto status = dds::waitForStatus(status_reader_, o.robot, wait);
-    if (!status) {
-      throw Failure("no controller status on domain " + std::to_string(o.domain) + " within " +
-                    fmt(o.wait_s) + " s (--no-robot: calibrate without commanding the robot)");
-    }
-    if (status->safety_state == skillsynth_proto_SAFETY_STATE_FAULT ||
-        status->safety_state == skillsynth_proto_SAFETY_STATE_ESTOP) {
-      throw Failure(std::string("the controller is in ") + dds::stateName(status->safety_state) +
-                    " (reset it first)");
-    }
-    if (dds::jointNamesOf(*status) != names) {
-      throw Failure("the controller's joints are not " + o.description + "'s actuators");
-    }
-    std::optional<dds::State> now;
-    const std::int64_t until = dds::monotonicNs() + wait.count();
-    while (!now && dds::monotonicNs() < until) {
-      (void)state_reader_.wait(std::chrono::milliseconds(50));
-      now = state_reader_.takeLatest();
-    }
-    if (!now || now->joint_count != names.size()) {
-      throw Failure("no joint state from the controller");
-    }
-    commanded_.assign(now->position_rad, now->position_rad + names.size());
-    (void)writer_.waitForReaders(1, std::chrono::seconds(2));
-    if (o.enable) {
-      const dds::CommandResult r = dds::sendCommand(
-          domain_, o.robot, skillsynth_proto_COMMAND_ENABLE, std::chrono::seconds(5));
-      if (!r.accepted) {
-        throw Failure("enable " +
-                      (r.acknowledged ? "refused: " + r.reason : std::string("not acknowledged")));
-      }
-    }
-    const auto after = dds::waitForStatus(status_reader_, o.robot, std::chrono::milliseconds(500));
-    watch_.emplace(after ? *after : *status);
-    if (watch_->latest().safety_state != skillsynth_proto_SAFETY_STATE_ENABLED) {
-      std::cerr << "skillsynth calibrate: warning: the controller is "
-                << dds::stateName(watch_->latest().safety_state)
-                << ": the robot will not show the postures (--enable sends enable)\n";
-    }
-    std::memcpy(msg_.robot_id, o.robot.c_str(),
-                std::min(o.robot.size(), sizeof(msg_.robot_id) - 1));
-    msg_.joint_count = static_cast<std::uint32_t>(names.size());
-    msg_.mode = skillsynth_proto_SETPOINT_MODE_POSITION;
-    sequence_ = static_cast<std::uint64_t>(dds::monotonicNs() / 1000);
-  }
-
-  struct Failure : std::runtime_error {
-    using std::runtime_error::runtime_error;
-  };
-
-  /// From where it is commanded now to `q` in a smooth move at most
-  /// --speed rad/s on any joint.
-  void moveTo(const std::vector<double>& q) {
-    from_ = commanded_;
-    to_ = q;
-    double dq = 0.0;
-    for (std::size_t j = 0; j < q.size(); ++j) {
-      dq = std::max(dq, std::abs(q[j] - from_[j]));
-    }
-    // A smoothstep's peak speed is 1.5 x the mean.
-    move_ns_ = static_cast<std::int64_t>(std::max(0.3, 1.5 * dq / o_.speed_rad_s) * 1e9);
-    move_start_ns_ = dds::monotonicNs();
-  }
-  [[nodiscard]] bool moving(std::int64_t now) const {
-    return !to_.empty() && now < move_start_ns_ + move_ns_;
-  }
-  [[nodiscard]] std::int64_t moveEndNs() const { return move_start_ns_ + move_ns_; }
-
-  /// Sends the setpoint when one is due and reads the controller's status;
-  /// throws Failure when the controller left the stream (FAULT, ESTOP, HOLD,
-  /// a rejected setpoint).
-  void tick(std::int64_t now) {
-    if (!to_.empty()) {
-      const double s = std::clamp(static_cast<double>(now - move_start_ns_) /
-                                      static_cast<double>(std::max<std::int64_t>(move_ns_, 1)),
-                                  0.0, 1.0);
-      const double w = s * s * (3.0 - 2.0 * s);
-      for (std::size_t j = 0; j < commanded_.size(); ++j) {
-        commanded_[j] = from_[j] + w * (to_[j] - from_[j]);
-      }
-    }
-    if (now - last_sent_ns_ >= kSetpointPeriodNs) {
-      send(skillsynth_proto_SETPOINT_MODE_POSITION, now);
-    }
-    statuses_.clear();
-    status_reader_.takeAll(statuses_);
-    for (const auto& st : statuses_) {
-      if (o_.robot.empty() || dds::robotIdOf(st.robot_id) == o_.robot) {
-        if (const auto f = watch_->update(st)) {
-          throw Failure("the controller left the stream: " + f->reason);
-        }
-      }
-    }
-    std::vector<dds::State> drop;
-    state_reader_.takeAll(drop);
-  }
-
-  /// The end of the session: hold now, not after the watchdog.
-  void finish() { send(skillsynth_proto_SETPOINT_MODE_HOLD, dds::monotonicNs()); }
-
- private:
-  void send(std::uint8_t mode, std::int64_t now) {
-    msg_.mode = mode;
-    for (std::size_t j = 0; j < commanded_.size(); ++j) {
-      msg_.position_rad[j] = commanded_[j];
-    }
-    msg_.sequence_number = ++sequence_;
-    stamp_ns_ = std::max(now, stamp_ns_ + 1);  // strictly increasing, as the controller needs
-    msg_.stamp_ns = stamp_ns_;
-    writer_.write(msg_);
-    last_sent_ns_ = now;
-  }
-
-  const CaptureOptions& o_;
-  dds::Domain domain_;
-  dds::Writer<dds::Setpoint> writer_;
-  dds::Reader<dds::Status> status_reader_;
-  dds::Reader<dds::State> state_reader_;
-  std::optional<dds::StreamWatch> watch_;
-  std::vector<dds::Status> statuses_;
-  dds::Setpoint msg_{};
-  std::uint64_t sequence_ = 0;
-  std::int64_t stamp_ns_ = 0;
-  std::int64_t last_sent_ns_ = 0;
-  std::vector<double> commanded_, from_, to_;
-  std::int64_t move_start_ns_ = 0;
-  std::int64_t move_ns_ = 0;
-};
 
 std::vector<tp::JointLimit> limitsOf(const hal::RobotConfig& config) {
   std::vector<tp::JointLimit> out;
@@ -273,352 +128,441 @@ void addCaptureOptions(CLI::App& sub, CaptureOptions& o) {
       ->check(CLI::PositiveNumber);
 }
 
-int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
-               const std::string& output, bool json) {
-  // Everything that can be refused is checked before the first setpoint.
-  if (output.empty()) {
-    throw InputError("calibrate: --capture needs -o calib.yaml");
-  }
-  if (o.enable && o.robot.empty()) {
-    throw InputError("--enable needs --robot ID (the controller refuses an enable to any robot)");
-  }
-  if (o.no_robot && o.enable) {
-    throw InputError("--enable and --no-robot exclude each other");
-  }
-  const MarkerBindings markers = resolveMarkers(o.markers);
-  std::vector<std::string> fingers;
-  std::vector<std::uint32_t> tip_ids;
-  for (const auto& f : markers.fingers) {
-    if (std::find(fingers.begin(), fingers.end(), f.finger) != fingers.end()) {
-      throw InputError("--tip: finger '" + f.finger + "' given twice");
-    }
-    fingers.push_back(f.finger);
-    tip_ids.push_back(f.tip_id);
-  }
-  const auto robot = host::kinematics::loadRobotKinematics(o.description);
-  const hal::RobotConfig hal_config = hal::loadRobotConfig(o.description);
-  std::vector<std::string> names;
-  for (const auto& a : hal_config.actuators) {
-    names.push_back(a.name);
-  }
-  const std::vector<tp::JointLimit> limits = limitsOf(hal_config);
-  const std::string source = o.postures.empty() ? "built-in postures" : o.postures;
-  const std::vector<tp::CalibrationPosture> postures =
-      o.postures.empty() ? tp::defaultCalibrationPostures()
-                         : tp::readCalibrationPostures(o.postures);
-  std::vector<std::vector<double>> q_of;
-  q_of.reserve(postures.size());
-  for (const auto& p : postures) {
-    q_of.push_back(tp::postureVector(p, names, limits, source));
-  }
-  const std::size_t pair_count = postures.size() * fingers.size();
-  const std::size_t needed = fit_options.model == calib::FitModel::kAffine ? 4 : 3;
-  if (pair_count < needed) {
-    throw InputError("calibrate --capture: " + std::to_string(postures.size()) + " posture(s) x " +
-                     std::to_string(fingers.size()) + " fingertip(s) give " +
-                     std::to_string(pair_count) + " pairs; the " +
-                     calib::modelName(fit_options.model) + " fit needs " + std::to_string(needed) +
-                     " or more");
-  }
-  const tp::FingertipKinematics fk(robot, fingers, names);
-  std::string address;
-  std::uint16_t port = 0;
-  tp::parseEndpoint(o.markers.listen, "--listen", address, port);
-  tp::UdpReceiver receiver(address, port);
-  dds::installInterruptHandler();
+namespace {
 
-  std::unique_ptr<RobotStream> robot_stream;
-  const auto fail = [&](const std::string& why) {
-    if (robot_stream) {
-      robot_stream->finish();
+/// One calibration session: the plan checked before the first setpoint, then
+/// each posture held, then the fit. One thread (the file's header).
+class CaptureSession {
+ public:
+  /// Everything that can be refused is checked here, before the first
+  /// setpoint; throws InputError naming the option or file.
+  CaptureSession(const CaptureOptions& o, const calib::FitOptions& fit_options,
+                 const std::string& output, bool json)
+      : o_(o),
+        fit_options_(fit_options),
+        output_(output),
+        json_(json),
+        markers_(checkedMarkers(o, output)) {
+    for (const auto& f : markers_.fingers) {
+      if (std::find(fingers_.begin(), fingers_.end(), f.finger) != fingers_.end()) {
+        throw InputError("--tip: finger '" + f.finger + "' given twice");
+      }
+      fingers_.push_back(f.finger);
+      tip_ids_.push_back(f.tip_id);
+    }
+    robot_ = host::kinematics::loadRobotKinematics(o.description);
+    const hal::RobotConfig hal_config = hal::loadRobotConfig(o.description);
+    for (const auto& a : hal_config.actuators) {
+      names_.push_back(a.name);
+    }
+    const std::vector<tp::JointLimit> limits = limitsOf(hal_config);
+    const std::string source = o.postures.empty() ? "built-in postures" : o.postures;
+    postures_ = o.postures.empty() ? tp::defaultCalibrationPostures()
+                                   : tp::readCalibrationPostures(o.postures);
+    q_of_.reserve(postures_.size());
+    for (const auto& p : postures_) {
+      q_of_.push_back(tp::postureVector(p, names_, limits, source));
+    }
+    const std::size_t pair_count = postures_.size() * fingers_.size();
+    const std::size_t needed = fit_options.model == calib::FitModel::kAffine ? 4 : 3;
+    if (pair_count < needed) {
+      throw InputError("calibrate --capture: " + std::to_string(postures_.size()) +
+                       " posture(s) x " + std::to_string(fingers_.size()) + " fingertip(s) give " +
+                       std::to_string(pair_count) + " pairs; the " +
+                       calib::modelName(fit_options.model) + " fit needs " +
+                       std::to_string(needed) + " or more");
+    }
+    fk_ = std::make_unique<tp::FingertipKinematics>(robot_, fingers_, names_);
+    tip_occluded_.assign(fingers_.size(), 0);
+  }
+
+  int run() {
+    std::string address;
+    std::uint16_t port = 0;
+    tp::parseEndpoint(o_.markers.listen, "--listen", address, port);
+    tp::UdpReceiver receiver(address, port);
+    dds::installInterruptHandler();
+    if (!o_.no_robot) {
+      try {
+        robot_stream_ = std::make_unique<CaptureRobotStream>(o_, names_);
+      } catch (const CaptureRobotStream::Failure& e) {
+        return fail(e.what());
+      }
+    }
+    std::cerr << "skillsynth calibrate: listening on " << address << ":" << receiver.port() << ", "
+              << postures_.size() << " postures x " << fingers_.size() << " fingertips, "
+              << (robot_stream_ ? "commanding the robot" : "not commanding the robot") << "\n";
+    t_start_ = dds::monotonicNs();
+    for (std::size_t k = 0; k < postures_.size(); ++k) {
+      if (const std::optional<std::string> why = hold(k, receiver)) {
+        return fail(*why);
+      }
+    }
+    if (robot_stream_) {
+      robot_stream_->finish();
+    }
+    return fitAndReport();
+  }
+
+ private:
+  static MarkerBindings checkedMarkers(const CaptureOptions& o, const std::string& output) {
+    if (output.empty()) {
+      throw InputError("calibrate: --capture needs -o calib.yaml");
+    }
+    if (o.enable && o.robot.empty()) {
+      throw InputError("--enable needs --robot ID (the controller refuses an enable to any robot)");
+    }
+    if (o.no_robot && o.enable) {
+      throw InputError("--enable and --no-robot exclude each other");
+    }
+    return resolveMarkers(o.markers);
+  }
+
+  /// The session ends: the robot holds, the reason is said (and printed as
+  /// JSON with --json).
+  int fail(const std::string& why) {
+    if (robot_stream_) {
+      robot_stream_->finish();
     }
     std::fprintf(stderr, "\nskillsynth calibrate: %s\n", why.c_str());
-    if (json) {
+    if (json_) {
       std::cout << nlohmann::json{{"result", "failed"}, {"reason", why}}.dump() << "\n";
     }
     return kExitFailed;
-  };
-  if (!o.no_robot) {
-    try {
-      robot_stream = std::make_unique<RobotStream>(o, names);
-    } catch (const RobotStream::Failure& e) {
-      return fail(e.what());
-    }
   }
-  std::cerr << "skillsynth calibrate: listening on " << address << ":" << receiver.port() << ", "
-            << postures.size() << " postures x " << fingers.size() << " fingertips, "
-            << (robot_stream ? "commanding the robot" : "not commanding the robot") << "\n";
 
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::vector<std::uint8_t> bytes;
-  tp::MarkerPacket packet;
-  std::string decode_error;
-  std::optional<std::uint32_t> last_frame;
-  std::uint64_t frames = 0, bad_packets = 0, base_occluded = 0;
-  std::vector<std::uint64_t> tip_occluded(fingers.size(), 0);
-  std::vector<tp::CapturedPosture> captured;
-  nlohmann::json posture_report = nlohmann::json::array();
-  const std::int64_t t_start = dds::monotonicNs();
-  std::int64_t last_packet_ns = 0;
+  enum class Phase { kWaitEnter, kSettle, kHold };
 
-  for (std::size_t k = 0; k < postures.size(); ++k) {
-    const tp::CalibrationPosture& posture = postures[k];
-    const std::vector<Eigen::Vector3d> g = fk.tipsMm(q_of[k]);
-    std::fprintf(stderr, "\nposture %zu/%zu '%s': %s.\n", k + 1, postures.size(),
-                 posture.name.c_str(), posture.say.c_str());
-    std::fprintf(stderr, "  %s Shape your hand like it and hold still%s\n",
-                 robot_stream ? "The robot shows it." : "",
-                 o.auto_start ? "." : "; press Enter when your hand is in place.");
-    if (robot_stream) {
-      robot_stream->moveTo(q_of[k]);
-    }
-    enum class Phase {
-      kWaitEnter,
-      kSettle,
-      kHold
-    } phase = o.auto_start ? Phase::kSettle : Phase::kWaitEnter;
-    tp::StillnessDetector still(fingers.size(), o.still);
-    std::int64_t hold_start_ns = 0;
+  /// One posture's hold, as far as it has come.
+  struct Hold {
+    Phase phase = Phase::kWaitEnter;
+    std::int64_t start_ns = 0;
     // The hold's clock runs from its first frame: an operator cannot hold a
     // posture still for a camera whose stream has not reached us yet (a
-    // stream that starts late, or stops, is reported as such below).
-    std::int64_t hold_first_frame_ns = 0;
+    // stream that starts late, or stops, is reported as such).
+    std::int64_t first_frame_ns = 0;
     std::int64_t last_progress_ns = 0;
-    bool left_previous = captured.empty();
+    bool left_previous = false;
+    std::uint64_t occluded = 0;
+    std::vector<std::uint64_t> occluded_now;
+  };
+
+  /// Commands posture k and waits until the operator's fingertips are held
+  /// still there; the reason the session fails otherwise.
+  std::optional<std::string> hold(std::size_t k, tp::UdpReceiver& receiver) {
+    const tp::CalibrationPosture& posture = postures_[k];
+    const std::vector<Eigen::Vector3d> g = fk_->tipsMm(q_of_[k]);
+    std::fprintf(stderr, "\nposture %zu/%zu '%s': %s.\n", k + 1, postures_.size(),
+                 posture.name.c_str(), posture.say.c_str());
+    std::fprintf(stderr, "  %s Shape your hand like it and hold still%s\n",
+                 robot_stream_ ? "The robot shows it." : "",
+                 o_.auto_start ? "." : "; press Enter when your hand is in place.");
+    if (robot_stream_) {
+      robot_stream_->moveTo(q_of_[k]);
+    }
+    Hold h;
+    h.phase = o_.auto_start ? Phase::kSettle : Phase::kWaitEnter;
+    h.left_previous = captured_.empty();
+    h.occluded_now.assign(fingers_.size(), 0);
+    tp::StillnessDetector still(fingers_.size(), o_.still);
     const std::int64_t posture_start_ns = dds::monotonicNs();
-    std::uint64_t posture_occluded = 0;
-    std::vector<std::uint64_t> occluded_now(fingers.size(), 0);
+    const auto start_hold = [&](std::int64_t now) {
+      h.phase = Phase::kHold;
+      h.start_ns = now;
+      h.first_frame_ns = 0;
+      still.reset();
+    };
     while (true) {
       if (dds::interrupted()) {
-        return fail("interrupted at posture " + std::to_string(k + 1) + " '" + posture.name + "'");
+        return "interrupted at posture " + std::to_string(k + 1) + " '" + posture.name + "'";
       }
       const std::int64_t now = dds::monotonicNs();
-      if (robot_stream) {
+      if (robot_stream_) {
         try {
-          robot_stream->tick(now);
-        } catch (const RobotStream::Failure& e) {
-          robot_stream.reset();  // the controller is not following: no HOLD setpoint of ours
-          return fail(std::string(e.what()) + " (at posture " + std::to_string(k + 1) + " '" +
-                      posture.name + "')");
+          robot_stream_->tick(now);
+        } catch (const CaptureRobotStream::Failure& e) {
+          robot_stream_.reset();  // the controller is not following: no HOLD setpoint of ours
+          return std::string(e.what()) + " (at posture " + std::to_string(k + 1) + " '" +
+                 posture.name + "')";
         }
       }
-      if (!last_frame && now - t_start > static_cast<std::int64_t>(o.wait_s * 1e9)) {
-        return fail("no marker packet on " + o.markers.listen + " within " + fmt(o.wait_s) +
-                    " s (--wait)");
+      if (!last_frame_ && now - t_start_ > static_cast<std::int64_t>(o_.wait_s * 1e9)) {
+        return "no marker packet on " + o_.markers.listen + " within " + fmt(o_.wait_s) +
+               " s (--wait)";
       }
-      if (phase == Phase::kWaitEnter) {
+      if (h.phase == Phase::kWaitEnter) {
         const int r = pollEnter();
         if (r < 0) {
-          return fail("standard input closed before posture " + std::to_string(k + 1) +
-                      " was started (--auto: an unattended session)");
+          return "standard input closed before posture " + std::to_string(k + 1) +
+                 " was started (--auto: an unattended session)";
         }
         if (r > 0) {
-          phase = Phase::kHold;
-          hold_start_ns = now;
-          hold_first_frame_ns = 0;
-          still.reset();
+          start_hold(now);
         }
-      } else if (phase == Phase::kSettle) {
-        const std::int64_t ready = (robot_stream ? robot_stream->moveEndNs() : posture_start_ns) +
-                                   static_cast<std::int64_t>(o.settle_s * 1e9);
+      } else if (h.phase == Phase::kSettle) {
+        const std::int64_t ready = (robot_stream_ ? robot_stream_->moveEndNs() : posture_start_ns) +
+                                   static_cast<std::int64_t>(o_.settle_s * 1e9);
         if (now >= ready) {
-          phase = Phase::kHold;
-          hold_start_ns = now;
-          hold_first_frame_ns = 0;
-          still.reset();
+          start_hold(now);
         }
       }
-      const std::int64_t hold_clock_ns =
-          hold_first_frame_ns != 0 ? hold_first_frame_ns : hold_start_ns;
+      const std::int64_t hold_clock_ns = h.first_frame_ns != 0 ? h.first_frame_ns : h.start_ns;
       // Before the first packet of the session, --wait is the limit.
-      if (phase == Phase::kHold && last_frame &&
-          now - hold_clock_ns > static_cast<std::int64_t>(o.timeout_s * 1e9)) {
-        std::ostringstream why;
-        why.precision(3);
-        why << "posture " << k + 1 << " '" << posture.name << "': ";
-        if (now - last_packet_ns > 1'000'000'000) {  // a stream that stopped
-          why << "no marker packets for " << static_cast<double>(now - last_packet_ns) * 1e-9
-              << " s";
-        } else if (still.frames() < o.still.window_frames) {
-          why << "the fingertips were not all seen for " << o.still.window_frames
-              << " frames within " << o.timeout_s << " s (occluded:";
-          for (std::size_t f = 0; f < fingers.size(); ++f) {
-            if (occluded_now[f] > 0) {
-              why << " " << fingers[f] << " " << occluded_now[f] << " frames";
-            }
-          }
-          why << ")";
-        } else if (!left_previous) {
-          why << "the fingertips did not leave posture " << k << " '" << postures[k - 1].name
-              << "' within " << o.timeout_s << " s";
-        } else {
-          why << "the fingertips did not hold still within " << o.timeout_s << " s (spread "
-              << still.spreadMm() << " mm over the last " << still.frames()
-              << " frames, --still-mm " << o.still.spread_mm << ")";
-        }
-        return fail(why.str());
+      if (h.phase == Phase::kHold && last_frame_ &&
+          now - hold_clock_ns > static_cast<std::int64_t>(o_.timeout_s * 1e9)) {
+        return holdTimeout(k, h, still, now);
       }
       // Packets: wait at most until the next setpoint is due.
       std::int64_t received_ns = 0;
-      if (!receiver.receive(std::chrono::nanoseconds(robot_stream ? 10'000'000 : 50'000'000), bytes,
-                            received_ns)) {
+      if (!receiver.receive(std::chrono::nanoseconds(robot_stream_ ? 10'000'000 : 50'000'000),
+                            bytes_, received_ns)) {
         continue;
       }
-      if (!tp::decodeMarkerPacket(bytes, packet, decode_error)) {
-        ++bad_packets;
+      const std::optional<tp::HandFingertips> tips = nextFrame(received_ns);
+      if (!tips) {
         continue;
       }
-      if (last_frame && packet.frame <= *last_frame) {
-        continue;  // late or repeated: its successor was used
-      }
-      last_frame = packet.frame;
-      last_packet_ns = received_ns;
-      ++frames;
-      const tp::HandFingertips tips = tp::fingertipsInHandFrame(packet, markers.base_ids, tip_ids);
-      if (!tips.hand_frame) {
-        ++base_occluded;
-      }
-      for (std::size_t f = 0; f < fingers.size(); ++f) {
-        if (!tips.tips_mm[f]) {
-          ++tip_occluded[f];
-          if (phase == Phase::kHold) {
-            ++occluded_now[f];
-            ++posture_occluded;
-          }
+      for (std::size_t f = 0; f < fingers_.size(); ++f) {
+        if (!tips->tips_mm[f] && h.phase == Phase::kHold) {
+          ++h.occluded_now[f];
+          ++h.occluded;
         }
       }
-      if (phase != Phase::kHold) {
+      if (h.phase != Phase::kHold) {
         continue;
       }
-      if (hold_first_frame_ns == 0) {
-        hold_first_frame_ns = received_ns;
+      if (h.first_frame_ns == 0) {
+        h.first_frame_ns = received_ns;
       }
-      still.add(tips.tips_mm);
-      if (!left_previous && still.frames() > 0) {
+      still.add(tips->tips_mm);
+      if (!h.left_previous && still.frames() > 0) {
         // The hold must be this posture's, not the last one's still held.
         const std::vector<Eigen::Vector3d> m = still.mean();
-        for (std::size_t f = 0; f < fingers.size(); ++f) {
-          left_previous =
-              left_previous || (m[f] - captured.back().h_mm[f]).norm() > 3.0 * o.still.spread_mm;
+        for (std::size_t f = 0; f < fingers_.size(); ++f) {
+          h.left_previous = h.left_previous ||
+                            (m[f] - captured_.back().h_mm[f]).norm() > 3.0 * o_.still.spread_mm;
         }
       }
-      if (still.still() && left_previous) {
-        tp::CapturedPosture c;
-        c.name = posture.name;
-        c.h_mm = still.mean();
-        c.g_mm = g;
-        c.frames = still.frames();
-        c.spread_mm = still.spreadMm();
-        const double held_s = static_cast<double>(received_ns - hold_first_frame_ns) * 1e-9;
-        std::fprintf(stderr, "%s  captured '%s': %zu frames, spread %.2f mm, after %.1f s\n",
-                     tty ? "\r\033[K" : "", posture.name.c_str(), c.frames, c.spread_mm, held_s);
-        posture_report.push_back({{"name", c.name},
-                                  {"frames", c.frames},
-                                  {"spread_mm", c.spread_mm},
-                                  {"seconds", held_s},
-                                  {"occluded_frames", posture_occluded}});
-        captured.push_back(std::move(c));
-        break;
+      if (still.still() && h.left_previous) {
+        capture(posture, g, still, static_cast<double>(received_ns - h.first_frame_ns) * 1e-9,
+                h.occluded);
+        return std::nullopt;
       }
-      if (received_ns - last_progress_ns > (tty ? 100'000'000 : 1'000'000'000)) {
-        last_progress_ns = received_ns;
-        std::string missing;
-        for (std::size_t f = 0; f < fingers.size(); ++f) {
-          if (!tips.tips_mm[f]) {
-            missing += (missing.empty() ? "" : ",") + fingers[f];
-          }
-        }
-        if (!tips.hand_frame) {
-          missing = "base markers";
-        }
-        std::fprintf(stderr, "%s  posture %zu/%zu: still %zu/%zu frames, spread %.1f mm%s%s%s%s",
-                     tty ? "\r" : "", k + 1, postures.size(), still.frames(), o.still.window_frames,
-                     still.spreadMm(), left_previous ? "" : ", still at the previous posture",
-                     missing.empty() ? "" : ", occluded: ", missing.c_str(), tty ? "\033[K" : "\n");
+      if (received_ns - h.last_progress_ns > (tty_ ? 100'000'000 : 1'000'000'000)) {
+        h.last_progress_ns = received_ns;
+        printProgress(k, h, still, *tips);
       }
     }
-  }
-  if (robot_stream) {
-    robot_stream->finish();
   }
 
-  const tp::CapturePairs pairs = tp::assemblePairs(captured, fingers);
-  if (!o.pairs_out.empty()) {
-    base::writeFileAtomically(o.pairs_out, tp::formatPairsCsv(captured, fingers));
-  }
-  calib::FitResult fit;
-  try {
-    fit = calib::fitCalibration(pairs.pairs.h_mm, pairs.pairs.g_mm, fit_options);
-  } catch (const calib::DegenerateSetError& e) {
-    std::string where;
-    for (const std::size_t row : e.rows()) {
-      where += (where.empty() ? " (" : ", ") + pairs.labels.at(row);
+  /// The packet just received as fingertips in the hand frame, counted;
+  /// nothing for a bad, late or repeated packet.
+  std::optional<tp::HandFingertips> nextFrame(std::int64_t received_ns) {
+    if (!tp::decodeMarkerPacket(bytes_, packet_, decode_error_)) {
+      ++bad_packets_;
+      return std::nullopt;
     }
-    return fail(std::string("the captured points cannot be fitted: ") + e.what() +
-                (where.empty() ? "" : where + ")"));
-  }
-  for (const auto& w : fit.warnings) {
-    std::cerr << "skillsynth calibrate: warning: " << w << "\n";
-  }
-  std::vector<std::string> bad;
-  std::ostringstream table;
-  table.setf(std::ios::fixed);
-  table.precision(2);
-  for (std::size_t i = 0; i < fit.residuals_mm.size(); ++i) {
-    const bool over = fit.residuals_mm[i] > o.max_residual_mm;
-    if (over) {
-      bad.push_back(pairs.labels[i]);
+    if (last_frame_ && packet_.frame <= *last_frame_) {
+      return std::nullopt;  // late or repeated: its successor was used
     }
-    table << "  " << pairs.labels[i]
-          << std::string(std::max<std::size_t>(1, 20 - pairs.labels[i].size()), ' ') << "residual "
-          << fit.residuals_mm[i] << " mm" << (over ? "  <- above --max-residual-mm" : "") << "\n";
-  }
-  const bool good = bad.empty();
-  if (good) {
-    base::writeFileAtomically(
-        output, calib::formatCalibrationYaml(
-                    fit, "calibrate --capture (" + std::to_string(captured.size()) + " postures" +
-                             (o.pairs_out.empty() ? "" : ", pairs in " + o.pairs_out) + ")"));
-  }
-  std::ostream& text = json ? std::cerr : std::cout;
-  text << "\nmodel " << calib::modelName(fit.model) << ", " << fit.residuals_mm.size()
-       << " pairs captured\nM ([g 1] = [h 1] M, mm):\n"
-       << fit.m << "\n";
-  if (fit.model == calib::FitModel::kRigid) {
-    text << "scale " << fit.scale << "\n";
-  }
-  text << "RMS " << fit.rms_mm << " mm, max " << fit.max_mm << " mm, cond(H) " << fit.condition_h
-       << "\n"
-       << table.str();
-  if (good) {
-    text << "wrote " << output << "\n";
-  } else {
-    text << "BAD FIT: " << bad.size() << " pair(s) above " << o.max_residual_mm << " mm; " << output
-         << " not written (check the marker assignment and the postures, "
-         << "or raise --max-residual-mm)\n";
-  }
-  if (json) {
-    nlohmann::json j = calibrationFitJson(fit);
-    j["result"] = good ? "done" : "bad_fit";
-    j["labels"] = pairs.labels;
-    j["bad_pairs"] = bad;
-    j["postures"] = posture_report;
-    j["frames"] = frames;
-    j["bad_packets"] = bad_packets;
-    j["base_occluded"] = base_occluded;
-    nlohmann::json occ;
-    for (std::size_t f = 0; f < fingers.size(); ++f) {
-      occ[fingers[f]] = tip_occluded[f];
+    last_frame_ = packet_.frame;
+    last_packet_ns_ = received_ns;
+    ++frames_;
+    tp::HandFingertips tips = tp::fingertipsInHandFrame(packet_, markers_.base_ids, tip_ids_);
+    if (!tips.hand_frame) {
+      ++base_occluded_;
     }
-    j["tip_occluded"] = occ;
-    j["commanded_robot"] = !o.no_robot;
-    j["output"] = good ? nlohmann::json(output) : nlohmann::json();
-    if (!o.pairs_out.empty()) {
-      j["pairs_out"] = o.pairs_out;
+    for (std::size_t f = 0; f < fingers_.size(); ++f) {
+      if (!tips.tips_mm[f]) {
+        ++tip_occluded_[f];
+      }
     }
-    std::cout << j.dump() << "\n";
+    return tips;
   }
-  return good ? kExitOk : kExitFailed;
+
+  /// Why posture k's hold timed out: the stream stopped, a fingertip stayed
+  /// occluded, the hand stayed at the previous posture, or it never held still.
+  std::string holdTimeout(std::size_t k, const Hold& h, const tp::StillnessDetector& still,
+                          std::int64_t now) const {
+    std::ostringstream why;
+    why.precision(3);
+    why << "posture " << k + 1 << " '" << postures_[k].name << "': ";
+    if (now - last_packet_ns_ > 1'000'000'000) {  // a stream that stopped
+      why << "no marker packets for " << static_cast<double>(now - last_packet_ns_) * 1e-9 << " s";
+    } else if (still.frames() < o_.still.window_frames) {
+      why << "the fingertips were not all seen for " << o_.still.window_frames << " frames within "
+          << o_.timeout_s << " s (occluded:";
+      for (std::size_t f = 0; f < fingers_.size(); ++f) {
+        if (h.occluded_now[f] > 0) {
+          why << " " << fingers_[f] << " " << h.occluded_now[f] << " frames";
+        }
+      }
+      why << ")";
+    } else if (!h.left_previous) {
+      why << "the fingertips did not leave posture " << k << " '" << postures_[k - 1].name
+          << "' within " << o_.timeout_s << " s";
+    } else {
+      why << "the fingertips did not hold still within " << o_.timeout_s << " s (spread "
+          << still.spreadMm() << " mm over the last " << still.frames() << " frames, --still-mm "
+          << o_.still.spread_mm << ")";
+    }
+    return why.str();
+  }
+
+  void capture(const tp::CalibrationPosture& posture, const std::vector<Eigen::Vector3d>& g,
+               const tp::StillnessDetector& still, double held_s, std::uint64_t occluded) {
+    tp::CapturedPosture c;
+    c.name = posture.name;
+    c.h_mm = still.mean();
+    c.g_mm = g;
+    c.frames = still.frames();
+    c.spread_mm = still.spreadMm();
+    std::fprintf(stderr, "%s  captured '%s': %zu frames, spread %.2f mm, after %.1f s\n",
+                 tty_ ? "\r\033[K" : "", posture.name.c_str(), c.frames, c.spread_mm, held_s);
+    posture_report_.push_back({{"name", c.name},
+                               {"frames", c.frames},
+                               {"spread_mm", c.spread_mm},
+                               {"seconds", held_s},
+                               {"occluded_frames", occluded}});
+    captured_.push_back(std::move(c));
+  }
+
+  void printProgress(std::size_t k, const Hold& h, const tp::StillnessDetector& still,
+                     const tp::HandFingertips& tips) const {
+    std::string missing;
+    for (std::size_t f = 0; f < fingers_.size(); ++f) {
+      if (!tips.tips_mm[f]) {
+        missing += (missing.empty() ? "" : ",") + fingers_[f];
+      }
+    }
+    if (!tips.hand_frame) {
+      missing = "base markers";
+    }
+    std::fprintf(stderr, "%s  posture %zu/%zu: still %zu/%zu frames, spread %.1f mm%s%s%s%s",
+                 tty_ ? "\r" : "", k + 1, postures_.size(), still.frames(), o_.still.window_frames,
+                 still.spreadMm(), h.left_previous ? "" : ", still at the previous posture",
+                 missing.empty() ? "" : ", occluded: ", missing.c_str(), tty_ ? "\033[K" : "\n");
+  }
+
+  /// Fits M to the captured pairs, prints the residuals and writes the
+  /// calibration unless a pair is above --max-residual-mm.
+  int fitAndReport() {
+    const tp::CapturePairs pairs = tp::assemblePairs(captured_, fingers_);
+    if (!o_.pairs_out.empty()) {
+      base::writeFileAtomically(o_.pairs_out, tp::formatPairsCsv(captured_, fingers_));
+    }
+    calib::FitResult fit;
+    try {
+      fit = calib::fitCalibration(pairs.pairs.h_mm, pairs.pairs.g_mm, fit_options_);
+    } catch (const calib::DegenerateSetError& e) {
+      std::string where;
+      for (const std::size_t row : e.rows()) {
+        where += (where.empty() ? " (" : ", ") + pairs.labels.at(row);
+      }
+      return fail(std::string("the captured points cannot be fitted: ") + e.what() +
+                  (where.empty() ? "" : where + ")"));
+    }
+    for (const auto& w : fit.warnings) {
+      std::cerr << "skillsynth calibrate: warning: " << w << "\n";
+    }
+    std::vector<std::string> bad;
+    std::ostringstream table;
+    table.setf(std::ios::fixed);
+    table.precision(2);
+    for (std::size_t i = 0; i < fit.residuals_mm.size(); ++i) {
+      const bool over = fit.residuals_mm[i] > o_.max_residual_mm;
+      if (over) {
+        bad.push_back(pairs.labels[i]);
+      }
+      table << "  " << pairs.labels[i]
+            << std::string(std::max<std::size_t>(1, 20 - pairs.labels[i].size()), ' ')
+            << "residual " << fit.residuals_mm[i] << " mm"
+            << (over ? "  <- above --max-residual-mm" : "") << "\n";
+    }
+    const bool good = bad.empty();
+    if (good) {
+      base::writeFileAtomically(
+          output_,
+          calib::formatCalibrationYaml(
+              fit, "calibrate --capture (" + std::to_string(captured_.size()) + " postures" +
+                       (o_.pairs_out.empty() ? "" : ", pairs in " + o_.pairs_out) + ")"));
+    }
+    std::ostream& text = json_ ? std::cerr : std::cout;
+    text << "\nmodel " << calib::modelName(fit.model) << ", " << fit.residuals_mm.size()
+         << " pairs captured\nM ([g 1] = [h 1] M, mm):\n"
+         << fit.m << "\n";
+    if (fit.model == calib::FitModel::kRigid) {
+      text << "scale " << fit.scale << "\n";
+    }
+    text << "RMS " << fit.rms_mm << " mm, max " << fit.max_mm << " mm, cond(H) " << fit.condition_h
+         << "\n"
+         << table.str();
+    if (good) {
+      text << "wrote " << output_ << "\n";
+    } else {
+      text << "BAD FIT: " << bad.size() << " pair(s) above " << o_.max_residual_mm << " mm; "
+           << output_ << " not written (check the marker assignment and the postures, "
+           << "or raise --max-residual-mm)\n";
+    }
+    if (json_) {
+      nlohmann::json j = calibrationFitJson(fit);
+      j["result"] = good ? "done" : "bad_fit";
+      j["labels"] = pairs.labels;
+      j["bad_pairs"] = bad;
+      j["postures"] = posture_report_;
+      j["frames"] = frames_;
+      j["bad_packets"] = bad_packets_;
+      j["base_occluded"] = base_occluded_;
+      nlohmann::json occ;
+      for (std::size_t f = 0; f < fingers_.size(); ++f) {
+        occ[fingers_[f]] = tip_occluded_[f];
+      }
+      j["tip_occluded"] = occ;
+      j["commanded_robot"] = !o_.no_robot;
+      j["output"] = good ? nlohmann::json(output_) : nlohmann::json();
+      if (!o_.pairs_out.empty()) {
+        j["pairs_out"] = o_.pairs_out;
+      }
+      std::cout << j.dump() << "\n";
+    }
+    return good ? kExitOk : kExitFailed;
+  }
+
+  const CaptureOptions& o_;
+  const calib::FitOptions& fit_options_;
+  const std::string& output_;
+  const bool json_;
+  const bool tty_ = isatty(STDERR_FILENO) != 0;
+  const MarkerBindings markers_;
+  host::kinematics::RobotKinematics robot_;  ///< fk_ is built on it
+  std::vector<std::string> fingers_;
+  std::vector<std::uint32_t> tip_ids_;
+  std::vector<std::string> names_;
+  std::vector<tp::CalibrationPosture> postures_;
+  std::vector<std::vector<double>> q_of_;  ///< each posture's joint vector
+  std::unique_ptr<tp::FingertipKinematics> fk_;
+  std::unique_ptr<CaptureRobotStream> robot_stream_;
+  // The marker stream, over the whole session.
+  std::int64_t t_start_ = 0;
+  std::vector<std::uint8_t> bytes_;
+  tp::MarkerPacket packet_;
+  std::string decode_error_;
+  std::optional<std::uint32_t> last_frame_;
+  std::int64_t last_packet_ns_ = 0;
+  std::uint64_t frames_ = 0;
+  std::uint64_t bad_packets_ = 0;
+  std::uint64_t base_occluded_ = 0;
+  std::vector<std::uint64_t> tip_occluded_;
+  std::vector<tp::CapturedPosture> captured_;
+  nlohmann::json posture_report_ = nlohmann::json::array();
+};
+
+}  // namespace
+
+int runCapture(const CaptureOptions& o, const calib::FitOptions& fit_options,
+               const std::string& output, bool json) {
+  CaptureSession session(o, fit_options, output, json);
+  return session.run();
 }
 
 }  // namespace skillsynth::cli

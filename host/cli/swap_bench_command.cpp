@@ -55,6 +55,7 @@ struct SwapBenchOptions {
   int suite = 14;
   bool nominal = false;
   int seeds = 5;
+  int first_seed = 1;
   std::vector<double> alphas{1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
   std::vector<std::string> only;  // perturbations of the suite to run; empty: all
   std::string trace;
@@ -249,6 +250,7 @@ int run(const SwapBenchOptions& o) {
   out["tape"] = o.tape;
   out["seconds"] = o.seconds;
   out["seeds"] = seeds;
+  out["first_seed"] = o.first_seed;
   out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
   out["kick_threshold_deg"] = o.kick_threshold_deg;
   const traj::PrepareOptions& prepared_with = conditions.front().prepare;
@@ -280,7 +282,7 @@ int run(const SwapBenchOptions& o) {
       const physics::ActuatorTape prepared = physics::prepareForBench(tape, o.tape, c, model.robot);
       tape_period_s = prepared.periodS();
       score = physics::scoreCondition(model, prepared, c.name, suite, seeds, run_options,
-                                      !o.trace.empty() && !trace_written);
+                                      !o.trace.empty() && !trace_written, o.first_seed);
     } catch (const host::InputError& e) {
       std::cerr << "swap-bench: " << e.what() << "\n";
       return kExitBadInput;
@@ -405,6 +407,11 @@ const CommandRegistration kRegistration{
       sub.add_option("--seeds", o->seeds, "seeds per perturbation")
           ->capture_default_str()
           ->check(CLI::Range(1, 100));
+      sub.add_option("--first-seed", o->first_seed,
+                     "the first seed of each perturbation (seeds FIRST..FIRST+SEEDS-1: seeds a "
+                     "tape was not chosen on, held out; the nominal reference stays seed 1)")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 10000));
       sub.add_option("--alphas", o->alphas, "speed-ups of the sweep")->delimiter(',');
       sub.add_option("--trace", o->trace,
                      "write the first run's ball centres (palm frame, 100 Hz) as CSV "

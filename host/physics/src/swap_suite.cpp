@@ -146,7 +146,11 @@ int requiredSwaps(int reference_swaps) {
 ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
                               const std::string& condition_name,
                               const std::vector<Perturbation>& suite, int seeds,
-                              const RunOptions& options, bool keep_trace_of_first) {
+                              const RunOptions& options, bool keep_trace_of_first, int first_seed) {
+  if (first_seed < 1) {
+    throw std::invalid_argument("scoreCondition: first seed " + std::to_string(first_seed) +
+                                " is below 1");
+  }
   ConditionScore score;
   score.condition = condition_name;
   score.perturbations = static_cast<int>(suite.size());
@@ -164,14 +168,14 @@ ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
   }
   for (const Perturbation& p : suite) {
     bool all_clean = true;
-    for (int s = 1; s <= seeds; ++s) {
+    for (int s = first_seed; s < first_seed + seeds; ++s) {
       const RunConditions c = seededConditions(p, s);
       RunScore r;
       r.perturbation = p.name;
       r.seed = c.seed;
       r.run = runBench(model, tape, c, options);
       r.count = countSwaps(r.run.trace, 0.0);
-      if (nominal_only && s == 1) {
+      if (nominal_only && s == first_seed) {
         score.reference_swaps = r.count.swaps;
         score.required_swaps = requiredSwaps(score.reference_swaps);
       }

@@ -275,4 +275,40 @@ TEST(StartProtocol, TargetATapeKeepsTheLargeMetalPairSwapPlacedDrops) {
   EXPECT_NEAR(after.mean_period_s, 3.0, 0.1);
 }
 
+// The runs of one perturbation are seeds first_seed.. of it (seeds a tape
+// was not chosen on can be held out), judged against the nominal's seed 1:
+// swap_placed_a.csv keeps the large metal pair in seed 9 and drops it in
+// seed 10, over the little finger at 3.28 s before its first swap (session
+// 11; the one drop of that pair in seeds 1-10).
+TEST(StartProtocol, ScoreConditionRunsTheSeedsFromTheFirstSeed) {
+  const physics::BenchModel& model = fixture().model;
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
+    return p.name == "ball_large_metal";
+  });
+  ASSERT_NE(large, suite.end());
+  const std::string path = kSource + "/config/tapes/swap_placed_a.csv";
+  const physics::ActuatorTape tape = physics::prepareForBench(
+      skillsynth::host::readRecording(path), path, physics::preparedCondition(2.5), model.robot);
+  physics::RunOptions options;
+  options.seconds = 6.0;
+  const physics::ConditionScore score =
+      physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 2, options, false, 9);
+  ASSERT_EQ(score.runs.size(), 2U);
+  EXPECT_EQ(score.runs[0].seed, 9U);
+  EXPECT_EQ(score.runs[1].seed, 10U);
+  EXPECT_EQ(score.reference_swaps, 1);  // the nominal, seed 1: its first swap at 3.9 s
+  EXPECT_FALSE(score.runs[0].count.dropped);
+  EXPECT_EQ(score.runs[0].count.swaps, 1);
+  const physics::SwapCount& dropped = score.runs[1].count;
+  EXPECT_TRUE(dropped.dropped);
+  EXPECT_NEAR(dropped.drop_t_s, 3.28, 0.05);
+  EXPECT_EQ(dropped.swaps, 0);
+  EXPECT_STREQ(physics::dropSide(dropped.drop_position_m), "little");
+  EXPECT_EQ(score.clean_runs, 1);
+  EXPECT_THROW(
+      (void)physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 1, options, false, 0),
+      std::invalid_argument);
+}
+
 }  // namespace

@@ -90,14 +90,18 @@ struct ConditionScore {
   double cpu_s = 0.0;
 };
 
-/// Runs one prepared tape over a suite x seeds. `keep_trace_of_first`
-/// keeps the first run's trace (for --trace). The nominal condition (seed 1)
-/// is played first as the reference for requiredSwaps (the suite's own run
-/// when the suite is the nominal one; not counted otherwise).
+/// Runs one prepared tape over a suite x seeds (`first_seed` ..
+/// first_seed + seeds - 1, so seeds never looked at can be held out).
+/// `keep_trace_of_first` keeps the first run's trace (for --trace). The
+/// nominal condition (seed 1 whatever `first_seed`, so every seed range is
+/// judged against the same reference) is played first as the reference for
+/// requiredSwaps (the suite's own first run when the suite is the nominal
+/// one; not counted otherwise).
+/// Throws std::invalid_argument for a first_seed below 1.
 [[nodiscard]] ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
                                             const std::string& condition_name,
                                             const std::vector<Perturbation>& suite, int seeds,
                                             const RunOptions& options,
-                                            bool keep_trace_of_first = false);
+                                            bool keep_trace_of_first = false, int first_seed = 1);
 
 }  // namespace skillsynth::host::physics

@@ -53,6 +53,9 @@ struct SwapBenchOptions {
   std::optional<double> loop_blend_s;
   double seconds = 60.0;
   int suite = 14;
+  /// swap-improve's held-out suite (variant 1) instead of the training one,
+  /// so its judgement's runs can be read one by one.
+  bool held_out = false;
   bool nominal = false;
   int seeds = 5;
   int first_seed = 1;
@@ -209,7 +212,8 @@ int run(const SwapBenchOptions& o) {
       c.prepare.kernels_per_s = o.kernels_per_s.value_or(defaults.kernels_per_s);
       c.prepare.loop_blend_s = o.loop_blend_s.value_or(defaults.loop_blend_s);
     }
-    suite = o.nominal ? physics::nominalSuite() : physics::perturbationSuite(o.suite);
+    suite = o.nominal ? physics::nominalSuite()
+                      : physics::perturbationSuite(o.suite, o.held_out ? 1 : 0);
     if (!o.only.empty()) {
       if (o.nominal) {
         throw std::invalid_argument("--only picks perturbations of the suite; --nominal has none");
@@ -252,6 +256,7 @@ int run(const SwapBenchOptions& o) {
   out["seeds"] = seeds;
   out["first_seed"] = o.first_seed;
   out["suite"] = o.nominal ? "nominal" : std::to_string(suite.size());
+  out["held_out"] = o.held_out;
   out["kick_threshold_deg"] = o.kick_threshold_deg;
   const traj::PrepareOptions& prepared_with = conditions.front().prepare;
   out["prepare"] = {{"sigma2_s2", prepared_with.sigma2_s2},
@@ -402,8 +407,13 @@ const CommandRegistration kRegistration{
                      "run only these perturbations of the suite (names as in the JSON; the "
                      "nominal reference run is still played)")
           ->delimiter(',');
+      auto* held_out =
+          sub.add_flag("--held-out", o->held_out,
+                       "play swap-improve's held-out suite (the same kinds at other magnitudes and "
+                       "directions) instead of the training one");
       sub.add_flag("--nominal", o->nominal, "only the unperturbed condition (one seed)")
-          ->excludes(suite);
+          ->excludes(suite)
+          ->excludes(held_out);
       sub.add_option("--seeds", o->seeds, "seeds per perturbation")
           ->capture_default_str()
           ->check(CLI::Range(1, 100));

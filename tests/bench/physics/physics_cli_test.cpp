@@ -388,6 +388,32 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
       << none.err;
 }
 
+// --held-out plays swap-improve's held-out suite, so a judgement's runs can be
+// read one by one: its balls_shifted_x moves the pair -2.4 mm where the
+// training suite's moves it +4 mm, and the placement needs other tries.
+TEST_F(PhysicsCli, SwapBenchPlaysTheHeldOutSuite) {
+  const std::string tape =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_faster.csv";
+  const auto play = [&](const std::string& extra) {
+    const CommandResult r = run("swap-bench " + tape +
+                                " --improved --suite 1 --seeds 1 --seconds 1 " + extra + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto training = play("");
+  const auto held_out = play("--held-out");
+  EXPECT_FALSE(training.at("held_out").get<bool>());
+  EXPECT_TRUE(held_out.at("held_out").get<bool>());
+  const auto& t = training.at("conditions").at(0).at("per_run").at(0);
+  const auto& h = held_out.at("conditions").at(0).at("per_run").at(0);
+  EXPECT_EQ(t.at("perturbation"), "balls_shifted_x");
+  EXPECT_EQ(h.at("perturbation"), "balls_shifted_x");
+  // Measured: 4 tries (shifted 4 mm) on the training suite, 10 (10 mm) held out.
+  EXPECT_EQ(t.at("placement").at("tries").get<int>(), 4);
+  EXPECT_EQ(h.at("placement").at("tries").get<int>(), 10);
+  EXPECT_EQ(run("swap-bench " + tape + " --improved --held-out --nominal --seconds 1").status, 2);
+}
+
 TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";

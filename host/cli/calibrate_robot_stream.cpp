@@ -46,12 +46,7 @@ CaptureRobotStream::CaptureRobotStream(const CaptureOptions& o,
   if (dds::jointNamesOf(*status) != names) {
     throw Failure("the controller's joints are not " + o.description + "'s actuators");
   }
-  std::optional<dds::State> now;
-  const std::int64_t until = dds::monotonicNs() + wait.count();
-  while (!now && dds::monotonicNs() < until) {
-    (void)state_reader_.wait(std::chrono::milliseconds(50));
-    now = state_reader_.takeLatest();
-  }
+  const std::optional<dds::State> now = dds::waitForState(state_reader_, o.robot, wait);
   if (!now || now->joint_count != names.size()) {
     throw Failure("no joint state from the controller");
   }

@@ -183,12 +183,8 @@ int runPlay(const PlayOptions& o) {
   // Held joints stay where they are now: the newest measured position.
   std::vector<double> held_rad(plan.source.size(), 0.0);
   if (!plan.held.empty()) {
-    std::optional<host::dds::State> now;
-    const std::int64_t until = host::dds::monotonicNs() + wait.count();
-    while (!now && host::dds::monotonicNs() < until) {
-      (void)state_reader.wait(std::chrono::milliseconds(50));
-      now = state_reader.takeLatest();
-    }
+    const std::optional<host::dds::State> now =
+        host::dds::waitForState(state_reader, o.robot, wait);
     if (!now || now->joint_count != plan.source.size()) {
       std::cerr << "skillsynth play: no joint state to hold " << plan.held.size()
                 << " joint(s) at; nothing sent\n";

@@ -157,12 +157,7 @@ class TeleopSession {
                         it->limits.velocity_max_rad_s});
     }
     // Start from where the hand is: untracked joints stay there.
-    std::optional<dds::State> now;
-    const std::int64_t until = dds::monotonicNs() + wait_.count();
-    while (!now && dds::monotonicNs() < until) {
-      (void)state_reader_->wait(std::chrono::milliseconds(50));
-      now = state_reader_->takeLatest();
-    }
+    const std::optional<dds::State> now = dds::waitForState(*state_reader_, o_.robot, wait_);
     if (!now || now->joint_count != names_.size()) {
       std::cerr << "skillsynth teleop: no joint state from the controller; nothing sent\n";
       return false;

@@ -34,11 +34,16 @@ std::string robotIdOf(const char* wire_id) {
   return {wire_id, ::strnlen(wire_id, sizeof(skillsynth_proto_RobotId))};
 }
 
-std::optional<Status> waitForStatus(Reader<Status>& reader, const std::string& robot,
-                                    std::chrono::nanoseconds timeout,
-                                    const std::function<bool(const Status&)>& accept) {
+namespace {
+
+// The newest sample from `robot` ("" any) that `accept` takes, waiting up to
+// `timeout` for one; the statuses' and the states' wait alike.
+template <typename T>
+std::optional<T> waitForSample(Reader<T>& reader, const std::string& robot,
+                               std::chrono::nanoseconds timeout,
+                               const std::function<bool(const T&)>& accept) {
   const std::int64_t deadline_ns = monotonicNs() + timeout.count();
-  std::vector<Status> batch;
+  std::vector<T> batch;
   for (;;) {
     batch.clear();
     reader.takeAll(batch);
@@ -53,6 +58,19 @@ std::optional<Status> waitForStatus(Reader<Status>& reader, const std::string& r
     }
     (void)reader.wait(std::chrono::nanoseconds(left_ns));
   }
+}
+
+}  // namespace
+
+std::optional<Status> waitForStatus(Reader<Status>& reader, const std::string& robot,
+                                    std::chrono::nanoseconds timeout,
+                                    const std::function<bool(const Status&)>& accept) {
+  return waitForSample(reader, robot, timeout, accept);
+}
+
+std::optional<State> waitForState(Reader<State>& reader, const std::string& robot,
+                                  std::chrono::nanoseconds timeout) {
+  return waitForSample<State>(reader, robot, timeout, {});
 }
 
 std::optional<skillsynth_proto_CommandResult> findCommandResult(const Status& status,

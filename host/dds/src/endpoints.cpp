@@ -162,16 +162,6 @@ std::size_t Reader<T>::takeAll(std::vector<T>& out) {
   }
 }
 
-template <typename T>
-std::optional<T> Reader<T>::takeLatest() {
-  std::vector<T> all;
-  takeAll(all);
-  if (all.empty()) {
-    return std::nullopt;
-  }
-  return all.back();
-}
-
 template class Writer<Setpoint>;
 template class Writer<CommandMsg>;
 template class Writer<State>;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -329,6 +330,38 @@ TEST_F(DdsFixture, LateJoiningMonitorSeesTheCurrentStatus) {
   EXPECT_EQ(j["robot"], config_.name);
   EXPECT_EQ(j["joints"].size(), jointCount());
   EXPECT_EQ(j["joints"][0], config_.actuators[0].name);
+}
+
+// The host tools start from the hand's measured posture (play's held
+// joints, teleop's start, calibrate's first move): with two controllers on
+// one domain, each must take its own robot's state.
+TEST_F(DdsFixture, WaitForStateTakesTheNamedRobotsStateOnly) {
+  ASSERT_NO_FATAL_FAILURE(startController(116));
+  dds::Reader<dds::State> reader(*host_);
+  dds::Writer<dds::State> other(*host_);
+  ASSERT_TRUE(other.waitForReaders(1, std::chrono::seconds(5)));
+  dds::State fake{};
+  std::strcpy(fake.robot_id, "other_hand");
+  fake.joint_count = 2;
+  fake.position_rad[0] = 0.75;
+  // The other robot's states keep arriving, newest last, while ours do too.
+  for (int i = 0; i < 20; ++i) {
+    fake.cycle = static_cast<std::uint64_t>(i);
+    other.write(fake);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto ours = dds::waitForState(reader, config_.name, std::chrono::seconds(5));
+  ASSERT_TRUE(ours);
+  EXPECT_EQ(dds::robotIdOf(ours->robot_id), config_.name);
+  EXPECT_EQ(ours->joint_count, jointCount());
+  other.write(fake);
+  const auto theirs = dds::waitForState(reader, "other_hand", std::chrono::seconds(5));
+  ASSERT_TRUE(theirs);
+  EXPECT_EQ(theirs->joint_count, 2U);
+  EXPECT_DOUBLE_EQ(theirs->position_rad[0], 0.75);
+  const std::int64_t t0 = dds::monotonicNs();
+  EXPECT_FALSE(dds::waitForState(reader, "no_such_robot", std::chrono::milliseconds(300)));
+  EXPECT_GE(dds::monotonicNs() - t0, 300'000'000) << "gave up before its timeout";
 }
 
 TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {

@@ -1,6 +1,7 @@
 #pragma once
-// What the host tools do with a controller over DDS: wait for its status,
-// send an operator command and wait for its acknowledgement. Non-RT.
+// What the host tools do with a controller over DDS: wait for its status or
+// its joint state, send an operator command and wait for its
+// acknowledgement. Non-RT.
 
 #include <chrono>
 #include <cstdint>
@@ -27,6 +28,12 @@ namespace skillsynth::host::dds {
 [[nodiscard]] std::optional<Status> waitForStatus(
     Reader<Status>& reader, const std::string& robot, std::chrono::nanoseconds timeout,
     const std::function<bool(const Status&)>& accept = {});
+
+/// Waits for a joint state from `robot` ("" any): the newest that has
+/// arrived, or the first within `timeout`; nullopt on timeout. States from
+/// other robots on the domain are skipped.
+[[nodiscard]] std::optional<State> waitForState(Reader<State>& reader, const std::string& robot,
+                                                std::chrono::nanoseconds timeout);
 
 /// The result of command `sequence` in `status`'s command_results; nullopt
 /// when the status does not (or no longer) list it.

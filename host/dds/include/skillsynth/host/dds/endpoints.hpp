@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "skillsynth/host/dds/domain.hpp"
@@ -49,8 +48,6 @@ class Reader {
   [[nodiscard]] bool wait(std::chrono::nanoseconds timeout);
   /// Takes every available valid sample (appends to `out`); returns how many.
   std::size_t takeAll(std::vector<T>& out);
-  /// The newest available sample, taking all; nullopt when none.
-  [[nodiscard]] std::optional<T> takeLatest();
   [[nodiscard]] dds_entity_t handle() const noexcept { return reader_.get(); }
 
  private:

@@ -114,6 +114,30 @@ TEST(KeyframeTape, TheTargetATapeIsSwapPlacedWithTwoParametersChanged) {
   EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// Target A's margin (session 11): swap_placed_a.csv's parameters with one
+// changed, keyframe 0's ring abduction, and its samples are those
+// parameters' tape, as for swap_placed_a.csv.
+TEST(KeyframeTape, TheTargetAMarginTapeIsSwapPlacedAWithTheRingAbductionChanged) {
+  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
+  const std::string dir = std::string(skillsynth::test::sourceDir()) + "/config/tapes/";
+  const auto a = skillsynth::host::readRecording(dir + "swap_placed_a.csv");
+  const auto a2 = skillsynth::host::readRecording(dir + "swap_placed_a2.csv");
+  const Eigen::VectorXd xa = physics::keyframeParams(a, "swap_placed_a.csv");
+  const Eigen::VectorXd xa2 = physics::keyframeParams(a2, "swap_placed_a2.csv");
+  ASSERT_EQ(xa2.size(), physics::KeyframeLayout::dimension());
+  Eigen::VectorXd d = xa2 - xa;
+  const int ring_abd_0 = physics::KeyframeLayout::angle(0, 6);
+  EXPECT_NEAR(d[ring_abd_0], -0.05, 1e-12);
+  EXPECT_NEAR(xa2[ring_abd_0], -0.2135, 1e-4);
+  d[ring_abd_0] = 0.0;
+  EXPECT_EQ(d.cwiseAbs().maxCoeff(), 0.0);
+  const auto made = skillsynth::host::valuesRad(physics::keyframeTape(xa2, 7.5, robot, "test"));
+  const auto shipped = skillsynth::host::valuesRad(a2);
+  ASSERT_EQ(made.rows(), shipped.rows());
+  ASSERT_EQ(made.cols(), shipped.cols());
+  EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 }  // namespace
 
 // The wave family: ten parameters become a keyframe point whose groups move

@@ -311,4 +311,30 @@ TEST(StartProtocol, ScoreConditionRunsTheSeedsFromTheFirstSeed) {
       std::invalid_argument);
 }
 
+// Target A's margin (session 11): swap_placed_a2.csv, keyframe 0's ring
+// abduction 2.9 deg further than swap_placed_a.csv's, keeps the large metal
+// pair of seed 10 (swap_placed_a.csv: dropped at 3.28 s, above) and swaps
+// it as in seed 9.
+TEST(StartProtocol, TargetAMarginTapeKeepsTheLargeMetalPairOfSeedTen) {
+  const physics::BenchModel& model = fixture().model;
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
+    return p.name == "ball_large_metal";
+  });
+  ASSERT_NE(large, suite.end());
+  const std::string path = kSource + "/config/tapes/swap_placed_a2.csv";
+  const physics::ActuatorTape tape = physics::prepareForBench(
+      skillsynth::host::readRecording(path), path, physics::preparedCondition(2.5), model.robot);
+  physics::RunOptions options;
+  options.seconds = 6.0;
+  const physics::ConditionScore score =
+      physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 2, options, false, 9);
+  ASSERT_EQ(score.runs.size(), 2U);
+  for (const physics::RunScore& r : score.runs) {
+    EXPECT_FALSE(r.count.dropped) << "seed " << r.seed;
+    EXPECT_EQ(r.count.swaps, 1) << "seed " << r.seed;  // the first at 3.9 s
+  }
+  EXPECT_EQ(score.clean_runs, 2);
+}
+
 }  // namespace

@@ -336,7 +336,7 @@ TEST_F(DdsFixture, LateJoiningMonitorSeesTheCurrentStatus) {
 // joints, teleop's start, calibrate's first move): with two controllers on
 // one domain, each must take its own robot's state.
 TEST_F(DdsFixture, WaitForStateTakesTheNamedRobotsStateOnly) {
-  ASSERT_NO_FATAL_FAILURE(startController(116));
+  ASSERT_NO_FATAL_FAILURE(startController(118));
   dds::Reader<dds::State> reader(*host_);
   dds::Writer<dds::State> other(*host_);
   ASSERT_TRUE(other.waitForReaders(1, std::chrono::seconds(5)));
@@ -364,6 +364,7 @@ TEST_F(DdsFixture, WaitForStateTakesTheNamedRobotsStateOnly) {
   EXPECT_GE(dds::monotonicNs() - t0, 300'000'000) << "gave up before its timeout";
 }
 
+// Domain 116 is kept free of controllers for this test.
 TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
   binary_dir_ = binaryDir();

@@ -414,6 +414,35 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheHeldOutSuite) {
   EXPECT_EQ(run("swap-bench " + tape + " --improved --held-out --nominal --seconds 1").status, 2);
 }
 
+// --first-seed runs seeds the tape was not chosen on: swap_placed_a.csv keeps
+// the large metal pair in seed 1 and loses it in seed 10, over the little
+// finger at 3.28 s (measured, session 11).
+TEST_F(PhysicsCli, SwapBenchRunsTheSeedsFromTheFirstSeed) {
+  const std::string tape =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_a.csv";
+  const auto play = [&](const std::string& extra) {
+    const CommandResult r =
+        run("swap-bench " + tape + " --speedup 2.5 --only ball_large_metal --seeds 1 --seconds 4 " +
+            extra + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto first = play("");
+  const auto tenth = play("--first-seed 10");
+  EXPECT_EQ(first.at("first_seed").get<int>(), 1);
+  EXPECT_EQ(tenth.at("first_seed").get<int>(), 10);
+  const auto& r1 = first.at("conditions").at(0).at("per_run").at(0);
+  const auto& r10 = tenth.at("conditions").at(0).at("per_run").at(0);
+  EXPECT_EQ(r1.at("seed").get<int>(), 1);
+  EXPECT_FALSE(r1.at("dropped").get<bool>());
+  EXPECT_EQ(r1.at("swaps").get<int>(), 1);
+  EXPECT_EQ(r10.at("seed").get<int>(), 10);
+  EXPECT_TRUE(r10.at("dropped").get<bool>());
+  EXPECT_NEAR(r10.at("drop_t_s").get<double>(), 3.28, 0.05);
+  EXPECT_EQ(r10.at("drop_side"), "little");
+  EXPECT_EQ(run("swap-bench " + tape + " --nominal --first-seed 0").status, 2);
+}
+
 TEST_F(PhysicsCli, SwapBenchPlotsSwapsPerMinuteAgainstTheSpeedup) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot not installed";

@@ -2,7 +2,7 @@
 # (real processes over DDS, CAN), rtvm (inside the PREEMPT_RT VM), deploy (the .deb
 # packages in a fresh Debian 12 root), fuzz (libFuzzer,
 # bounded runs; only with SKILLSYNTH_FUZZ), perf (benchmarks, built, not run),
-# lint (clang-format over the sources).
+# lint (clang-format over the sources, one DDS domain per test).
 if(SKILLSYNTH_FUZZ)
   # The clang fuzz build compiles the fuzzers and the libraries they link, nothing else.
   add_subdirectory(fuzz)
@@ -54,3 +54,7 @@ if(SKILLSYNTH_CLANG_FORMAT AND NOT CMAKE_CROSSCOMPILING)
                    -DCLANG_FORMAT=${SKILLSYNTH_CLANG_FORMAT} -P ${PROJECT_SOURCE_DIR}/cmake/CheckFormat.cmake)
   set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
 endif()
+# lint: every DDS domain a test names by number is named once (parallel tests never meet).
+add_test(NAME lint.dds_domains COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+                                       ${PROJECT_SOURCE_DIR}/cmake/CheckTestDomains.cmake)
+set_tests_properties(lint.dds_domains PROPERTIES LABELS lint)

@@ -173,7 +173,8 @@ int run(const SwapSearchCliOptions& o) {
 const CommandRegistration kRegistration{
     "swap-search",
     "search a keyframe swap tape with kicks on the physics bench (CMA-ES), write it as a 30 Hz "
-    "recording",
+    "recording; exit 1 when no validated run of it is clean (the best tape is written all the "
+    "same, so a search that ran out of budget leaves its result)",
     [](CLI::App& sub) {
       auto o = std::make_shared<SwapSearchCliOptions>();
       sub.add_option("-o,--output", o->output, "recording CSV to write (the best tape found)")

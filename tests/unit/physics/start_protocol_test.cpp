@@ -275,25 +275,46 @@ TEST(StartProtocol, TargetATapeKeepsTheLargeMetalPairSwapPlacedDrops) {
   EXPECT_NEAR(after.mean_period_s, 3.0, 0.1);
 }
 
+/// A shipped tape at alpha 2.5 (placed start) on the suite's large metal
+/// pair, 6 s a run: the pair target A's tapes lose, if at all, in the first
+/// cycle.
+struct LargeMetalAtSpeed {
+  physics::Perturbation large;
+  physics::ActuatorTape tape;
+  physics::RunOptions options;
+
+  [[nodiscard]] physics::ConditionScore score(int seeds, int first_seed) const {
+    return physics::scoreCondition(fixture().model, tape, "speedup_2.5", {large}, seeds, options,
+                                   false, first_seed);
+  }
+};
+
+LargeMetalAtSpeed largeMetalAtSpeed(const std::string& tape_name) {
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
+    return p.name == "ball_large_metal";
+  });
+  if (large == suite.end()) {
+    throw std::logic_error("the suite has no ball_large_metal");
+  }
+  const std::string path = kSource + "/config/tapes/" + tape_name;
+  LargeMetalAtSpeed out{
+      *large,
+      physics::prepareForBench(skillsynth::host::readRecording(path), path,
+                               physics::preparedCondition(2.5), fixture().model.robot),
+      {}};
+  out.options.seconds = 6.0;
+  return out;
+}
+
 // The runs of one perturbation are seeds first_seed.. of it (seeds a tape
 // was not chosen on can be held out), judged against the nominal's seed 1:
 // swap_placed_a.csv keeps the large metal pair in seed 9 and drops it in
 // seed 10, over the little finger at 3.28 s before its first swap (session
 // 11; the one drop of that pair in seeds 1-10).
 TEST(StartProtocol, ScoreConditionRunsTheSeedsFromTheFirstSeed) {
-  const physics::BenchModel& model = fixture().model;
-  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
-  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
-    return p.name == "ball_large_metal";
-  });
-  ASSERT_NE(large, suite.end());
-  const std::string path = kSource + "/config/tapes/swap_placed_a.csv";
-  const physics::ActuatorTape tape = physics::prepareForBench(
-      skillsynth::host::readRecording(path), path, physics::preparedCondition(2.5), model.robot);
-  physics::RunOptions options;
-  options.seconds = 6.0;
-  const physics::ConditionScore score =
-      physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 2, options, false, 9);
+  const LargeMetalAtSpeed bench = largeMetalAtSpeed("swap_placed_a.csv");
+  const physics::ConditionScore score = bench.score(2, 9);
   ASSERT_EQ(score.runs.size(), 2U);
   EXPECT_EQ(score.runs[0].seed, 9U);
   EXPECT_EQ(score.runs[1].seed, 10U);
@@ -306,9 +327,7 @@ TEST(StartProtocol, ScoreConditionRunsTheSeedsFromTheFirstSeed) {
   EXPECT_EQ(dropped.swaps, 0);
   EXPECT_STREQ(physics::dropSide(dropped.drop_position_m), "little");
   EXPECT_EQ(score.clean_runs, 1);
-  EXPECT_THROW(
-      (void)physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 1, options, false, 0),
-      std::invalid_argument);
+  EXPECT_THROW((void)bench.score(1, 0), std::invalid_argument);
 }
 
 // Target A's margin (session 11): swap_placed_a2.csv, keyframe 0's ring
@@ -316,19 +335,7 @@ TEST(StartProtocol, ScoreConditionRunsTheSeedsFromTheFirstSeed) {
 // pair of seed 10 (swap_placed_a.csv: dropped at 3.28 s, above) and swaps
 // it as in seed 9.
 TEST(StartProtocol, TargetAMarginTapeKeepsTheLargeMetalPairOfSeedTen) {
-  const physics::BenchModel& model = fixture().model;
-  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
-  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& p) {
-    return p.name == "ball_large_metal";
-  });
-  ASSERT_NE(large, suite.end());
-  const std::string path = kSource + "/config/tapes/swap_placed_a2.csv";
-  const physics::ActuatorTape tape = physics::prepareForBench(
-      skillsynth::host::readRecording(path), path, physics::preparedCondition(2.5), model.robot);
-  physics::RunOptions options;
-  options.seconds = 6.0;
-  const physics::ConditionScore score =
-      physics::scoreCondition(model, tape, "speedup_2.5", {*large}, 2, options, false, 9);
+  const physics::ConditionScore score = largeMetalAtSpeed("swap_placed_a2.csv").score(2, 9);
   ASSERT_EQ(score.runs.size(), 2U);
   for (const physics::RunScore& r : score.runs) {
     EXPECT_FALSE(r.count.dropped) << "seed " << r.seed;

@@ -88,18 +88,38 @@ TEST(KeyframeTape, ParametersTravelInTheTapeAndBack) {
   EXPECT_THROW((void)physics::keyframeParams(plain, "plain.csv"), skillsynth::host::InputError);
 }
 
-// The target-A tape (session 10) is swap_placed.csv's parameters with two
-// changed by hand, and its samples are what those parameters make, so
-// `swap-search --from` it starts from exactly the tape the bench judged.
-TEST(KeyframeTape, TheTargetATapeIsSwapPlacedWithTwoParametersChanged) {
+/// A shipped tape of config/tapes/ and the keyframe parameters in its comments.
+struct ShippedTape {
+  skillsynth::host::Recording recording;
+  Eigen::VectorXd params;
+};
+
+ShippedTape shippedTape(const std::string& name) {
+  const std::string path = std::string(skillsynth::test::sourceDir()) + "/config/tapes/" + name;
+  ShippedTape t{skillsynth::host::readRecording(path), {}};
+  t.params = physics::keyframeParams(t.recording, name);
+  return t;
+}
+
+/// Its samples are the tape its parameters make, so `swap-search --from` it
+/// starts from exactly the tape the bench judged.
+void expectSamplesFromItsParameters(const ShippedTape& t) {
   const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
-  const std::string dir = std::string(skillsynth::test::sourceDir()) + "/config/tapes/";
-  const auto placed = skillsynth::host::readRecording(dir + "swap_placed.csv");
-  const auto a = skillsynth::host::readRecording(dir + "swap_placed_a.csv");
-  const Eigen::VectorXd xp = physics::keyframeParams(placed, "swap_placed.csv");
-  const Eigen::VectorXd xa = physics::keyframeParams(a, "swap_placed_a.csv");
-  ASSERT_EQ(xa.size(), physics::KeyframeLayout::dimension());
-  Eigen::VectorXd d = xa - xp;
+  const auto made =
+      skillsynth::host::valuesRad(physics::keyframeTape(t.params, 7.5, robot, "test"));
+  const auto shipped = skillsynth::host::valuesRad(t.recording);
+  ASSERT_EQ(made.rows(), shipped.rows());
+  ASSERT_EQ(made.cols(), shipped.cols());
+  EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The target-A tape (session 10) is swap_placed.csv's parameters with two
+// changed by hand, and its samples are what those parameters make.
+TEST(KeyframeTape, TheTargetATapeIsSwapPlacedWithTwoParametersChanged) {
+  const ShippedTape placed = shippedTape("swap_placed.csv");
+  const ShippedTape a = shippedTape("swap_placed_a.csv");
+  ASSERT_EQ(a.params.size(), physics::KeyframeLayout::dimension());
+  Eigen::VectorXd d = a.params - placed.params;
   const int index_prox_0 = physics::KeyframeLayout::angle(0, 1);
   const int ring_abd_3 = physics::KeyframeLayout::angle(3, 6);
   EXPECT_NEAR(d[index_prox_0], -0.12, 1e-12);
@@ -107,35 +127,23 @@ TEST(KeyframeTape, TheTargetATapeIsSwapPlacedWithTwoParametersChanged) {
   d[index_prox_0] = 0.0;
   d[ring_abd_3] = 0.0;
   EXPECT_EQ(d.cwiseAbs().maxCoeff(), 0.0);
-  const auto made = skillsynth::host::valuesRad(physics::keyframeTape(xa, 7.5, robot, "test"));
-  const auto shipped = skillsynth::host::valuesRad(a);
-  ASSERT_EQ(made.rows(), shipped.rows());
-  ASSERT_EQ(made.cols(), shipped.cols());
-  EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
+  expectSamplesFromItsParameters(a);
 }
 
 // Target A's margin (session 11): swap_placed_a.csv's parameters with one
 // changed, keyframe 0's ring abduction, and its samples are those
 // parameters' tape, as for swap_placed_a.csv.
 TEST(KeyframeTape, TheTargetAMarginTapeIsSwapPlacedAWithTheRingAbductionChanged) {
-  const auto robot = skillsynth::hal::loadRobotConfig(kRobot);
-  const std::string dir = std::string(skillsynth::test::sourceDir()) + "/config/tapes/";
-  const auto a = skillsynth::host::readRecording(dir + "swap_placed_a.csv");
-  const auto a2 = skillsynth::host::readRecording(dir + "swap_placed_a2.csv");
-  const Eigen::VectorXd xa = physics::keyframeParams(a, "swap_placed_a.csv");
-  const Eigen::VectorXd xa2 = physics::keyframeParams(a2, "swap_placed_a2.csv");
-  ASSERT_EQ(xa2.size(), physics::KeyframeLayout::dimension());
-  Eigen::VectorXd d = xa2 - xa;
+  const ShippedTape a = shippedTape("swap_placed_a.csv");
+  const ShippedTape a2 = shippedTape("swap_placed_a2.csv");
+  ASSERT_EQ(a2.params.size(), physics::KeyframeLayout::dimension());
+  Eigen::VectorXd d = a2.params - a.params;
   const int ring_abd_0 = physics::KeyframeLayout::angle(0, 6);
   EXPECT_NEAR(d[ring_abd_0], -0.05, 1e-12);
-  EXPECT_NEAR(xa2[ring_abd_0], -0.2135, 1e-4);
+  EXPECT_NEAR(a2.params[ring_abd_0], -0.2135, 1e-4);
   d[ring_abd_0] = 0.0;
   EXPECT_EQ(d.cwiseAbs().maxCoeff(), 0.0);
-  const auto made = skillsynth::host::valuesRad(physics::keyframeTape(xa2, 7.5, robot, "test"));
-  const auto shipped = skillsynth::host::valuesRad(a2);
-  ASSERT_EQ(made.rows(), shipped.rows());
-  ASSERT_EQ(made.cols(), shipped.cols());
-  EXPECT_LT((made - shipped).cwiseAbs().maxCoeff(), 1e-9);
+  expectSamplesFromItsParameters(a2);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 # the real wire format over any CanBus; skillsynth-drive-sim runs it on
 # SocketCAN interfaces.
 add_library(skillsynth_can_sim STATIC src/drive_emulator.cpp src/emulator_object_dictionary.cpp
-  src/packed_hand_emulator.cpp src/virtual_can_rig.cpp)
+  src/packed_hand_emulator.cpp src/virtual_can_rig.cpp src/fault_schedule.cpp)
 target_include_directories(skillsynth_can_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skillsynth_can_sim PUBLIC skillsynth_can skillsynth_hal_mock)
 skillsynth_target(skillsynth_can_sim)

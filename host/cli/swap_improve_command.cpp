@@ -55,6 +55,7 @@ struct SwapImproveCliOptions {
   int stage_retries = 1;
   std::string keyframes_out;
   bool validate_best_draw = false;
+  bool no_kicks = false;
   bool json = false;
 };
 
@@ -116,6 +117,7 @@ int run(const SwapImproveCliOptions& o) {
   options.stage_budget = o.stage_budget;
   options.stage_slack = o.stage_slack;
   options.stage_retries = o.stage_retries;
+  options.kicks = !o.no_kicks;
   options.period_s = o.period_s;
   options.max_alpha = o.max_alpha;
   options.holdout_seeds = o.holdout_seeds;
@@ -168,8 +170,9 @@ int run(const SwapImproveCliOptions& o) {
                      b.loop_blend_s);
         // Saved after every stage, so a curriculum cut short keeps what it reached.
         if (s.kept && !o.keyframes_out.empty()) {
-          host::writeRecording(o.keyframes_out, physics::improvedKeyframeTape(
-                                                    keyframes, best, o.period_s, model.robot));
+          host::writeRecording(
+              o.keyframes_out,
+              physics::improvedKeyframeTape(keyframes, best, o.period_s, model.robot, !o.no_kicks));
         }
       });
   host::writeRecording(o.output, r.prepared);
@@ -207,6 +210,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"start_protocol", o.start_protocol},
                                 {"free_keyframes", o.free_keyframes},
                                 {"validate_best_draw", o.validate_best_draw},
+                                {"no_kicks", o.no_kicks},
                                 {"kicks", kicks},
                                 {"stages", stages},
                                 {"training_start", validationJson(r.start_training)},
@@ -331,6 +335,10 @@ const CommandRegistration kRegistration{
       sub.add_flag("--validate-best-draw", o->validate_best_draw,
                    "at each validation also play the best draw since the last one (lowest f); "
                    "either validated point can be a stage's result");
+      sub.add_flag("--no-kicks", o->no_kicks,
+                   "prepare every candidate without kicks (swap-bench --ablate-kicks' "
+                   "speedup_A_no_kicks): the tape's own kicks stay in its keyframes, smoothed "
+                   "with them, and are not searched; the tapes written say 'kicks off'");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

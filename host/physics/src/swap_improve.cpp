@@ -12,6 +12,13 @@
 #include "skillsynth/host/traj/prepare_recording.hpp"
 
 namespace skillsynth::host::physics {
+namespace {
+
+// The box of entries a search draws but does not play (the kicks without
+// kicks): CMA-ES's steps of sigma0 < 1 never reach it.
+constexpr double kUnplayedBound = 1e6;
+
+}  // namespace
 
 Eigen::VectorXd improveStart(const Eigen::VectorXd& keyframes, double alpha, bool free_keyframes) {
   if (keyframes.size() != KeyframeLayout::dimension()) {
@@ -102,8 +109,23 @@ Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes, const Eigen:
   return k;
 }
 
-Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x,
-                               double period_s, const hal::RobotConfig& robot) {
+Eigen::VectorXd withTapeKicks(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x) {
+  Eigen::VectorXd out = x;
+  for (int j = 0; j < kKicks; ++j) {
+    out[ImproveLayout::kKickAmplitude + j] = keyframes[KeyframeLayout::kickAmplitude(j)];
+    out[ImproveLayout::kKickInstant + j] = keyframes[KeyframeLayout::kickInstant(j)];
+  }
+  return out;
+}
+
+Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x_in,
+                               double period_s, const hal::RobotConfig& robot, bool kicks) {
+  // Without kicks the tape keeps its own: prepare then smooths their pulses
+  // with the rest of the tape (not superimposed), so the start is the tape
+  // swap-bench --ablate-kicks measured, and zeroing them would be another
+  // gait. swap-improve draws x's kick entries all the same; they are not
+  // played.
+  const Eigen::VectorXd x = kicks ? x_in : withTapeKicks(keyframes, x_in);
   Recording rec = keyframeTape(improvedKeyframes(keyframes, x), period_s, robot,
                                "improved by skillsynth swap-improve");
   // The preparation in full (swap-bench --improved plays it), the kicks for
@@ -111,7 +133,8 @@ Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::Ve
   const ImproveParams p = decodeImprove(x);
   std::ostringstream note;
   note.precision(6);
-  note << improvedPreparationComment(improvedPrepareOptions(x)) << ", kicks (rad @ period share)";
+  note << improvedPreparationComment(improvedPrepareOptions(x, kicks))
+       << ", kicks (rad @ period share)";
   for (int j = 0; j < kKicks; ++j) {
     note << " " << p.kick_amplitude_rad[j] << "@" << p.kick_instant[j];
   }
@@ -119,10 +142,11 @@ Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::Ve
   return rec;
 }
 
-traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
+traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x, bool kicks) {
   const ImproveParams p = decodeImprove(x);
   traj::PrepareOptions o;
   o.loop = true;
+  o.kicks = kicks;
   o.speedup = p.alpha;
   o.sigma2_s2 = p.sigma2_s2;
   o.kernels_per_s = p.kernels_per_s;
@@ -131,11 +155,12 @@ traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x) {
 }
 
 ActuatorTape improvedTape(const BenchModel& model, const Eigen::VectorXd& keyframes,
-                          const Eigen::VectorXd& x, double period_s) {
+                          const Eigen::VectorXd& x, double period_s, bool kicks) {
   try {
-    const Recording rec = improvedKeyframeTape(keyframes, x, period_s, model.robot);
+    const Recording rec = improvedKeyframeTape(keyframes, x, period_s, model.robot, kicks);
     return prepareForBench(rec, "swap-improve candidate",
-                           TapeCondition{"improved", improvedPrepareOptions(x)}, model.robot);
+                           TapeCondition{"improved", improvedPrepareOptions(x, kicks)},
+                           model.robot);
   } catch (const std::exception&) {
     return {};
   }
@@ -183,10 +208,21 @@ SwapImproveResult improveSkill(
       improveBounds(options.max_alpha, o.lower, o.upper);
     }
   }
+  if (!options.kicks) {
+    // Not played, so boxed far beyond any draw: inside the kicks' box a draw
+    // could pay the search's box penalty for entries that change nothing.
+    o.x0 = withTapeKicks(keyframes, o.x0);
+    for (int j = 0; j < kKicks; ++j) {
+      for (const int i : {ImproveLayout::kKickAmplitude + j, ImproveLayout::kKickInstant + j}) {
+        o.lower[i] = -kUnplayedBound;
+        o.upper[i] = kUnplayedBound;
+      }
+    }
+  }
   const Eigen::VectorXd x0 = o.x0.cwiseMax(o.lower).cwiseMin(o.upper);
   SuiteSearchProblem problem;
   problem.tape = [&](const Eigen::VectorXd& x) {
-    return improvedTape(model, keyframes, x, options.period_s);
+    return improvedTape(model, keyframes, x, options.period_s, options.kicks);
   };
   problem.run_score = improveRunScore;
   SwapImproveResult result;
@@ -238,6 +274,9 @@ SwapImproveResult improveSkill(
     result.stages = curriculum.stages();
     total.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   }
+  if (!options.kicks) {
+    result.search.best_x = withTapeKicks(keyframes, result.search.best_x);
+  }
   result.best = decodeImprove(result.search.best_x);
   const auto wall0 = std::chrono::steady_clock::now();
   if (!options.holdout.empty()) {
@@ -254,11 +293,12 @@ SwapImproveResult improveSkill(
   }
   result.holdout_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  result.keyframe_tape =
-      improvedKeyframeTape(keyframes, result.search.best_x, options.period_s, model.robot);
-  result.prepared = traj::prepareRecording(result.keyframe_tape, "swap-improve result",
-                                           improvedPrepareOptions(result.search.best_x), false)
-                        .output;
+  result.keyframe_tape = improvedKeyframeTape(keyframes, result.search.best_x, options.period_s,
+                                              model.robot, options.kicks);
+  result.prepared =
+      traj::prepareRecording(result.keyframe_tape, "swap-improve result",
+                             improvedPrepareOptions(result.search.best_x, options.kicks), false)
+          .output;
   return result;
 }
 

@@ -355,6 +355,39 @@ TEST_F(PhysicsCli, SwapImproveRaisesTheSpeedUpInStagesWithTheKeyframesFree) {
             2);
 }
 
+// --no-kicks (session 12): swap_placed_faster.csv judged without its kicks;
+// the JSON and the keyframe tape carry the tape's own kicks, and the tape
+// says 'kicks off' after its preparation.
+TEST_F(PhysicsCli, SwapImproveWithoutKicksWritesATapeThatSaysSo) {
+  const std::string tape =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_faster.csv";
+  const CommandResult r = run(
+      "swap-improve " + tape + " -o " + path("nk.csv") + " --keyframes-out " + path("nk_kf.csv") +
+      " --no-kicks --alpha 7.2618865958081216 --sigma2 0.1054083451296467 --kernels-per-s "
+      "8.1566788301464861 --loop-blend 0.099361584077515719 --budget 0 --suite 1 "
+      "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 2 --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("no_kicks").get<bool>());
+  EXPECT_DOUBLE_EQ(j.at("alpha").get<double>(), 7.2618865958081216);
+  // The little finger's kick, 6.83 deg at 0.898 of the period: not searched.
+  EXPECT_NEAR(j.at("kicks").at(3).at("amplitude_rad").get<double>(), 0.119199, 1e-6);
+  EXPECT_NEAR(j.at("kicks").at(3).at("instant").get<double>(), 0.898119, 1e-6);
+  EXPECT_EQ(j.at("holdout").at("runs").get<int>(), 2);
+  const skillsynth::host::Recording k = skillsynth::host::readRecording(path("nk_kf.csv"));
+  bool off = false;
+  for (const std::string& c : k.comments) {
+    off = off || (c.rfind("swap-improve: alpha 7.2618865958081216,", 0) == 0 &&
+                  c.find(" s, kicks off, kicks (rad @ period share) 0.0693809@0.112397") !=
+                      std::string::npos);
+  }
+  EXPECT_TRUE(off);
+  // The prepared output says so too: prepare's summary line.
+  EXPECT_NE(skillsynth::host::formatRecording(skillsynth::host::readRecording(path("nk.csv")))
+                .find("kick(s) not superimposed"),
+            std::string::npos);
+}
+
 TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
   // swap_faster.csv's line: alpha 6.284, sigma2 0.2397 s^2, 7.986 kernels/s,
   // loop blend 0.2257 s.

@@ -75,6 +75,49 @@ TEST(ImprovedPreparation, ReadsTheShippedFastTape) {
   EXPECT_DOUBLE_EQ(got->sigma2_s2, 0.2397);
   EXPECT_DOUBLE_EQ(got->kernels_per_s, 7.986);
   EXPECT_DOUBLE_EQ(got->loop_blend_s, 0.2257);
+  EXPECT_TRUE(got->kicks);  // a line from before "kicks off": prepared with them
+}
+
+// Session 12's field: "kicks off" after the loop blend (swap-improve
+// --no-kicks), before the kicks' list or alone; anything else there names the
+// field.
+TEST(ImprovedPreparation, KicksOffIsReadAndABadKicksFieldNamed) {
+  host::traj::PrepareOptions off;
+  off.speedup = 7.8;
+  off.sigma2_s2 = 0.1;
+  off.kernels_per_s = 8.0;
+  off.loop_blend_s = 0.1;
+  off.kicks = false;
+  const std::string comment = physics::improvedPreparationComment(off);
+  EXPECT_EQ(comment,
+            "swap-improve: alpha 7.7999999999999998, sigma2 0.10000000000000001 s^2, 8 kernels/s, "
+            "loop blend 0.10000000000000001 s, kicks off");
+  host::Recording tape;
+  for (const std::string& line :
+       {comment, comment + ", kicks (rad @ period share) 0.0693809@0.112397"}) {
+    tape.comments = {line};
+    const auto got = physics::improvedPreparation(tape, "off.csv");
+    ASSERT_TRUE(got.has_value()) << line;
+    EXPECT_FALSE(got->kicks) << line;
+    EXPECT_EQ(got->speedup, 7.8);
+    EXPECT_EQ(got->loop_blend_s, 0.1);
+  }
+  off.kicks = true;
+  tape.comments = {physics::improvedPreparationComment(off)};
+  EXPECT_TRUE(physics::improvedPreparation(tape, "on.csv")->kicks);
+
+  tape.comments = {
+      "swap-improve: alpha 6, sigma2 0.2 s^2, 8 kernels/s, loop blend 0.2 s, kicks no"};
+  try {
+    (void)physics::improvedPreparation(tape, "bad.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const host::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv: '# swap-improve:' line: kicks: after the loop "
+                                         "blend 'kicks off' or the kicks' list"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("not ', kicks no'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ImprovedPreparation, AbsentMalformedOrPreparedAlready) {

@@ -1,7 +1,10 @@
 #pragma once
 // The preparation swap-improve found, carried in the tape it writes: one
 // comment line "# swap-improve: alpha A, sigma2 S s^2, K kernels/s, loop
-// blend B s[, ...]" beside the keyframes' "# swap-search params:" line. The
+// blend B s[, kicks off][, ...]" beside the keyframes' "# swap-search
+// params:" line ("kicks off", session 12: prepared without kicks, as
+// swap-improve --no-kicks searched and judged it; lines without it, every
+// tape before, are prepared with them). The
 // keyframes (with their kicks) are the tape itself; the speed-up and the
 // smoothing are prepare's, so a bench that plays the tape with prepare's
 // defaults plays another skill. The numbers are written to round-trip
@@ -19,12 +22,14 @@ namespace skillsynth::host::physics {
 inline constexpr const char* kImprovedPreparationComment = "swap-improve: ";
 
 /// The comment (without '# ') for prepare options `p`: speed-up, sigma^2,
-/// kernels per second and loop blend, at full precision.
+/// kernels per second and loop blend, at full precision, and "kicks off"
+/// when p.kicks is false.
 [[nodiscard]] std::string improvedPreparationComment(const traj::PrepareOptions& p);
 
 /// The prepare options of `tape`'s swap-improve line: looped, sped up and
-/// smoothed as written, every other option prepare's default. nullopt if the
-/// tape has no such line; InputError naming `name` if it is malformed.
+/// smoothed as written (kicks false after "kicks off"), every other option
+/// prepare's default. nullopt if the tape has no such line; InputError naming
+/// `name` and the field if it is malformed.
 [[nodiscard]] std::optional<traj::PrepareOptions> improvedPreparation(const Recording& tape,
                                                                       const std::string& name);
 

@@ -75,18 +75,28 @@ void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
 [[nodiscard]] Eigen::VectorXd improvedKeyframes(const Eigen::VectorXd& keyframes,
                                                 const Eigen::VectorXd& x);
 
+/// x with the kick amplitudes and instants of `keyframes` (the tape's own):
+/// what a search without kicks plays, whatever its draws carry there.
+[[nodiscard]] Eigen::VectorXd withTapeKicks(const Eigen::VectorXd& keyframes,
+                                            const Eigen::VectorXd& x);
+
 /// The keyframe tape with x's kicks (one period `period_s`, 30 Hz) and x's
 /// preparation in its comments (improved_preparation.hpp: what swap-bench
 /// --improved plays), and the prepare options of x (smoothing + kicks,
-/// looped, sped up).
+/// looped, sped up). `kicks` false (swap-improve --no-kicks): prepared
+/// without kicks, and the keyframes' own kicks in the tape (withTapeKicks),
+/// not x's.
 [[nodiscard]] Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes,
                                              const Eigen::VectorXd& x, double period_s,
-                                             const hal::RobotConfig& robot);
-[[nodiscard]] traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x);
+                                             const hal::RobotConfig& robot, bool kicks = true);
+[[nodiscard]] traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x,
+                                                          bool kicks = true);
 
-/// The tape x plays (empty when prepare refuses it).
+/// The tape x plays (empty when prepare refuses it); `kicks` as
+/// improvedKeyframeTape's.
 [[nodiscard]] ActuatorTape improvedTape(const BenchModel& model, const Eigen::VectorXd& keyframes,
-                                        const Eigen::VectorXd& x, double period_s);
+                                        const Eigen::VectorXd& x, double period_s,
+                                        bool kicks = true);
 
 /// A run without a drop needs this share of the swaps its tape implies (one
 /// per loop) to be scored on its pace alone: half, as a clean run needs half
@@ -132,6 +142,11 @@ struct SwapImproveOptions {
   /// least one.
   int stage_slack = 1;
   int stage_retries = 1;  ///< SpeedCurriculum's retries
+  /// false: every candidate prepared without kicks (swap-bench's
+  /// speedup_A_no_kicks condition), the kicks neither superimposed nor
+  /// searched: x's kick entries are not played (withTapeKicks) and have no
+  /// box, so their draws cost nothing; the result carries the tape's own.
+  bool kicks = true;
 };
 
 struct SwapImproveResult {

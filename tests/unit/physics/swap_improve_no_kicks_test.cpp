@@ -1,0 +1,153 @@
+// swap-improve --no-kicks (session 12): every candidate prepared as
+// swap-bench's speedup_A_no_kicks condition plays it, the tape's own kicks
+// frozen in its keyframes whatever the search draws there, and the tapes it
+// writes saying so, so that swap-bench replays what was judged.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "skillsynth/host/physics/improved_preparation.hpp"
+#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/swap_improve.hpp"
+#include "skillsynth/host/physics/swap_suite.hpp"
+#include "skillsynth/host/recording.hpp"
+#include "test_dirs.hpp"
+
+namespace {
+
+namespace physics = skillsynth::host::physics;
+
+const std::string kSource = skillsynth::test::sourceDir();
+const std::string kRobot = kSource + "/config/gifu_hand.yaml";
+const std::string kTapes = kSource + "/config/tapes/";
+
+// swap_placed_faster.csv with its swap-improve line's preparation (alpha
+// 7.262): its middle (-5.2 deg) and little (6.9 deg) kicks are above
+// prepare's 4.5 deg threshold, so with and without kicks differ.
+struct FastTape {
+  skillsynth::host::Recording rec;
+  Eigen::VectorXd keyframes;
+  Eigen::VectorXd x;
+};
+
+FastTape fastTape() {
+  FastTape t;
+  const std::string path = kTapes + "swap_placed_faster.csv";
+  t.rec = skillsynth::host::readRecording(path);
+  t.keyframes = physics::keyframeParams(t.rec, path);
+  const auto p = physics::improvedPreparation(t.rec, path);
+  if (!p) {
+    ADD_FAILURE() << path << " has no swap-improve line";
+    return t;
+  }
+  t.x = physics::improveStart(t.keyframes, p->speedup, true);
+  t.x[physics::ImproveLayout::kSigma2] = p->sigma2_s2;
+  t.x[physics::ImproveLayout::kKernels] = p->kernels_per_s;
+  t.x[physics::ImproveLayout::kLoopBlend] = p->loop_blend_s;
+  return t;
+}
+
+void expectSameSamples(const physics::ActuatorTape& a, const physics::ActuatorTape& b) {
+  ASSERT_FALSE(a.samples.empty());
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    ASSERT_EQ(a.samples[i], b.samples[i]) << "sample " << i;
+  }
+}
+
+TEST(SwapImproveNoKicks, PlaysSwapBenchsKickAblationAndIgnoresTheDrawnKicks) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const FastTape t = fastTape();
+  ASSERT_FALSE(HasFailure());
+  // swap-bench --improved --ablate-kicks: the tape as shipped, its line's
+  // smoothing and speed-up, prepare's kicks off.
+  physics::TapeCondition ablated = physics::preparedCondition(7.2618865958081216);
+  ablated.prepare.kicks = false;
+  ablated.prepare.sigma2_s2 = t.x[physics::ImproveLayout::kSigma2];
+  ablated.prepare.kernels_per_s = t.x[physics::ImproveLayout::kKernels];
+  ablated.prepare.loop_blend_s = t.x[physics::ImproveLayout::kLoopBlend];
+  const physics::ActuatorTape bench =
+      physics::prepareForBench(t.rec, "swap_placed_faster.csv", ablated, model.robot);
+  const physics::ActuatorTape judged = physics::improvedTape(model, t.keyframes, t.x, 7.5, false);
+  expectSameSamples(bench, judged);
+  EXPECT_NEAR(judged.periodS(), 31.0 / 30.0, 1e-9);
+
+  // A draw's kicks are not played: the little kick doubled and moved, the
+  // same tape; with kicks the same draw is another tape.
+  Eigen::VectorXd drawn = t.x;
+  drawn[physics::ImproveLayout::kKickAmplitude + 3] *= 2.0;
+  drawn[physics::ImproveLayout::kKickInstant + 3] = 0.5;
+  expectSameSamples(judged, physics::improvedTape(model, t.keyframes, drawn, 7.5, false));
+  const physics::ActuatorTape with_kicks = physics::improvedTape(model, t.keyframes, t.x, 7.5);
+  ASSERT_EQ(with_kicks.samples.size(), judged.samples.size());
+  EXPECT_NE(with_kicks.samples, judged.samples);
+  EXPECT_NE(physics::improvedTape(model, t.keyframes, drawn, 7.5).samples, with_kicks.samples);
+  // withTapeKicks puts the tape's own back: 0.1192 rad (6.83 deg) at 0.898
+  // of the period, the little finger's.
+  const Eigen::VectorXd back = physics::withTapeKicks(t.keyframes, drawn);
+  EXPECT_NEAR(back[physics::ImproveLayout::kKickAmplitude + 3], 0.119199, 1e-6);
+  EXPECT_NEAR(back[physics::ImproveLayout::kKickInstant + 3], 0.898119, 1e-6);
+  EXPECT_EQ(back.tail(back.size() - 9), drawn.tail(drawn.size() - 9));
+}
+
+TEST(SwapImproveNoKicks, TheWrittenTapeSaysKicksOffAndReplaysTheJudgedTape) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const FastTape t = fastTape();
+  ASSERT_FALSE(HasFailure());
+  Eigen::VectorXd drawn = t.x;
+  drawn[physics::ImproveLayout::kKickAmplitude + 1] = 0.17;  // middle, not played
+  const skillsynth::host::Recording written =
+      physics::improvedKeyframeTape(t.keyframes, drawn, 7.5, model.robot, false);
+  const std::string line = written.comments.back();
+  EXPECT_NE(line.find(" s, kicks off, kicks (rad @ period share) 0.0693809@0.112397 "
+                      "-0.0901925@0.322808"),
+            std::string::npos)
+      << line;
+  const auto p = physics::improvedPreparation(written, "written.csv");
+  ASSERT_TRUE(p.has_value());
+  EXPECT_FALSE(p->kicks);
+  EXPECT_EQ(p->speedup, 7.2618865958081216);
+  // Its keyframes are the tape's, the kicks included.
+  EXPECT_EQ(physics::keyframeParams(written, "written.csv"), t.keyframes);
+  expectSameSamples(physics::prepareForBench(written, "written.csv",
+                                             physics::TapeCondition{"improved", *p}, model.robot),
+                    physics::improvedTape(model, t.keyframes, drawn, 7.5, false));
+}
+
+// A search without kicks: the kicks' entries drawn but unboxed and not
+// played, the result carrying the tape's own.
+TEST(SwapImproveNoKicks, ASearchKeepsTheTapesKicks) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const FastTape t = fastTape();
+  ASSERT_FALSE(HasFailure());
+  physics::SwapImproveOptions o;
+  o.kicks = false;
+  o.search.x0 = t.x;
+  o.search.x0[physics::ImproveLayout::kKickAmplitude] = 0.0;  // a start's own drawn value
+  o.search.budget = 4;
+  o.search.population = 2;
+  o.search.per_evaluation = 1;
+  o.search.sigma0 = 0.2;
+  o.search.run_s = 1.0;
+  o.search.validate_s = 1.0;
+  o.search.validate_every = 1;
+  o.search.suite = physics::perturbationSuite(1);
+  o.search.seed = 3;
+  o.holdout = physics::perturbationSuite(1, 1);
+  o.holdout_seeds = 1;
+  o.holdout_s = 1.0;
+  const physics::SwapImproveResult r = physics::improveSkill(model, t.keyframes, o);
+  EXPECT_EQ(r.search.evaluations, 4);
+  for (int j = 0; j < physics::kKicks; ++j) {
+    EXPECT_EQ(r.best.kick_amplitude_rad[j], t.keyframes[physics::KeyframeLayout::kickAmplitude(j)]);
+    EXPECT_EQ(r.best.kick_instant[j], t.keyframes[physics::KeyframeLayout::kickInstant(j)]);
+  }
+  const auto p = physics::improvedPreparation(r.keyframe_tape, "result.csv");
+  ASSERT_TRUE(p.has_value());
+  EXPECT_FALSE(p->kicks);
+  EXPECT_EQ(physics::keyframeParams(r.keyframe_tape, "result.csv").tail(2 * physics::kKicks),
+            t.keyframes.tail(2 * physics::kKicks));
+}
+
+}  // namespace

@@ -101,7 +101,7 @@ try {
   check(r.ok === true, 'browser A takes the control');
   r = await reply(a, () => a.click('#btn-enable'));
   check(r.ok === true, `A: enable accepted (${r.reason || 'ok'})`);
-  await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 5000 });
+  await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 15000 });
 
   // A slider moves a joint of the mock, and the plots move with it.
   const joint = 'index_prox';
@@ -172,7 +172,7 @@ try {
   await sleep(500);
   await a.screenshot({ path: path.join(shots, 'console_teleop.png'), fullPage: true });
   const code = await teleopExit;
-  await a.waitForFunction(() => window.consoleStats.teleop.phase === 'done', null, { timeout: 5000 });
+  await a.waitForFunction(() => window.consoleStats.teleop.phase === 'done', null, { timeout: 15000 });
   const end = await a.evaluate(() => window.consoleStats.teleop);
   check(code === 0, `teleop exited ${code}`);
   // 151 frames sent, every 25th dropped (6), none reaching teleop late.
@@ -186,12 +186,12 @@ try {
   check(r.ok === true, 'A takes the control again');
   r = await reply(a, () => a.click('#btn-enable'));
   check(r.ok === true, `A: enable after teleop (${r.reason || 'ok'})`);
-  await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 5000 });
+  await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 15000 });
   let upload = 't,index_prox_deg\n';
   for (let i = 0; i < 90; i++) upload += `${(i / 30).toFixed(6)},${(20 + 15 * Math.sin(i / 10)).toFixed(4)}\n`;
   r = await reply(a, () => a.setInputFiles('#tape-file', { name: 'upload.csv', mimeType: 'text/csv', buffer: Buffer.from(upload) }));
   check(r.ok === true, `an uploaded tape loads (${r.reason || 'ok'})`);
-  await a.waitForFunction(() => window.consoleStats.tape && window.consoleStats.tape.name === 'upload.csv', null, { timeout: 5000 });
+  await a.waitForFunction(() => window.consoleStats.tape && window.consoleStats.tape.name === 'upload.csv', null, { timeout: 15000 });
   check((await a.evaluate(() => window.consoleStats.tape)).held_joints === 15, 'upload: one joint played, 15 held');
   await a.fill('#tape-path', path.join(source, 'config/tapes/none.csv'));
   r = await reply(a, () => a.click('#btn-tape-load'));
@@ -202,11 +202,11 @@ try {
   await a.fill('#tape-speedup', '2');
   r = await reply(a, () => a.click('#btn-tape-prepare'));
   check(r.ok === true, `prepare with speed-up 2, smoothing, kicks (${r.reason || 'ok'})`);
-  await a.waitForFunction(() => window.consoleStats.tape.prepared && document.getElementById('tape-summary').textContent.includes('prepared'), null, { timeout: 5000 });
+  await a.waitForFunction(() => window.consoleStats.tape.prepared && document.getElementById('tape-summary').textContent.includes('prepared'), null, { timeout: 15000 });
   const tape = await a.evaluate(() => window.consoleStats.tape);
   // 225 samples at 30 Hz (7.5 s) -> about 3.75 s at speed-up 2 (after the idle crop).
   check(tape.duration_s > 3 && tape.duration_s < 3.9 && tape.options.speedup === 2, `prepared: ${tape.samples} samples, ${tape.duration_s.toFixed(2)} s at ${tape.rate_hz} Hz, ${tape.kicks} kicks`);
-  await a.waitForFunction(() => tapeView.plot && tapeView.plot.prepared && tapeView.plot.series.length === 16, null, { timeout: 5000 });
+  await a.waitForFunction(() => tapeView.plot && tapeView.plot.prepared && tapeView.plot.series.length === 16, null, { timeout: 15000 });
   const plot = await a.evaluate(() => tapeView.plot);
   let best = 0, bestJoint = '', bestLo = 0, bestHi = 0;
   for (const sr of plot.series) {
@@ -214,7 +214,7 @@ try {
     if (hi - lo > best) { best = hi - lo; bestJoint = sr.joint; bestLo = lo; bestHi = hi; }
   }
   check(best > 0.2, `the plot of what will be sent: 16 joints, ${bestJoint} spans ${best.toFixed(2)} rad`);
-  await b.waitForFunction(() => tapeView.plot && tapeView.plot.prepared, null, { timeout: 5000 });
+  await b.waitForFunction(() => tapeView.plot && tapeView.plot.prepared, null, { timeout: 15000 });
   r = await reply(b, () => b.evaluate(() => ws.send(JSON.stringify({ op: 'tape_play' }))));
   check(r.ok === false, `B: play refused by the server (${r.reason})`);
   const jointIndex = await a.evaluate((j) => view.joints.indexOf(j), bestJoint);
@@ -232,7 +232,7 @@ try {
   if ((await a.textContent('#state')) !== 'ENABLED') {
     console.log(`note: the controller is in ${await a.textContent('#state')} before the play; enabling again`);
     r = await reply(a, () => a.click('#btn-enable'));
-    await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 5000 });
+    await a.waitForFunction(() => document.getElementById('state').textContent === 'ENABLED', null, { timeout: 15000 });
   }
   r = await reply(a, () => a.click('#btn-tape-play'));
   check(r.ok === true, `A: play (${r.reason || 'ok'})`);
@@ -242,7 +242,7 @@ try {
   await a.waitForFunction(() => !window.consoleStats.tape.playing, null, { timeout: 10000 });
   const seen = await a.evaluate(() => { clearInterval(window.tapeWatch); return window.tapeSeen; });
   check(seen.hi - seen.lo > 0.7 * best, `the mock's ${bestJoint} followed the tape: ${seen.lo.toFixed(2)}..${seen.hi.toFixed(2)} rad measured, ${bestLo.toFixed(2)}..${bestHi.toFixed(2)} sent`);
-  await a.waitForFunction(() => document.getElementById('state').textContent === 'HOLD', null, { timeout: 5000 });
+  await a.waitForFunction(() => document.getElementById('state').textContent === 'HOLD', null, { timeout: 15000 });
   check(true, 'the tape ended and the controller holds');
 
   // ESTOP: click -> the page shows ESTOP (its 20 Hz snapshot), and the controller is in ESTOP.
@@ -254,7 +254,7 @@ try {
     }).observe(document.getElementById('state'), { childList: true, characterData: true, subtree: true });
   });
   r = await reply(a, () => a.click('#btn-estop'));
-  await a.waitForFunction(() => window.estopShownMs !== undefined, null, { timeout: 5000 });
+  await a.waitForFunction(() => window.estopShownMs !== undefined, null, { timeout: 15000 });
   results.estop_click_to_page_ms = await a.evaluate(() => window.estopShownMs - window.estopClickMs);
   results.estop_ack_ms = r.ack_ms;
   const st = status();

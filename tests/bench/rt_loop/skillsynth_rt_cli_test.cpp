@@ -171,5 +171,10 @@ TEST(SkillsynthRtCli, SigtermEndsWithTheSafeOutputsOnTheActuators) {
   EXPECT_EQ(r.report.value("stop_signal", 0), SIGTERM);
   EXPECT_TRUE(r.report.value("final_safe_cycle", false));
   EXPECT_TRUE(r.report.value("final_outputs_safe", false));
-  EXPECT_EQ(r.report.value("safety_state", ""), "ENABLED");  // it was driving when stopped
+  // It was driving when stopped; a fault (seen once, under a full ctest beside
+  // two searches) is said with its kind and the loop's overruns.
+  EXPECT_EQ(r.report.value("safety_state", ""), "ENABLED")
+      << "fault " << r.report.value("fault", "") << " (joint " << r.report.value("fault_joint", -1)
+      << "), " << r.report.value("overruns", 0) << " overruns, wake-up "
+      << r.report.value("wakeup", nlohmann::json::object()).dump();
 }

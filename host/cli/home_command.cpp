@@ -21,6 +21,7 @@
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/hal/stored_offsets.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
+#include "skillsynth/host/dds/homing_watch.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/proto/ControllerCommand.h"
 
@@ -38,16 +39,8 @@ struct HomeOptions {
   bool json = false;
 };
 
-constexpr std::uint8_t kPhaseDone = 5;  // rt::HomingPhase::kDone
-
-struct JointProgress {
-  std::string name;
-  std::uint8_t phase = 0;
-  double done_after_s = -1.0;  // host time from the command to the status that showed it done
-};
-
 nlohmann::json summary(const HomeOptions& o, const host::dds::Status* status,
-                       const std::vector<JointProgress>& joints, std::uint32_t mask,
+                       const std::vector<host::dds::JointHoming>& joints, std::uint32_t mask,
                        const std::string& result, const std::string& reason, double duration_s) {
   nlohmann::json j{{"robot", o.robot},
                    {"result", result},
@@ -87,149 +80,120 @@ int finish(const HomeOptions& o, const nlohmann::json& j, int code) {
   return code;
 }
 
-int runHome(const HomeOptions& o) {
-  const host::dds::Domain domain(o.domain, o.security);
-  host::dds::Reader<host::dds::Status> reader(domain);
-  const auto total = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(o.timeout_s));
-  const std::int64_t start_ns = host::dds::monotonicNs();
-  const std::optional<host::dds::Status> first = host::dds::waitForStatus(
-      reader, o.robot, std::min(total, std::chrono::nanoseconds(std::chrono::seconds(10))));
-  if (!first) {
-    std::cerr << "skillsynth home: no controller '" << o.robot << "' on domain " << o.domain
-              << "\n";
-    return finish(o, summary(o, nullptr, {}, 0, "failed", "no_controller", 0.0), kExitFailed);
-  }
-  // Joint names -> mask, in the controller's actuator order.
-  const std::vector<std::string> names = host::dds::jointNamesOf(*first);
-  std::uint32_t mask = 0;
-  for (const std::string& name : o.joints) {
-    std::uint32_t found = 32;
-    for (std::uint32_t i = 0; i < names.size() && i < 32; ++i) {
-      if (names[i] == name) {
-        found = i;
-      }
+/// One line per phase change, with the offset when a joint is done.
+void printPhaseChanges(const host::dds::HomingWatch& watch,
+                       const std::vector<std::uint32_t>& changed, const host::dds::Status& s,
+                       double elapsed_s) {
+  for (const std::uint32_t i : changed) {
+    const host::dds::JointHoming& j = watch.joints()[i];
+    if (j.phase == 0) {
+      continue;
     }
-    if (found == 32) {
-      std::string known;
-      for (const std::string& n : names) {
-        known += (known.empty() ? "" : ", ") + n;
-      }
-      std::cerr << "skillsynth home: --joints: '" << name << "' is not a joint of " << o.robot
-                << " (" << known << ")\n";
-      return kExitBadInput;
+    char line[160];
+    std::snprintf(line, sizeof line, "  %6.1f s  %-14s %s", elapsed_s, j.name.c_str(),
+                  host::dds::homingPhaseName(j.phase));
+    std::cerr << line;
+    if (j.phase == host::dds::kHomingPhaseDone) {
+      std::fprintf(stderr, " (offset %+.5f rad)", s.reference_offset_rad[i]);
     }
-    mask |= std::uint32_t{1} << found;
+    std::cerr << "\n";
   }
-  std::vector<JointProgress> joints(names.size());
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    joints[i].name = names[i];
-  }
+}
 
-  const auto lifespan = std::chrono::milliseconds(static_cast<std::int64_t>(o.lifespan_s * 1000.0));
-  const host::dds::CommandResult r = host::dds::sendCommand(
-      domain, o.robot, skillsynth_proto_COMMAND_HOME, std::chrono::seconds(10), lifespan, mask);
-  const auto elapsed_s = [&] {
-    return static_cast<double>(host::dds::monotonicNs() - start_ns) * 1e-9;
-  };
-  if (!r.acknowledged || !r.accepted) {
-    const std::string why = !r.acknowledged ? "not_acknowledged" : r.reason;
-    std::cerr << "skillsynth home: home " << (r.acknowledged ? "refused" : "not acknowledged")
-              << " by " << o.robot << (r.acknowledged ? ": " + why : std::string()) << "\n";
-    if (r.acknowledged && why == "not_allowed_in_state") {
-      std::cerr << "  (homing starts from DISABLED; the controller was "
-                << host::dds::stateName(r.judged_in_state) << ")\n";
-    }
-    return finish(
-        o, summary(o, r.status ? &*r.status : nullptr, joints, mask, "refused", why, elapsed_s()),
-        kExitFailed);
+/// A monotonic clock from the moment `home` started.
+class SinceStart {
+ public:
+  SinceStart() : start_ns_(host::dds::monotonicNs()) {}
+  [[nodiscard]] double seconds() const {
+    return static_cast<double>(host::dds::monotonicNs() - start_ns_) * 1e-9;
   }
-  if (!o.json) {
-    std::cerr << "skillsynth home: homing " << o.robot << " ("
-              << (mask == 0 ? std::string("every joint with a homing method")
-                            : std::to_string(o.joints.size()) + " joints")
-              << ")\n";
-  }
+  [[nodiscard]] std::int64_t startNs() const noexcept { return start_ns_; }
 
-  // Follow the status until the controller leaves HOMING. The acknowledging
-  // status may already show the end of a short homing.
-  std::optional<host::dds::Status> last = r.status;
-  const auto report = [&](const host::dds::Status& s) {
-    for (std::uint32_t i = 0; i < joints.size(); ++i) {
-      const std::uint8_t phase = s.homing_phase[i];
-      if (phase == joints[i].phase) {
-        continue;
-      }
-      joints[i].phase = phase;
-      if (phase == kPhaseDone && joints[i].done_after_s < 0.0) {
-        joints[i].done_after_s = elapsed_s();
-      }
-      if (!o.json && phase != 0) {
-        char line[160];
-        std::snprintf(line, sizeof line, "  %6.1f s  %-14s %s", elapsed_s(), joints[i].name.c_str(),
-                      host::dds::homingPhaseName(phase));
-        std::cerr << line;
-        if (phase == kPhaseDone) {
-          std::fprintf(stderr, " (offset %+.5f rad)", s.reference_offset_rad[i]);
-        }
-        std::cerr << "\n";
-      }
-    }
-  };
-  bool left_homing = false;
-  while (!left_homing) {
+ private:
+  std::int64_t start_ns_;
+};
+
+/// Follows the status until the controller leaves HOMING or the timeout
+/// (`total` from the start) passes; the acknowledging status `last` may
+/// already show the end of a short homing. Returns whether it left HOMING;
+/// `last` is the latest status seen.
+bool followHoming(const HomeOptions& o, host::dds::Reader<host::dds::Status>& reader,
+                  const SinceStart& clock, std::chrono::nanoseconds total,
+                  host::dds::HomingWatch& watch, std::optional<host::dds::Status>& last) {
+  while (true) {
     if (last) {
-      report(*last);
-      left_homing = last->safety_state != skillsynth_proto_SAFETY_STATE_HOMING;
-      if (left_homing) {
-        break;
+      const std::vector<std::uint32_t> changed = watch.update(*last, clock.seconds());
+      if (!o.json) {
+        printPhaseChanges(watch, changed, *last, clock.seconds());
+      }
+      if (last->safety_state != skillsynth_proto_SAFETY_STATE_HOMING) {
+        return true;
       }
     }
-    const std::int64_t left_ns = start_ns + total.count() - host::dds::monotonicNs();
+    const std::int64_t left_ns = clock.startNs() + total.count() - host::dds::monotonicNs();
     if (left_ns <= 0) {
-      break;
+      return false;
     }
-    std::optional<host::dds::Status> next =
-        host::dds::waitForStatus(reader, o.robot, std::chrono::nanoseconds(left_ns));
-    if (next) {
+    if (std::optional<host::dds::Status> next =
+            host::dds::waitForStatus(reader, o.robot, std::chrono::nanoseconds(left_ns))) {
       last = next;
     }
   }
-  const double duration_s = elapsed_s();
-  if (!left_homing) {
-    std::cerr << "skillsynth home: still HOMING after " << o.timeout_s << " s\n";
-    return finish(
-        o, summary(o, last ? &*last : nullptr, joints, mask, "failed", "timeout", duration_s),
-        kExitFailed);
+}
+
+/// --save: the offsets of every referenced joint, written atomically.
+/// Returns false (said) when the file cannot be written.
+bool saveOffsets(const HomeOptions& o, const host::dds::Status& s,
+                 const std::vector<std::string>& names) {
+  hal::StoredOffsets offsets(names.size());
+  for (std::uint32_t i = 0; i < names.size(); ++i) {
+    if (host::dds::jointReferenced(s, i)) {
+      offsets[i] = s.reference_offset_rad[i];
+    }
   }
-  const host::dds::Status& s = *last;
-  bool all_asked = true;
-  for (std::uint32_t i = 0; i < joints.size(); ++i) {
-    const bool asked = mask == 0 ? s.homing_mask >> i & 1U : mask >> i & 1U;
-    all_asked = all_asked && (!asked || host::dds::jointReferenced(s, i));
+  try {
+    base::writeFileAtomically(o.save_path, hal::formatStoredOffsets(o.robot, names, offsets));
+  } catch (const std::exception& e) {
+    std::cerr << "skillsynth home: --save: " << e.what() << "\n";
+    return false;
   }
-  if (s.safety_state == skillsynth_proto_SAFETY_STATE_DISABLED && all_asked) {
+  if (!o.json) {
+    std::cerr << "skillsynth home: offsets of the referenced joints written to " << o.save_path
+              << "\n";
+  }
+  return true;
+}
+
+int refused(const HomeOptions& o, const host::dds::CommandResult& r,
+            const host::dds::HomingWatch& watch, std::uint32_t mask, double elapsed_s) {
+  const std::string why = !r.acknowledged ? "not_acknowledged" : r.reason;
+  std::cerr << "skillsynth home: home " << (r.acknowledged ? "refused" : "not acknowledged")
+            << " by " << o.robot << (r.acknowledged ? ": " + why : std::string()) << "\n";
+  if (r.acknowledged && why == "not_allowed_in_state") {
+    std::cerr << "  (homing starts from DISABLED; the controller was "
+              << host::dds::stateName(r.judged_in_state) << ")\n";
+  }
+  return finish(
+      o,
+      summary(o, r.status ? &*r.status : nullptr, watch.joints(), mask, "refused", why, elapsed_s),
+      kExitFailed);
+}
+
+/// The end of a homing that left HOMING: homed (and --save) or why not.
+int concluded(const HomeOptions& o, const host::dds::Status& s,
+              const std::vector<std::string>& names, const host::dds::HomingWatch& watch,
+              std::uint32_t mask, double duration_s) {
+  const std::vector<host::dds::JointHoming>& joints = watch.joints();
+  if (s.safety_state == skillsynth_proto_SAFETY_STATE_DISABLED &&
+      host::dds::everyAskedJointReferenced(s, mask)) {
     nlohmann::json j = summary(o, &s, joints, mask, "homed", "", duration_s);
     if (!o.save_path.empty()) {
-      hal::StoredOffsets offsets(joints.size());
-      for (std::uint32_t i = 0; i < joints.size(); ++i) {
-        if (host::dds::jointReferenced(s, i)) {
-          offsets[i] = s.reference_offset_rad[i];
-        }
-      }
-      try {
-        base::writeFileAtomically(o.save_path, hal::formatStoredOffsets(o.robot, names, offsets));
-      } catch (const std::exception& e) {
-        std::cerr << "skillsynth home: --save: " << e.what() << "\n";
+      if (!saveOffsets(o, s, names)) {
         j["result"] = "failed";
         j["reason"] = "save_failed";
         return finish(o, j, kExitFailed);
       }
       j["saved"] = o.save_path;
-      if (!o.json) {
-        std::cerr << "skillsynth home: offsets of the referenced joints written to " << o.save_path
-                  << "\n";
-      }
     }
     if (!o.json) {
       std::cerr << "skillsynth home: done in " << duration_s << " s; "
@@ -251,6 +215,54 @@ int runHome(const HomeOptions& o) {
   return finish(
       o, summary(o, &s, joints, mask, "failed", s.fault_code != 0 ? fault : "aborted", duration_s),
       kExitFailed);
+}
+
+int runHome(const HomeOptions& o) {
+  const host::dds::Domain domain(o.domain, o.security);
+  host::dds::Reader<host::dds::Status> reader(domain);
+  const auto total = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.timeout_s));
+  const SinceStart clock;
+  const std::optional<host::dds::Status> first = host::dds::waitForStatus(
+      reader, o.robot, std::min(total, std::chrono::nanoseconds(std::chrono::seconds(10))));
+  if (!first) {
+    std::cerr << "skillsynth home: no controller '" << o.robot << "' on domain " << o.domain
+              << "\n";
+    return finish(o, summary(o, nullptr, {}, 0, "failed", "no_controller", 0.0), kExitFailed);
+  }
+  const std::vector<std::string> names = host::dds::jointNamesOf(*first);
+  std::uint32_t mask = 0;
+  try {
+    mask = host::dds::homingMask(names, o.joints, o.robot);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "skillsynth home: --joints: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  host::dds::HomingWatch watch(names);
+
+  const auto lifespan = std::chrono::milliseconds(static_cast<std::int64_t>(o.lifespan_s * 1000.0));
+  const host::dds::CommandResult r = host::dds::sendCommand(
+      domain, o.robot, skillsynth_proto_COMMAND_HOME, std::chrono::seconds(10), lifespan, mask);
+  if (!r.acknowledged || !r.accepted) {
+    return refused(o, r, watch, mask, clock.seconds());
+  }
+  if (!o.json) {
+    std::cerr << "skillsynth home: homing " << o.robot << " ("
+              << (mask == 0 ? std::string("every joint with a homing method")
+                            : std::to_string(o.joints.size()) + " joints")
+              << ")\n";
+  }
+  std::optional<host::dds::Status> last = r.status;
+  const bool left_homing = followHoming(o, reader, clock, total, watch, last);
+  const double duration_s = clock.seconds();
+  if (!left_homing) {
+    std::cerr << "skillsynth home: still HOMING after " << o.timeout_s << " s\n";
+    return finish(
+        o,
+        summary(o, last ? &*last : nullptr, watch.joints(), mask, "failed", "timeout", duration_s),
+        kExitFailed);
+  }
+  return concluded(o, *last, names, watch, mask, duration_s);
 }
 
 const CommandRegistration kRegistration{

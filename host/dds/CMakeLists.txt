@@ -6,6 +6,7 @@ add_library(skillsynth_host_dds STATIC
   src/endpoints.cpp
   src/interrupt.cpp
   src/state_stats.cpp
+  src/homing_watch.cpp
   src/status_text.cpp
   src/stream_watch.cpp
   src/teleop_status.cpp

@@ -36,6 +36,7 @@
 #include "skillsynth/host/kinematics/pose.hpp"
 #include "skillsynth/host/teleop/calibration_postures.hpp"
 #include "skillsynth/host/teleop/marker_packet.hpp"
+#include "skillsynth/host/teleop/synthetic_operator.hpp"
 #include "skillsynth/host/teleop/udp_socket.hpp"
 
 namespace skillsynth::cli {
@@ -86,11 +87,6 @@ Eigen::Vector3d triple(const std::string& text, const std::string& field) {
   return v;
 }
 
-struct Occlusion {
-  std::size_t marker = 0;  ///< index into the packet's markers
-  std::uint32_t first = 0, last = 0;
-};
-
 void sleepUntil(std::int64_t t_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
@@ -100,9 +96,12 @@ void sleepUntil(std::int64_t t_ns) {
   }
 }
 
-int runOperator(const OperatorOptions& o) {
-  const auto robot = host::kinematics::loadRobotKinematics(o.description);
-  const hal::RobotConfig config = hal::loadRobotConfig(o.description);
+/// Where the hand starts: --posture (or the first posture with --no-robot),
+/// else every joint at 0.
+std::vector<double> startPosture(const OperatorOptions& o, const hal::RobotConfig& config) {
+  if (o.posture.empty() && !o.no_robot) {
+    return std::vector<double>(config.actuators.size(), 0.0);
+  }
   std::vector<std::string> names;
   std::vector<tp::JointLimit> limits;
   for (const auto& a : config.actuators) {
@@ -110,66 +109,67 @@ int runOperator(const OperatorOptions& o) {
     limits.push_back(
         {a.limits.position_min_rad, a.limits.position_max_rad, a.limits.velocity_max_rad_s});
   }
+  const auto postures = o.postures.empty() ? tp::defaultCalibrationPostures()
+                                           : tp::readCalibrationPostures(o.postures);
+  const std::string want = o.posture.empty() ? postures.front().name : o.posture;
+  const auto it =
+      std::find_if(postures.begin(), postures.end(), [&](const auto& p) { return p.name == want; });
+  if (it == postures.end()) {
+    throw InputError("--posture: no posture '" + want + "'");
+  }
+  return tp::postureVector(*it, names, limits,
+                           o.postures.empty() ? "built-in postures" : o.postures);
+}
+
+/// The position setpoints for this robot taken from the reader, each
+/// handed to the reaction delay; returns how many.
+std::uint64_t takeSetpoints(const OperatorOptions& o, dds::Reader<dds::Setpoint>& reader,
+                            std::size_t joints, std::int64_t now_ns, tp::ReactionDelay& delay,
+                            std::vector<dds::Setpoint>& batch) {
+  batch.clear();
+  reader.takeAll(batch);
+  std::uint64_t taken = 0;
+  for (const auto& sp : batch) {
+    if ((o.robot.empty() || dds::robotIdOf(sp.robot_id) == o.robot) && sp.joint_count == joints &&
+        sp.mode == skillsynth_proto_SETPOINT_MODE_POSITION) {
+      delay.push(now_ns, std::vector<double>(sp.position_rad, sp.position_rad + joints));
+      ++taken;
+    }
+  }
+  return taken;
+}
+
+int runOperator(const OperatorOptions& o) {
+  const auto robot = host::kinematics::loadRobotKinematics(o.description);
+  const hal::RobotConfig config = hal::loadRobotConfig(o.description);
+  std::vector<std::string> names;
+  for (const auto& a : config.actuators) {
+    names.push_back(a.name);
+  }
   const std::vector<std::string> fingers = splitComma(o.fingers);
   const tp::FingertipKinematics fk(robot, fingers, names);
   std::vector<std::string> markers = {"Hand top", "Hand right", "Hand left"};
-  for (const auto& f : fingers) {
-    markers.push_back(f);
-  }
-  std::vector<Occlusion> occlusions;
+  markers.insert(markers.end(), fingers.begin(), fingers.end());
+  std::vector<tp::MarkerOcclusion> occlusions;
   for (const auto& text : o.occlude) {
-    const auto at = text.rfind('@');
-    const auto colon = text.rfind(':');
-    Occlusion occ;
-    bool ok = at != std::string::npos && colon != std::string::npos && colon > at;
-    if (ok) {
-      const auto it = std::find(markers.begin(), markers.end(), text.substr(0, at));
-      ok = it != markers.end();
-      occ.marker = static_cast<std::size_t>(it - markers.begin());
-      try {
-        occ.first = static_cast<std::uint32_t>(std::stoul(text.substr(at + 1, colon - at - 1)));
-        occ.last = static_cast<std::uint32_t>(std::stoul(text.substr(colon + 1)));
-      } catch (const std::exception&) {
-        ok = false;
-      }
-    }
-    if (!ok) {
-      throw InputError(
-          "--occlude: expected FINGER@FIRST:LAST (frames; a finger of --fingers or "
-          "a base marker), got '" +
-          text + "'");
-    }
-    occlusions.push_back(occ);
+    occlusions.push_back(tp::parseOcclusion(text, markers));
   }
-  // The truth: h = s R g + t, so [g 1] = [h 1] M with M = [R / s, 0; -t' R / s, 1].
+  tp::OperatorMap map;
   const Eigen::Vector3d rpy = triple(o.rotation_deg, "--true-rotation-deg") * M_PI / 180.0;
-  const Eigen::Matrix3d r = host::kinematics::poseFromRpy(Eigen::Vector3d::Zero(), rpy).linear();
-  const Eigen::Vector3d t = triple(o.offset_mm, "--true-offset-mm");
-  host::calib::FitResult truth;
-  truth.model = host::calib::FitModel::kRigid;
-  truth.scale = 1.0 / o.scale;
-  truth.m.setZero();
-  truth.m.topLeftCorner<3, 3>() = r / o.scale;
-  truth.m.block<1, 3>(3, 0) = -t.transpose() * r / o.scale;
-  truth.m(3, 3) = 1.0;
+  map.r = host::kinematics::poseFromRpy(Eigen::Vector3d::Zero(), rpy).linear();
+  map.t_mm = triple(o.offset_mm, "--true-offset-mm");
+  map.scale = o.scale;
   if (!o.truth_out.empty()) {
-    base::writeFileAtomically(o.truth_out,
-                              host::calib::formatCalibrationYaml(truth, "mocap-operator (truth)"));
+    base::writeFileAtomically(o.truth_out, host::calib::formatCalibrationYaml(
+                                               tp::operatorTruth(map), "mocap-operator (truth)"));
   }
+  tp::OperatorMotion motion;
+  motion.lag_s = o.lag_s;
+  motion.noise_mm = o.noise_mm;
+  motion.wander_mm = o.wander_mm;
+  motion.seed = o.seed;
+  tp::SyntheticOperator hand(fk, map, motion, occlusions, startPosture(o, config));
 
-  std::vector<double> q(names.size(), 0.0);
-  if (!o.posture.empty() || o.no_robot) {
-    const auto postures = o.postures.empty() ? tp::defaultCalibrationPostures()
-                                             : tp::readCalibrationPostures(o.postures);
-    const std::string want = o.posture.empty() ? postures.front().name : o.posture;
-    const auto it = std::find_if(postures.begin(), postures.end(),
-                                 [&](const auto& p) { return p.name == want; });
-    if (it == postures.end()) {
-      throw InputError("--posture: no posture '" + want + "'");
-    }
-    q = tp::postureVector(*it, names, limits,
-                          o.postures.empty() ? "built-in postures" : o.postures);
-  }
   std::string address;
   std::uint16_t port = 0;
   tp::parseEndpoint(o.to, "--to", address, port);
@@ -189,19 +189,13 @@ int runOperator(const OperatorOptions& o) {
   std::cerr << (o.no_robot ? "" : "; following the setpoints on domain " + std::to_string(o.domain))
             << "\n";
 
-  std::mt19937 rng(o.seed);
-  std::normal_distribution<double> noise(0.0, o.noise_mm);
-  // (received, commanded) of the setpoints seen: the operator acts on the one
-  // `reaction` old.
-  std::vector<std::pair<std::int64_t, std::vector<double>>> seen;
-  std::vector<double> target = q;
+  tp::ReactionDelay delay(o.reaction_s);
   std::vector<dds::Setpoint> batch;
   const double dt = 1.0 / o.rate_hz;
   const auto period_ns = static_cast<std::int64_t>(1e9 / o.rate_hz);
   const std::int64_t t0 = dds::monotonicNs();
   std::uint32_t frame = 0;
   std::uint64_t setpoints_seen = 0;
-  std::vector<std::uint8_t> bytes;
   while (!dds::interrupted()) {
     const std::int64_t now = dds::monotonicNs();
     const double ts = static_cast<double>(now - t0) * 1e-9;
@@ -209,62 +203,14 @@ int runOperator(const OperatorOptions& o) {
       break;
     }
     if (setpoints) {
-      batch.clear();
-      setpoints->takeAll(batch);
-      for (const auto& sp : batch) {
-        if ((o.robot.empty() || dds::robotIdOf(sp.robot_id) == o.robot) &&
-            sp.joint_count == names.size() && sp.mode == skillsynth_proto_SETPOINT_MODE_POSITION) {
-          seen.emplace_back(now,
-                            std::vector<double>(sp.position_rad, sp.position_rad + names.size()));
-          ++setpoints_seen;
-        }
+      setpoints_seen += takeSetpoints(o, *setpoints, names.size(), now, delay, batch);
+      if (std::optional<std::vector<double>> target = delay.due(now)) {
+        hand.setTarget(std::move(*target));
       }
-      const auto reaction_ns = static_cast<std::int64_t>(o.reaction_s * 1e9);
-      while (!seen.empty() && seen.front().first <= now - reaction_ns) {
-        target = seen.front().second;
-        seen.erase(seen.begin());
-      }
-    }
-    const double a = 1.0 - std::exp(-dt / std::max(o.lag_s, 1e-3));
-    for (std::size_t j = 0; j < q.size(); ++j) {
-      q[j] += a * (target[j] - q[j]);
-    }
-    // The operator's hand in the room: drifting slowly, turned and tilted.
-    const Eigen::Vector3d origin(400.0 + 15.0 * std::sin(2 * M_PI * 0.05 * ts),
-                                 150.0 + 10.0 * std::cos(2 * M_PI * 0.04 * ts), 900.0);
-    const Eigen::Matrix3d hand =
-        (Eigen::AngleAxisd(0.6 + 0.1 * std::sin(2 * M_PI * 0.03 * ts), Eigen::Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
-            .toRotationMatrix();
-    std::vector<Eigen::Vector3d> h = {{0, 0, 0}, {80.0, 0, 0}, {20.0, 60.0, 0}};
-    // A circle at constant speed (2 pi 0.7 Hz x wander_mm): two sinusoids of
-    // different frequencies would turn back together now and then, and the
-    // hand would hold still for a moment it must not have.
-    const Eigen::Vector3d wander =
-        o.wander_mm *
-        Eigen::Vector3d(std::sin(2 * M_PI * 0.7 * ts), std::cos(2 * M_PI * 0.7 * ts), 0.0);
-    for (const Eigen::Vector3d& g : fk.tipsMm(q)) {
-      h.push_back(o.scale * r * g + t + wander);
     }
     ++frame;
-    tp::MarkerPacket packet;
-    packet.frame = frame;
-    packet.capture_us = static_cast<std::uint64_t>(now / 1000);
-    for (std::size_t m = 0; m < h.size(); ++m) {
-      Eigen::Vector3d p = origin + hand * h[m];
-      for (int k = 0; k < 3; ++k) {
-        p[k] += noise(rng);
-      }
-      for (const Occlusion& occ : occlusions) {
-        if (occ.marker == m && frame >= occ.first && frame <= occ.last) {
-          p.setConstant(NAN);
-        }
-      }
-      packet.markers.push_back({static_cast<std::uint32_t>(m + 1), static_cast<float>(p.x()),
-                                static_cast<float>(p.y()), static_cast<float>(p.z())});
-    }
-    bytes = tp::encodeMarkerPacket(packet);
-    (void)sender.send(bytes);
+    (void)sender.send(
+        tp::encodeMarkerPacket(hand.frame(frame, ts, dt, static_cast<std::uint64_t>(now / 1000))));
     sleepUntil(t0 + static_cast<std::int64_t>(frame) * period_ns);
   }
   if (o.json) {

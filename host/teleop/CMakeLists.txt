@@ -10,6 +10,7 @@ add_library(skillsynth_host_teleop STATIC
   src/marker_packet.cpp
   src/marker_take.cpp
   src/stillness_detector.cpp
+  src/synthetic_operator.cpp
   src/synthetic_take.cpp
   src/tape_recorder.cpp
   src/teleop_mapper.cpp

@@ -122,12 +122,10 @@ struct Track {
   double position_scale = 1.0;                // to metres: 1 for x / x_m, 1e-3 for x_mm
 };
 
-int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
-  if (o.output.empty()) {
-    throw InputError("ik: --targets needs -o joints.csv");
-  }
-  const host::calib::NumericCsv csv = host::calib::readNumericCsv(o.targets);
-  const int t_col = csv.require("t");
+/// The parts the targets' columns name: every finger with <finger>_x... on
+/// the Gifu hand (without --finger), else the arm or --finger from x, y, z.
+std::vector<Track> planTracks(const IkOptions& o, const kin::RobotKinematics& robot,
+                              const host::calib::NumericCsv& csv) {
   std::vector<Track> tracks;
   const auto add_track = [&](const std::string& part, const std::string& prefix) {
     Track track;
@@ -150,26 +148,42 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
         *track.ik, kin::ContinuityOptions{.max_joint_step_rad = o.max_joint_step_rad});
     tracks.push_back(std::move(track));
   };
-  if (robot.model == kin::KinematicsModel::kGifuHand && o.finger.empty()) {
-    std::vector<std::string> parts{"thumb"};
-    for (const auto& f : robot.hand.fingers) {
-      parts.push_back(f.name);
-    }
-    for (const auto& part : parts) {
-      if (csv.find(part + "_x") >= 0 || csv.find(part + "_x_m") >= 0 ||
-          csv.find(part + "_x_mm") >= 0) {
-        add_track(part, part + "_");
-      }
-    }
-    if (tracks.empty()) {
-      throw InputError(locate(o.targets, csv.header_line,
-                              "no <finger>_x,<finger>_y,<finger>_z columns (thumb, index, ...)"));
-    }
-  } else {
+  if (robot.model != kin::KinematicsModel::kGifuHand || !o.finger.empty()) {
     add_track(o.finger, "");
+    return tracks;
   }
+  std::vector<std::string> parts{"thumb"};
+  for (const auto& f : robot.hand.fingers) {
+    parts.push_back(f.name);
+  }
+  for (const auto& part : parts) {
+    if (csv.find(part + "_x") >= 0 || csv.find(part + "_x_m") >= 0 ||
+        csv.find(part + "_x_mm") >= 0) {
+      add_track(part, part + "_");
+    }
+  }
+  if (tracks.empty()) {
+    throw InputError(locate(o.targets, csv.header_line,
+                            "no <finger>_x,<finger>_y,<finger>_z columns (thumb, index, ...)"));
+  }
+  return tracks;
+}
 
+/// The joints along the targets and what went wrong where (file lines).
+struct TrajectorySolve {
   host::Recording rec;
+  std::vector<std::size_t> unreachable_lines;
+  std::vector<std::size_t> jump_lines;
+  std::size_t continued = 0;
+  double worst_m = 0.0;
+  double worst_step_rad = 0.0;
+  double time_s = 0.0;
+};
+
+TrajectorySolve solveAlong(const IkOptions& o, const host::calib::NumericCsv& csv, int t_col,
+                           std::vector<Track>& tracks) {
+  TrajectorySolve out;
+  host::Recording& rec = out.rec;
   rec.comments.push_back("skillsynth ik --robot " + o.robot + " --targets " + o.targets);
   for (const Track& track : tracks) {
     for (const auto& name : track.ik->jointNames()) {
@@ -178,17 +192,12 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
   }
   const Eigen::Index n = csv.values.rows();
   rec.values.resize(n, static_cast<Eigen::Index>(rec.columns.size()));
-  std::vector<std::size_t> unreachable_lines;
-  std::vector<std::size_t> jump_lines;
-  std::size_t continued = 0;
-  double worst_m = 0.0;
-  double worst_step_rad = 0.0;
   const auto start = std::chrono::steady_clock::now();
   for (Eigen::Index row = 0; row < n; ++row) {
+    const std::size_t line = csv.lines[static_cast<std::size_t>(row)];
     const double t = csv.values(row, t_col);
     if (!rec.t_s.empty() && !(t > rec.t_s.back())) {
-      throw InputError(locate(o.targets, csv.lines[static_cast<std::size_t>(row)],
-                              "t must increase from one sample to the next"));
+      throw InputError(locate(o.targets, line, "t must increase from one sample to the next"));
     }
     rec.t_s.push_back(t);
     Eigen::Index col = 0;
@@ -203,67 +212,81 @@ int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
                                  : Eigen::Vector3d::Zero());
       const kin::ContinuousIkStep step = track.follow->next(target);
       const kin::IkAnswer& answer = step.answer;
-      continued += step.continued ? 1 : 0;
-      worst_step_rad = std::max(worst_step_rad, step.joint_step_rad);
-      if (step.jump &&
-          (jump_lines.empty() || jump_lines.back() != csv.lines[static_cast<std::size_t>(row)])) {
-        jump_lines.push_back(csv.lines[static_cast<std::size_t>(row)]);
+      out.continued += step.continued ? 1 : 0;
+      out.worst_step_rad = std::max(out.worst_step_rad, step.joint_step_rad);
+      if (step.jump && (out.jump_lines.empty() || out.jump_lines.back() != line)) {
+        out.jump_lines.push_back(line);
       }
       rec.values.row(row).segment(col, track.ik->dof()) = answer.q_rad.transpose();
       col += track.ik->dof();
       if (!answer.reachable) {
         row_ok = false;
-        worst_m = std::max(worst_m, answer.position_error_m);
+        out.worst_m = std::max(out.worst_m, answer.position_error_m);
       }
     }
     if (!row_ok) {
-      unreachable_lines.push_back(csv.lines[static_cast<std::size_t>(row)]);
+      out.unreachable_lines.push_back(line);
     }
   }
-  const double time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  host::writeRecording(o.output, rec);
+  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+/// The result (JSON or a line), the warnings, and the exit status: a jump or
+/// an unreachable sample fails the run (the closest postures are written).
+int reportTrajectory(const IkOptions& o, const kin::RobotKinematics& robot,
+                     const TrajectorySolve& r) {
+  const Eigen::Index n = r.rec.values.rows();
   if (o.json) {
     nlohmann::json j;
     j["robot"] = robot.name;
     j["samples"] = n;
-    j["columns"] = rec.columns;
-    j["unreachable_samples"] = unreachable_lines.size();
-    j["unreachable_lines"] = unreachable_lines;
-    j["max_unreachable_error_m"] = worst_m;
-    j["max_joint_step_rad"] = worst_step_rad;
-    j["branch_jumps"] = jump_lines.size();
-    j["jump_lines"] = jump_lines;
-    j["continued_samples"] = continued;
-    j["time_s"] = time_s;
+    j["columns"] = r.rec.columns;
+    j["unreachable_samples"] = r.unreachable_lines.size();
+    j["unreachable_lines"] = r.unreachable_lines;
+    j["max_unreachable_error_m"] = r.worst_m;
+    j["max_joint_step_rad"] = r.worst_step_rad;
+    j["branch_jumps"] = r.jump_lines.size();
+    j["jump_lines"] = r.jump_lines;
+    j["continued_samples"] = r.continued;
+    j["time_s"] = r.time_s;
     j["output"] = o.output;
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << "solved " << n << " samples in " << time_s * 1e3 << " ms ("
-              << (n > 0 ? time_s / static_cast<double>(n) * 1e6 : 0.0) << " us per sample), wrote "
-              << o.output << "\n";
+    std::cout << "solved " << n << " samples in " << r.time_s * 1e3 << " ms ("
+              << (n > 0 ? r.time_s / static_cast<double>(n) * 1e6 : 0.0)
+              << " us per sample), wrote " << o.output << "\n";
   }
-  if (continued > 0) {
-    std::cerr << "skillsynth ik: " << continued
+  if (r.continued > 0) {
+    std::cerr << "skillsynth ik: " << r.continued
               << " samples kept on the previous branch by continuation (the warm-started "
                  "solve had jumped)\n";
   }
-  if (!jump_lines.empty()) {
-    std::cerr << "skillsynth ik: " << jump_lines.size()
+  if (!r.jump_lines.empty()) {
+    std::cerr << "skillsynth ik: " << r.jump_lines.size()
               << " samples jump to another IK branch (a joint moves more than "
-              << o.max_joint_step_rad << " rad in one sample, worst " << worst_step_rad
-              << " rad), first at " << o.targets << ":" << jump_lines.front()
+              << o.max_joint_step_rad << " rad in one sample, worst " << r.worst_step_rad
+              << " rad), first at " << o.targets << ":" << r.jump_lines.front()
               << "; no continuous branch reaches them\n";
   }
-  if (!unreachable_lines.empty()) {
-    std::cerr << "skillsynth ik: " << unreachable_lines.size()
-              << " samples unreachable (closest postures written, worst " << worst_m * 1e3
-              << " mm), first at " << o.targets << ":" << unreachable_lines.front() << "\n";
+  if (!r.unreachable_lines.empty()) {
+    std::cerr << "skillsynth ik: " << r.unreachable_lines.size()
+              << " samples unreachable (closest postures written, worst " << r.worst_m * 1e3
+              << " mm), first at " << o.targets << ":" << r.unreachable_lines.front() << "\n";
   }
-  if (!jump_lines.empty() || !unreachable_lines.empty()) {
-    return kExitFailed;
+  return r.jump_lines.empty() && r.unreachable_lines.empty() ? kExitOk : kExitFailed;
+}
+
+int runTrajectory(const IkOptions& o, const kin::RobotKinematics& robot) {
+  if (o.output.empty()) {
+    throw InputError("ik: --targets needs -o joints.csv");
   }
-  return kExitOk;
+  const host::calib::NumericCsv csv = host::calib::readNumericCsv(o.targets);
+  const int t_col = csv.require("t");  // before the parts: a file without t is said so first
+  std::vector<Track> tracks = planTracks(o, robot, csv);
+  const TrajectorySolve solved = solveAlong(o, csv, t_col, tracks);
+  host::writeRecording(o.output, solved.rec);
+  return reportTrajectory(o, robot, solved);
 }
 
 const CommandRegistration kRegistration{

@@ -4,7 +4,8 @@
 // smoothed without kicks, smoothed with kicks and the speed-up sweep, each
 // over the suite; with --speedup A only condition 3 (smoothing + kicks) at A
 // (--ablate-kicks adds the same without kicks: what the kicks are worth at A);
-// --improved plays condition 3 prepared as swap-improve wrote into the tape.
+// --improved plays condition 3 prepared as swap-improve wrote into the tape
+// (without kicks, speedup_A_no_kicks, when its line says "kicks off").
 
 #include <algorithm>
 #include <cstdio>
@@ -194,14 +195,21 @@ int run(const SwapBenchOptions& o) {
     if (o.ablate_kicks && alpha <= 0.0) {
       throw std::invalid_argument("--ablate-kicks needs --speedup or --improved");
     }
-    conditions = alpha > 0.0
-                     ? std::vector<physics::TapeCondition>{physics::preparedCondition(alpha)}
-                     : physics::studyConditions(o.alphas);
-    if (alpha > 0.0 && o.ablate_kicks) {
-      physics::TapeCondition no_kicks = physics::preparedCondition(alpha);
-      no_kicks.name += "_no_kicks";
-      no_kicks.prepare.kicks = false;
-      conditions.push_back(no_kicks);
+    if (alpha > 0.0) {
+      // A tape swap-improve --no-kicks wrote ("kicks off") was judged without
+      // its kicks: --improved plays that, and --ablate-kicks adds it with them.
+      const bool judged_with_kicks = !improved || improved->kicks;
+      if (judged_with_kicks || o.ablate_kicks) {
+        conditions.push_back(physics::preparedCondition(alpha));
+      }
+      if (!judged_with_kicks || o.ablate_kicks) {
+        physics::TapeCondition no_kicks = physics::preparedCondition(alpha);
+        no_kicks.name += "_no_kicks";
+        no_kicks.prepare.kicks = false;
+        conditions.push_back(no_kicks);
+      }
+    } else {
+      conditions = physics::studyConditions(o.alphas);
     }
     for (physics::TapeCondition& c : conditions) {
       c.prepare.kick_threshold_rad = o.kick_threshold_deg * traj::kRadPerDeg;
@@ -376,11 +384,12 @@ const CommandRegistration kRegistration{
           ->check(CLI::Range(0.05, 20.0));
       sub.add_flag("--improved", o->improved,
                    "run only condition 3 prepared as the tape's '# swap-improve:' line says "
-                   "(its speed-up unless --speedup, its smoothing and loop blend): the skill "
-                   "swap-improve judged");
+                   "(its speed-up unless --speedup, its smoothing and loop blend; without kicks "
+                   "after 'kicks off'): the skill swap-improve judged");
       sub.add_flag("--ablate-kicks", o->ablate_kicks,
                    "with --speedup or --improved: also run the same preparation without kicks "
-                   "(speedup_A_no_kicks), the kick ablation at that speed");
+                   "(speedup_A_no_kicks; with them for a 'kicks off' tape), the kick ablation "
+                   "at that speed");
       sub.add_option("--kick-threshold-deg", o->kick_threshold_deg,
                      "prepare's kick threshold per 30 Hz cycle in the smoothed conditions (the "
                      "study's 4.5; lower for a tape with smaller kicks)")

@@ -421,6 +421,37 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheImprovedPreparation) {
       << none.err;
 }
 
+// A tape whose line says "kicks off" (swap-improve --no-kicks) was judged
+// without its kicks: --improved plays that condition alone, and
+// --ablate-kicks adds the same with kicks, the same samples as before.
+TEST_F(PhysicsCli, SwapBenchPlaysAKicksOffTapeWithoutItsKicks) {
+  std::ifstream in(std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_faster.csv");
+  std::stringstream read;
+  read << in.rdbuf();
+  std::string text = read.str();
+  const std::string blend = "loop blend 0.2257 s";
+  ASSERT_NE(text.find(blend), std::string::npos);
+  text.replace(text.find(blend), blend.size(), blend + ", kicks off");
+  const std::string tape = write("kicks_off.csv", text);
+  const CommandResult off = run("swap-bench " + tape + " --improved --nominal --seconds 2 --json");
+  ASSERT_EQ(off.status, 0) << off.err;
+  const auto j = nlohmann::json::parse(off.out);
+  ASSERT_EQ(j.at("conditions").size(), 1U);
+  EXPECT_EQ(j.at("conditions").at(0).at("condition"), "speedup_6.284_no_kicks");
+  EXPECT_EQ(j.at("conditions").at(0).at("kicks_kept").get<std::size_t>(), 0U);
+  const CommandResult both =
+      run("swap-bench " + tape + " --improved --ablate-kicks --nominal --seconds 2 --json");
+  ASSERT_EQ(both.status, 0) << both.err;
+  const auto b = nlohmann::json::parse(both.out);
+  ASSERT_EQ(b.at("conditions").size(), 2U);
+  EXPECT_EQ(b.at("conditions").at(0).at("condition"), "speedup_6.284");
+  EXPECT_GT(b.at("conditions").at(0).at("kicks_kept").get<std::size_t>(), 0U);
+  EXPECT_EQ(b.at("conditions").at(1).at("condition"), "speedup_6.284_no_kicks");
+  EXPECT_EQ(b.at("conditions").at(1).at("swaps"), j.at("conditions").at(0).at("swaps"));
+  EXPECT_EQ(b.at("conditions").at(1).at("tracking_rms_rad"),
+            j.at("conditions").at(0).at("tracking_rms_rad"));
+}
+
 // --held-out plays swap-improve's held-out suite, so a judgement's runs can be
 // read one by one: its balls_shifted_x moves the pair -2.4 mm where the
 // training suite's moves it +4 mm, and the placement needs other tries.

@@ -1,9 +1,18 @@
 # `skillsynth`: every *_command.cpp in this folder registers one subcommand
 # (see command_registry.hpp), so subcommands land without editing a list.
 file(GLOB SKILLSYNTH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
+# The commands' parts that unit tests call directly (learn's options, inputs,
+# transfer and report), a library of their own so the tests link the code the
+# program runs; they take no CLI11 and no DDS.
+add_library(skillsynth_cli_parts STATIC learn_options.cpp learn_inputs.cpp learn_transfer.cpp
+            learn_report.cpp)
+target_include_directories(skillsynth_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skillsynth_cli_parts PUBLIC skillsynth_host_learn skillsynth_host_common
+                      nlohmann_json::nlohmann_json)
+skillsynth_target(skillsynth_cli_parts)
 add_executable(skillsynth main.cpp command_registry.cpp marker_options.cpp domain_options.cpp calibrate_capture.cpp calibrate_robot_stream.cpp ${SKILLSYNTH_COMMAND_SOURCES})
 target_include_directories(skillsynth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skillsynth PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(skillsynth PRIVATE skillsynth_cli_parts CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The host libraries the commands use; an area that has not landed yet is skipped.
 foreach(lib skillsynth_host_common skillsynth_host_calib skillsynth_host_kinematics
             skillsynth_host_traj skillsynth_host_learn skillsynth_host_dds skillsynth_host_physics

@@ -8,3 +8,8 @@ skillsynth_add_gtest(test_host_learn_cli LABEL unit
   SOURCES cli_test.cpp
   LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(test_host_learn_cli skillsynth)
+
+# learn's tally, report and option reading, as `skillsynth learn` runs them.
+skillsynth_add_gtest(test_host_learn_report LABEL unit
+  SOURCES learn_report_test.cpp
+  LIBS skillsynth_cli_parts)

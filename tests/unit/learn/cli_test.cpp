@@ -32,7 +32,7 @@ class CliTest : public skillsynth::test::CliFixture {
   fs::path copyShippedRun(const std::string& name = "subject1_run1") const {
     const std::string shipped = std::string(skillsynth::test::sourceDir()) +
                                 "/tests/data/pick_and_place_mocap/subject1_run1";
-    const fs::path data = dir_ / "demos";
+    fs::path data = dir_ / "demos";
     fs::create_directories(data);
     fs::copy_file(shipped + ".tsv", data / (name + ".tsv"));
     fs::copy_file(shipped + "_manually_segmented.json", data / (name + "_manually_segmented.json"));
@@ -263,6 +263,58 @@ TEST_F(CliTest, LearnOneLabelledSegmentOntoTwoRobots) {
   EXPECT_TRUE(fs::exists(path("out/report.json")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_joints.csv")));
   EXPECT_TRUE(fs::exists(path("out/run1_0_ur10_dmp.json")));
+}
+
+TEST_F(CliTest, LearnRefusesBadInputWithExit2BeforeAnyMapping) {
+  const std::string root = skillsynth::test::sourceDir();
+  const std::string config = " --config-dir " + root + "/config -o " + path("out");
+  const fs::path data = copyShippedRun();
+  const auto free = run("learn " + data.string() + " --free offset,shear" + config);
+  EXPECT_EQ(free.status, 2);
+  EXPECT_EQ(free.err,
+            "skillsynth learn: --free: unknown parameter 'shear' (offset, rotation, scale)\n");
+  const auto missing = run("learn " + path("nowhere") + config);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err, "skillsynth learn: " + path("nowhere") + ": not a directory\n");
+  fs::create_directories(dir_ / "empty");
+  const auto empty = run("learn " + path("empty") + config);
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_EQ(empty.err, "skillsynth learn: " + path("empty") + ": no .tsv recordings\n");
+  const auto robots = run("learn " + data.string() + " --robots ," + config);
+  EXPECT_EQ(robots.status, 2);
+  EXPECT_EQ(robots.err, "skillsynth learn: --robots: no robot named\n");
+  EXPECT_FALSE(fs::exists(path("out")));  // refused before the output folder is made
+}
+
+TEST_F(CliTest, LearnSkipsARunWithoutSegmentationAndCountsATooShortSegment) {
+  const std::string root = skillsynth::test::sourceDir();
+  const fs::path data = dir_ / "demos";
+  fs::create_directories(data);
+  const std::string shipped = root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv";
+  fs::copy_file(shipped, data / "a.tsv");
+  fs::copy_file(shipped, data / "b.tsv");  // no b_manually_segmented.json
+  std::ofstream(data / "a_manually_segmented.json")
+      << R"([{"start index": 700, "end index": 701, "label": "tiny"}])";
+  const auto r = run("learn " + data.string() + " --robots ur10 --config-dir " + root +
+                     "/config -o " + path("out"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find((data / "b.tsv").string() +
+                       ": no b_manually_segmented.json, skipped (learn takes the manual "
+                       "segmentation;"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("1 segments from 1 recordings onto 1 robots"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("learn: 1 segments, report in " + path("out/report.json") +
+                       "; transferred to all 1 robots: 0\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("    too short: 1 segments\n"), std::string::npos) << r.out;
+  std::ifstream in(path("out/report.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["per_segment"][0]["failures"],
+            nlohmann::json::parse(R"(["too short: fewer than 4 samples"])"));
+  EXPECT_EQ(j["robots"]["ur10"]["failure_reasons"]["too short"], 1);
+  EXPECT_EQ(j["robots"]["ur10"]["transferred"], 0);
 }
 
 TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {

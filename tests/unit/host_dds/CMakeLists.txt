@@ -1,3 +1,7 @@
 skillsynth_add_gtest(test_host_dds LABEL unit THREADS
   SOURCES stream_watch_test.cpp teleop_status_test.cpp homing_watch_test.cpp
   LIBS skillsynth_host_dds)
+# play's tape and column plan, as `skillsynth play` runs them, without DDS.
+skillsynth_add_gtest(test_play_tape LABEL unit
+  SOURCES play_tape_test.cpp
+  LIBS skillsynth_cli_parts)

@@ -10,10 +10,7 @@
 // (teleop/marker_packet.hpp) at --rate: ids 1-3 the base markers (Hand top,
 // Hand right, Hand left), then one per finger in --fingers order.
 
-#include <time.h>
-
 #include <Eigen/Geometry>
-#include <cerrno>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -85,15 +82,6 @@ Eigen::Vector3d triple(const std::string& text, const std::string& field) {
     throw InputError(field + ": expected three numbers X,Y,Z, got '" + text + "'");
   }
   return v;
-}
-
-void sleepUntil(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (!dds::interrupted() &&
-         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
 }
 
 /// Where the hand starts: --posture (or the first posture with --no-robot),
@@ -211,7 +199,7 @@ int runOperator(const OperatorOptions& o) {
     ++frame;
     (void)sender.send(
         tp::encodeMarkerPacket(hand.frame(frame, ts, dt, static_cast<std::uint64_t>(now / 1000))));
-    sleepUntil(t0 + static_cast<std::int64_t>(frame) * period_ns);
+    dds::sleepUntilUnlessInterrupted(t0 + static_cast<std::int64_t>(frame) * period_ns);
   }
   if (o.json) {
     std::cout << nlohmann::json{{"frames", frame}, {"setpoints_seen", setpoints_seen}}.dump()

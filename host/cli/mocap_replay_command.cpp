@@ -5,9 +5,6 @@
 // stamped with its capture time, and can inject the stream's faults for
 // tests: lost packets, late (reordered) packets, occluded markers and jumps.
 
-#include <time.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -68,15 +65,6 @@ MarkerFault parseFault(const std::string& text, const std::string& field,
   return f;
 }
 
-void sleepUntil(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (!host::dds::interrupted() &&
-         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
 int runReplay(const ReplayOptions& o) {
   const tp::MarkerTake take = tp::readMarkerTake(o.file);
   std::string address;
@@ -129,7 +117,7 @@ int runReplay(const ReplayOptions& o) {
           }
         }
       }
-      sleepUntil(due_ns);
+      host::dds::sleepUntilUnlessInterrupted(due_ns);
       if (o.drop_every > 0 && (index + 1) % o.drop_every == 0) {
         ++dropped;
         continue;

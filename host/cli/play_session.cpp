@@ -9,11 +9,9 @@
 
 #include "play_session.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,15 +33,6 @@ namespace {
 
 namespace dds = host::dds;
 using dds::stateName;
-
-void sleepUntil(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (!dds::interrupted() &&
-         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 /// One play: the controller met and the columns matched to its joints, the
 /// tape streamed while its status is watched, the end held and reported.
@@ -133,12 +122,10 @@ class PlaySession {
   void poll(bool ended) {
     statuses_.clear();
     status_reader_->takeAll(statuses_);
-    for (const auto& st : statuses_) {
-      if (watch_ && (o_.robot.empty() || dds::robotIdOf(st.robot_id) == o_.robot)) {
-        const auto f = ended ? watch_->updateAfterEnd(st) : watch_->update(st);
-        if (f && !failure_) {
-          failure_ = f;
-        }
+    if (watch_) {
+      const auto f = watch_->updateFrom(statuses_, o_.robot, ended);
+      if (f && !failure_) {
+        failure_ = f;
       }
     }
     states_.clear();
@@ -172,7 +159,8 @@ class PlaySession {
       if (!p) {
         break;
       }
-      sleepUntil(t0_ns_ + static_cast<std::int64_t>(std::llround(p->t_rel_s * 1e9)));
+      dds::sleepUntilUnlessInterrupted(t0_ns_ +
+                                       static_cast<std::int64_t>(std::llround(p->t_rel_s * 1e9)));
       poll(false);
       if (dds::interrupted() || failure_) {
         break;

@@ -222,13 +222,9 @@ class TeleopSession {
   void poll(bool ended) {
     statuses_.clear();
     status_reader_->takeAll(statuses_);
-    for (const auto& st : statuses_) {
-      if (o_.robot.empty() || dds::robotIdOf(st.robot_id) == o_.robot) {
-        const auto f = ended ? watch_->updateAfterEnd(st) : watch_->update(st);
-        if (f && !failure_) {
-          failure_ = f;
-        }
-      }
+    const auto f = watch_->updateFrom(statuses_, o_.robot, ended);
+    if (f && !failure_) {
+      failure_ = f;
     }
     states_.clear();
     state_reader_->takeAll(states_);

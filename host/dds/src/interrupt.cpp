@@ -1,5 +1,8 @@
 #include "skillsynth/host/dds/interrupt.hpp"
 
+#include <time.h>
+
+#include <cerrno>
 #include <csignal>
 
 namespace skillsynth::host::dds {
@@ -25,6 +28,14 @@ void installInterruptHandler() {
 
 bool interrupted() noexcept {
   return g_interrupted != 0;
+}
+
+void sleepUntilUnlessInterrupted(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  while (!interrupted() && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
 }
 
 }  // namespace skillsynth::host::dds

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 
 namespace skillsynth::host::dds {
@@ -78,6 +79,16 @@ std::optional<StreamFailure> StreamWatch::update(const Status& status) {
 std::optional<StreamFailure> StreamWatch::updateAfterEnd(const Status& status) {
   ended_ = true;
   return update(status);
+}
+
+std::optional<StreamFailure> StreamWatch::updateFrom(const std::vector<Status>& statuses,
+                                                     const std::string& robot, bool ended) {
+  for (const Status& s : statuses) {
+    if (robot.empty() || robotIdOf(s.robot_id) == robot) {
+      (void)(ended ? updateAfterEnd(s) : update(s));
+    }
+  }
+  return failure_;
 }
 
 std::optional<StreamFailure> StreamWatch::notFollowed() const {

@@ -33,6 +33,35 @@ TEST(StreamWatch, FaultStopsTheStreamWithItsReason) {
   EXPECT_TRUE(w.update(status(skillsynth_proto_SAFETY_STATE_ENABLED)));
 }
 
+TEST(StreamWatch, TheStatusesTakenAreAccountedForTheToolsRobotOnly) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED));
+  Status other = status(skillsynth_proto_SAFETY_STATE_ESTOP);
+  std::strcpy(other.robot_id, "ur5");
+  Status ours = status(skillsynth_proto_SAFETY_STATE_ENABLED, 0);
+  std::strcpy(ours.robot_id, "gifu_hand");
+  // Another robot's ESTOP on the same domain is not this stream's failure.
+  EXPECT_FALSE(w.updateFrom({other, ours}, "gifu_hand", false));
+  EXPECT_TRUE(w.followed());
+  // Without a robot every controller's status counts, in order: the ESTOP
+  // is the failure, the newest status the one after it.
+  Status later = ours;
+  later.setpoints_received = 7;
+  const auto failure = w.updateFrom({other, later}, "", false);
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->kind, "estop");
+  EXPECT_EQ(w.latest().setpoints_received, 7U);
+  // Failed once, failed for good; no statuses at all say so too.
+  EXPECT_EQ(w.updateFrom({}, "gifu_hand", true)->kind, "estop");
+}
+
+TEST(StreamWatch, AfterTheEndHoldIsExpected) {
+  StreamWatch w(status(skillsynth_proto_SAFETY_STATE_ENABLED));
+  EXPECT_FALSE(w.updateFrom({status(skillsynth_proto_SAFETY_STATE_ENABLED)}, "", false));
+  EXPECT_FALSE(w.updateFrom({status(skillsynth_proto_SAFETY_STATE_HOLD)}, "", true));
+  EXPECT_EQ(w.updateFrom({status(skillsynth_proto_SAFETY_STATE_HOLD, 2)}, "", true)->kind,
+            "rejected");
+}
+
 TEST(StreamWatch, EstopAtAnyTime) {
   StreamWatch w(status(skillsynth_proto_SAFETY_STATE_DISABLED));
   const auto failure = w.update(status(skillsynth_proto_SAFETY_STATE_ESTOP));

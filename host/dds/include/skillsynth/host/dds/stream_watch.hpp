@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "skillsynth/host/dds/endpoints.hpp"
 
@@ -34,6 +35,12 @@ class StreamWatch {
   /// After the last setpoint (play ends with a HOLD setpoint of its own, so
   /// HOLD is expected now): FAULT, ESTOP and rejections still fail the stream.
   std::optional<StreamFailure> updateAfterEnd(const Status& status);
+
+  /// Accounts, in order, each of `statuses` that comes from `robot` (empty:
+  /// any robot), as update, or as updateAfterEnd when `ended`: the statuses
+  /// a tool took from its reader. Returns the stream's failure once one is seen.
+  std::optional<StreamFailure> updateFrom(const std::vector<Status>& statuses,
+                                          const std::string& robot, bool ended);
 
   /// True once a status showed the controller ENABLED during the stream: a
   /// stream into a HOLD or DISABLED controller is sent but never followed.

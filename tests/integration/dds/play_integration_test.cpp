@@ -26,7 +26,7 @@ class PlayFixture : public DdsFixture {
   /// `q(j, t)` rad.
   std::string writeTape(const std::string& name, const std::vector<std::size_t>& joints,
                         double seconds, const std::function<double(std::size_t, double)>& q) {
-    const std::string path = logPath(name) + ".csv";
+    std::string path = logPath(name) + ".csv";
     std::ofstream out(path);
     out << "t";
     for (const std::size_t j : joints) {
@@ -114,6 +114,35 @@ TEST_F(PlayFixture, BadFilesAreRefusedWithExitTwoAndNothingSent) {
   const std::string unit =
       writeTape("unit", allJoints(), 1.0, [](std::size_t, double) { return 45.0; });
   EXPECT_EQ(play("unit_play", {unit}), 2);
+  EXPECT_EQ(setpointsReceived(), 0U);
+}
+
+TEST_F(PlayFixture, NoControllerOrAStoppedOneIsRefusedWithExitOneAndNothingSent) {
+  ASSERT_NO_FATAL_FAILURE(startController(146));
+  const std::string tape =
+      writeTape("sine", allJoints(), 1.0, [this](std::size_t j, double t) { return sine(j, t); });
+  // Nobody on domain 147: no joint names to match the file's against.
+  ChildProcess alone({cli_binary_, "play", tape, "--domain", "147", "--wait", "0.3"},
+                     logPath("alone_play"));
+  const auto rc = alone.wait(std::chrono::seconds(30));
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 1);
+  EXPECT_NE(slurp(logPath("alone_play"))
+                .find("skillsynth play: no controller status within 0.3 s, so no joint names to "
+                      "match the file's against; nothing sent (--file-order streams the columns "
+                      "as they are)\n"),
+            std::string::npos)
+      << slurp(logPath("alone_play"));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ESTOP).acknowledged);
+  ASSERT_TRUE(waitStatus(
+      [](const dds::Status& s) { return s.safety_state == skillsynth_proto_SAFETY_STATE_ESTOP; },
+      std::chrono::seconds(5)));
+  EXPECT_EQ(play("estop_play", {tape}), 1);
+  EXPECT_NE(
+      slurp(logPath("estop_play"))
+          .find("skillsynth play: the controller is in ESTOP (reset it first); nothing sent\n"),
+      std::string::npos)
+      << slurp(logPath("estop_play"));
   EXPECT_EQ(setpointsReceived(), 0U);
 }
 
@@ -355,14 +384,14 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
   const host::Recording out = host::readRecording(fast);
   const Eigen::MatrixXd out_rad = host::valuesRad(out);
   // The rows seen in force: the last before `m`, the first at or after it.
-  const auto lastBefore = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
+  const auto last_before = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
     const auto it = ref_by_sample.lower_bound(m);
     if (it == ref_by_sample.begin()) {
       return std::nullopt;
     }
     return std::prev(it)->first;
   };
-  const auto firstFrom = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
+  const auto first_from = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
     const auto it = ref_by_sample.lower_bound(m);
     if (it == ref_by_sample.end()) {
       return std::nullopt;
@@ -387,8 +416,8 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
     // A kick is a step that stays: when its row was superseded, the next
     // applied row carries it, so it is in force from the first applied row
     // at or after m, delayed by no more rows than were superseded.
-    const auto pre = lastBefore(m);
-    const auto at = firstFrom(m);
+    const auto pre = last_before(m);
+    const auto at = first_from(m);
     ASSERT_TRUE(pre && at) << "kick sample " << m << " of " << joint
                            << ": no row in force around it";
     EXPECT_LE(*at - m, superseded) << joint;
@@ -412,7 +441,7 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
             (amp / lim.velocity_max_rad_s + lim.velocity_max_rad_s / lim.acceleration_max_rad_s2) /
             sample_s)) +
         2U;
-    const auto done = firstFrom(*at + settle);
+    const auto done = first_from(*at + settle);
     ASSERT_TRUE(done) << "kick sample " << m << " of " << joint << " not followed for " << settle
                       << " samples";
     const double first_step = ref_by_sample[*at][a] - ref_by_sample[*pre][a];

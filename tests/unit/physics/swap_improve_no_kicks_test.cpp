@@ -7,8 +7,10 @@
 
 #include <string>
 
+#include "skillsynth/host/physics/bench_run.hpp"
 #include "skillsynth/host/physics/improved_preparation.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/swap_detector.hpp"
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
@@ -148,6 +150,39 @@ TEST(SwapImproveNoKicks, ASearchKeepsTheTapesKicks) {
   EXPECT_FALSE(p->kicks);
   EXPECT_EQ(physics::keyframeParams(r.keyframe_tape, "result.csv").tail(2 * physics::kKicks),
             t.keyframes.tail(2 * physics::kKicks));
+}
+
+// The shipped kick-free tape (config/tapes/swap_placed_sub1s.csv, session
+// 12): prepared as its line says, without kicks, one swap per 0.933 s loop
+// on the nominal condition from the placed start it was searched and judged
+// from, no drop.
+TEST(SwapImproveNoKicks, TheShippedSubSecondTapeSwapsOncePerLoopWithoutKicks) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path = kTapes + "swap_placed_sub1s.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto p = physics::improvedPreparation(rec, path);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_FALSE(p->kicks);
+  EXPECT_NEAR(p->speedup, 8.0867, 1e-4);
+  EXPECT_NEAR(p->sigma2_s2, 0.1685, 1e-4);
+  EXPECT_NEAR(p->kernels_per_s, 8.175, 1e-3);
+  EXPECT_NEAR(p->loop_blend_s, 0.0977, 1e-4);
+  const physics::ActuatorTape tape =
+      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  // 7.5 s / 8.087 = 0.927 s, played in whole 30 Hz samples: 28 of them.
+  EXPECT_NEAR(tape.periodS(), 28.0 / 30.0, 1e-9);
+  physics::RunOptions run;
+  run.seconds = 12.0;
+  run.start = physics::StartProtocol::kPlaced;
+  const physics::RunResult r = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_TRUE(r.placement.resting);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_GE(c.swaps, 11);  // 12.9 loops in 12 s, the first counted at 1.26 s (measured: 12)
+  EXPECT_LE(c.swaps, 13);
+  EXPECT_NEAR(c.mean_period_s, 28.0 / 30.0, 0.03);  // measured 0.9345 s
 }
 
 }  // namespace

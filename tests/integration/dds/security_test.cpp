@@ -483,7 +483,16 @@ TEST_F(SecurityTest, AnotherPermittedHostTakesOverThroughDisableEnable) {
   EXPECT_GE(owner_accepted, 95U) << "operator2 does not own the stream";
   EXPECT_EQ(after.stream_owner_changes, owned.stream_owner_changes + 1);
   EXPECT_EQ(after.setpoints_rejected, owned.setpoints_rejected);
-  EXPECT_EQ(after.safety_state, skillsynth_proto_SAFETY_STATE_ENABLED);
+  // The takeover did not fault: ENABLED, or HOLD once the ended stream went
+  // stale (setpoint_timeout_s 0.2 after the peer's last setpoint; under ASan
+  // on a loaded machine this status can come later than that: seen twice in
+  // a row, session 12).
+  EXPECT_EQ(after.fault_code, 0) << after.fault_text;
+  EXPECT_TRUE(after.safety_state == skillsynth_proto_SAFETY_STATE_ENABLED ||
+              (after.safety_state == skillsynth_proto_SAFETY_STATE_HOLD &&
+               after.setpoint_age_ns > 200'000'000))
+      << "state " << static_cast<int>(after.safety_state) << ", setpoint age "
+      << after.setpoint_age_ns << " ns";
 }
 
 // The RT side starts only with valid security files (exit 2 naming the file

@@ -110,6 +110,7 @@ nlohmann::json conditionJson(const physics::ConditionScore& c, double tape_perio
         first_window_min < 0 ? first_window : std::min(first_window_min, first_window);
     runs.push_back(
         {{"perturbation", r.perturbation},
+         {"conditions", r.conditions},
          {"seed", r.seed},
          {"swaps", r.count.swaps},
          {"reverse_swaps", r.count.reverse_swaps},

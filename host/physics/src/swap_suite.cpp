@@ -20,7 +20,55 @@ std::string formatAlpha(double alpha) {
   return buffer;
 }
 
+std::string formatNumber(const char* format, double value) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
 }  // namespace
+
+std::string describeConditions(const RunConditions& c) {
+  std::vector<std::string> parts;
+  const auto scale = [&parts](const char* what, double s) {
+    if (s != 1.0) {
+      parts.push_back(std::string(what) + " x" + formatNumber("%g", s));
+    }
+  };
+  if (!c.ball_kind.empty()) {
+    parts.push_back("ball " + c.ball_kind);
+  }
+  const char* const ball_names[2] = {"a", "b"};
+  std::string offsets;
+  for (std::size_t b = 0; b < c.ball_start_offset_m.size(); ++b) {
+    const hal::mujoco::Vec3& o = c.ball_start_offset_m[b];
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (o[k] != 0.0) {
+        offsets += std::string(offsets.empty() ? "balls " : ", ") + ball_names[b] + " " +
+                   formatNumber("%+.3g", o[k] * 1e3) + " mm " + "xyz"[k];
+      }
+    }
+  }
+  if (!offsets.empty()) {
+    parts.push_back(offsets);
+  }
+  scale("ball radius", c.scene.ball_radius_scale);
+  scale("ball mass", c.scene.ball_mass_scale);
+  scale("ball friction", c.scene.ball_friction_scale);
+  if (c.scene.extra_tilt_rad != 0.0) {
+    parts.push_back("tilt " + formatNumber("%+.3g", c.scene.extra_tilt_rad / kDeg) + " deg");
+  }
+  scale("Kp", c.kp_scale);
+  scale("Kd", c.kd_scale);
+  if (parts.empty()) {
+    return "nominal";
+  }
+  std::string out;
+  for (const std::string& part : parts) {
+    out += (out.empty() ? "" : "; ") + part;
+  }
+  return out;
+}
 
 std::vector<Perturbation> nominalSuite() {
   return {Perturbation{"nominal", RunConditions{}}};
@@ -172,6 +220,7 @@ ConditionScore scoreCondition(const BenchModel& model, const ActuatorTape& tape,
       const RunConditions c = seededConditions(p, s);
       RunScore r;
       r.perturbation = p.name;
+      r.conditions = describeConditions(c);
       r.seed = c.seed;
       r.run = runBench(model, tape, c, options);
       r.count = countSwaps(r.run.trace, 0.0);

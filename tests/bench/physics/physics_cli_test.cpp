@@ -472,6 +472,10 @@ TEST_F(PhysicsCli, SwapBenchPlaysTheHeldOutSuite) {
   const auto& h = held_out.at("conditions").at(0).at("per_run").at(0);
   EXPECT_EQ(t.at("perturbation"), "balls_shifted_x");
   EXPECT_EQ(h.at("perturbation"), "balls_shifted_x");
+  // The run's own conditions in numbers: the shift, plus the seed's jitter of
+  // the start (seed 1: ball a +0.99 mm in x, b -0.666 mm in y).
+  EXPECT_EQ(t.at("conditions"), "balls a +4.99 mm x, b +4 mm x, b -0.666 mm y");
+  EXPECT_EQ(h.at("conditions"), "balls a -1.41 mm x, b -2.4 mm x, b -0.666 mm y");
   // Measured: 4 tries (shifted 4 mm) on the training suite, 10 (10 mm) held out.
   EXPECT_EQ(t.at("placement").at("tries").get<int>(), 4);
   EXPECT_EQ(h.at("placement").at("tries").get<int>(), 10);

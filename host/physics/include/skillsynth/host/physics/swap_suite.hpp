@@ -20,6 +20,13 @@ struct Perturbation {
   RunConditions conditions;
 };
 
+/// What a run's conditions change, in numbers: "Kp x1.12", "balls a -2.4 mm
+/// x, b -2.4 mm x", "ball large_metal", ...; "nominal" when nothing. The
+/// held-out suite keeps the training suite's names for the same kinds at
+/// other magnitudes and directions (its kp_plus_20 is Kp x1.12), so a run is
+/// reported with both. The A/D noise seed is not a change.
+[[nodiscard]] std::string describeConditions(const RunConditions& c);
+
 /// The nominal condition alone.
 [[nodiscard]] std::vector<Perturbation> nominalSuite();
 /// `count` perturbations (1..kMaxSuite): initial ball positions, the study's
@@ -61,6 +68,7 @@ struct TapeCondition {
 
 struct RunScore {
   std::string perturbation;
+  std::string conditions;  ///< describeConditions of the run
   std::uint64_t seed = 0;
   SwapCount count;
   RunResult run;           ///< without its trace unless kept

@@ -181,6 +181,8 @@ class CaptureSession {
     std::uint16_t port = 0;
     tp::parseEndpoint(o_.markers.listen, "--listen", address, port);
     tp::UdpReceiver receiver(address, port);
+    // The bound port, not --listen's text: with port 0 the system chose it.
+    listening_ = address + ":" + std::to_string(receiver.port());
     dds::installInterruptHandler();
     if (!o_.no_robot) {
       try {
@@ -189,8 +191,8 @@ class CaptureSession {
         return fail(e.what());
       }
     }
-    std::cerr << "skillsynth calibrate: listening on " << address << ":" << receiver.port() << ", "
-              << postures_.size() << " postures x " << fingers_.size() << " fingertips, "
+    std::cerr << "skillsynth calibrate: listening on " << listening_ << ", " << postures_.size()
+              << " postures x " << fingers_.size() << " fingertips, "
               << (robot_stream_ ? "commanding the robot" : "not commanding the robot") << "\n";
     t_start_ = dds::monotonicNs();
     for (std::size_t k = 0; k < postures_.size(); ++k) {
@@ -287,8 +289,7 @@ class CaptureSession {
         }
       }
       if (!last_frame_ && now - t_start_ > static_cast<std::int64_t>(o_.wait_s * 1e9)) {
-        return "no marker packet on " + o_.markers.listen + " within " + fmt(o_.wait_s) +
-               " s (--wait)";
+        return "no marker packet on " + listening_ + " within " + fmt(o_.wait_s) + " s (--wait)";
       }
       if (h.phase == Phase::kWaitEnter) {
         const int r = pollEnter();
@@ -544,6 +545,7 @@ class CaptureSession {
   std::unique_ptr<CaptureRobotStream> robot_stream_;
   // The marker stream, over the whole session.
   std::int64_t t_start_ = 0;
+  std::string listening_;  ///< ADDR:PORT bound
   std::vector<std::uint8_t> bytes_;
   tp::MarkerPacket packet_;
   std::string decode_error_;

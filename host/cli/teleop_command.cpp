@@ -316,8 +316,8 @@ class TeleopSession {
         break;
       }
       if (!last_frame && t - t_start > wait_.count()) {
-        std::cerr << "skillsynth teleop: no marker packet on " << o_.markers.listen << " within "
-                  << o_.wait_s << " s\n";
+        std::cerr << "skillsynth teleop: no marker packet on " << address_ << ":"
+                  << receiver_->port() << " within " << o_.wait_s << " s\n";
         failure_ = dds::StreamFailure{"no_mocap", "no marker packet within --wait"};
         break;
       }

@@ -60,7 +60,8 @@ class CaptureFixture : public DdsFixture {
     args.insert(args.begin(), cli_binary_);
     return std::make_unique<ChildProcess>(args, logPath(name));
   }
-  /// Starts calibrate --capture and waits until it listens.
+  /// Starts calibrate --capture and waits until it listens; the port it bound
+  /// (the tests pass port 0: a free one) is in endpoint_.
   std::unique_ptr<ChildProcess> startCapture(const std::string& name,
                                              const std::vector<std::string>& extra) {
     std::vector<std::string> args = {"calibrate", "--capture", "--auto", "--json"};
@@ -68,7 +69,7 @@ class CaptureFixture : public DdsFixture {
     args.insert(args.end(), extra.begin(), extra.end());
     auto p = start(name, args);
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (slurp(logPath(name)).find("listening on") == std::string::npos) {
+    while ((endpoint_ = listenedEndpoint(logPath(name))).empty()) {
       if (std::chrono::steady_clock::now() > end || p->wait(std::chrono::milliseconds(50))) {
         ADD_FAILURE() << name << " never listened: " << slurp(logPath(name));
         break;
@@ -82,6 +83,7 @@ class CaptureFixture : public DdsFixture {
     return rc.value_or(-1);
   }
   std::string path(const std::string& what) const { return logPath(what); }
+  std::string endpoint_;  // the capture's ADDR:PORT, from its "listening on" line
 };
 
 /// A held-out set: random postures inside the limits (not the four
@@ -125,7 +127,7 @@ TEST_F(CaptureFixture, AnAutoSessionAgainstTheSyntheticOperatorRecoversTheTrueMa
                     pairs = path("pairs") + ".csv";
   std::filesystem::remove(calib);
   auto capture = startCapture(
-      "capture", {"--listen", "127.0.0.1:22376", "--domain", std::to_string(domain_id_), "--robot",
+      "capture", {"--listen", "127.0.0.1:0", "--domain", std::to_string(domain_id_), "--robot",
                   config_.name, "--enable", "--still-frames", "15", "--settle", "0.5", "-o", calib,
                   "--pairs-out", pairs, "--timeout", "20"});
   ASSERT_FALSE(HasFailure());
@@ -133,7 +135,7 @@ TEST_F(CaptureFixture, AnAutoSessionAgainstTheSyntheticOperatorRecoversTheTrueMa
   // occluded for 16 frames 2 s in, while the session runs.
   auto op = start(
       "operator",
-      {"mocap-operator", "--to", "127.0.0.1:22376", "--domain", std::to_string(domain_id_),
+      {"mocap-operator", "--to", endpoint_, "--domain", std::to_string(domain_id_),
        "--true-rotation-deg", "8,-6,25", "--true-offset-mm", "6,-9,14", "--true-scale", "0.85",
        "--truth-out", truth, "--noise-mm", "0.3", "--occlude", "index@60:75", "--duration", "60"});
   const int rc = finish(*capture, "capture");
@@ -195,13 +197,13 @@ TEST_F(CaptureFixture, ARigidFitOfASmallerHandIsABadFitAndWritesNothing) {
                              "    joints: {index_prox: 1.2, middle_prox: 1.2, ring_prox: 1.2,"
                              " index_mid: 0.8, middle_mid: 0.8, ring_mid: 0.8, thumb_j1: 1.0}\n";
   auto capture = startCapture(
-      "capture", {"--listen", "127.0.0.1:22377", "--domain", std::to_string(domain_id_), "--robot",
+      "capture", {"--listen", "127.0.0.1:0", "--domain", std::to_string(domain_id_), "--robot",
                   config_.name, "--enable", "--still-frames", "10", "--settle", "0.4", "-o", calib,
                   "--postures", postures, "--model", "rigid", "--timeout", "20"});
   ASSERT_FALSE(HasFailure());
   // 0.7 times the robot's hand: a rigid map without scale cannot fit it.
   auto op =
-      start("operator", {"mocap-operator", "--to", "127.0.0.1:22377", "--domain",
+      start("operator", {"mocap-operator", "--to", endpoint_, "--domain",
                          std::to_string(domain_id_), "--true-scale", "0.7", "--duration", "60"});
   const int rc = finish(*capture, "capture");
   op->signal(SIGTERM);
@@ -220,11 +222,11 @@ TEST_F(CaptureFixture, ARigidFitOfASmallerHandIsABadFitAndWritesNothing) {
 TEST_F(CaptureFixture, AHandThatNeverHoldsStillTimesOutNamingThePosture) {
   ASSERT_NO_FATAL_FAILURE(withoutController());
   const std::string calib = path("calib") + ".yaml";
-  auto capture = startCapture("capture", {"--listen", "127.0.0.1:22378", "--no-robot", "--settle",
-                                          "0", "--timeout", "2", "-o", calib});
+  auto capture = startCapture("capture", {"--listen", "127.0.0.1:0", "--no-robot", "--settle", "0",
+                                          "--timeout", "2", "-o", calib});
   ASSERT_FALSE(HasFailure());
-  auto op = start("operator", {"mocap-operator", "--to", "127.0.0.1:22378", "--no-robot",
-                               "--wander-mm", "8", "--duration", "30"});
+  auto op = start("operator", {"mocap-operator", "--to", endpoint_, "--no-robot", "--wander-mm",
+                               "8", "--duration", "30"});
   const int rc = finish(*capture, "capture");
   op->signal(SIGTERM);
   const std::string log = slurp(path("capture"));
@@ -244,12 +246,12 @@ TEST_F(CaptureFixture, AHandThatNeverHoldsStillTimesOutNamingThePosture) {
 TEST_F(CaptureFixture, AStreamThatStartsLateStillGetsTheWholeHold) {
   ASSERT_NO_FATAL_FAILURE(withoutController());
   auto capture =
-      startCapture("capture", {"--listen", "127.0.0.1:22381", "--no-robot", "--settle", "0",
+      startCapture("capture", {"--listen", "127.0.0.1:0", "--no-robot", "--settle", "0",
                                "--timeout", "1", "--wait", "20", "-o", path("calib") + ".yaml"});
   ASSERT_FALSE(HasFailure());
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  auto op = start("operator",
-                  {"mocap-operator", "--to", "127.0.0.1:22381", "--no-robot", "--duration", "30"});
+  auto op =
+      start("operator", {"mocap-operator", "--to", endpoint_, "--no-robot", "--duration", "30"});
   const int rc = finish(*capture, "capture");
   op->signal(SIGTERM);
   const std::string log = slurp(path("capture"));
@@ -262,11 +264,11 @@ TEST_F(CaptureFixture, AStreamThatStartsLateStillGetsTheWholeHold) {
 
 TEST_F(CaptureFixture, AFingertipThatStaysOccludedTimesOutNamingIt) {
   ASSERT_NO_FATAL_FAILURE(withoutController());
-  auto capture = startCapture("capture", {"--listen", "127.0.0.1:22379", "--no-robot", "--settle",
-                                          "0", "--timeout", "1.5", "-o", path("calib") + ".yaml"});
+  auto capture = startCapture("capture", {"--listen", "127.0.0.1:0", "--no-robot", "--settle", "0",
+                                          "--timeout", "1.5", "-o", path("calib") + ".yaml"});
   ASSERT_FALSE(HasFailure());
-  auto op = start("operator", {"mocap-operator", "--to", "127.0.0.1:22379", "--no-robot",
-                               "--occlude", "middle@1:100000", "--duration", "30"});
+  auto op = start("operator", {"mocap-operator", "--to", endpoint_, "--no-robot", "--occlude",
+                               "middle@1:100000", "--duration", "30"});
   const int rc = finish(*capture, "capture");
   op->signal(SIGTERM);
   const std::string log = slurp(path("capture"));
@@ -279,10 +281,10 @@ TEST_F(CaptureFixture, AFingertipThatStaysOccludedTimesOutNamingIt) {
 
 TEST_F(CaptureFixture, NoStreamAndBadInputFailClearly) {
   ASSERT_NO_FATAL_FAILURE(withoutController());
-  auto none = startCapture("none", {"--listen", "127.0.0.1:22380", "--no-robot", "--wait", "1",
-                                    "-o", path("calib") + ".yaml"});
+  auto none = startCapture("none", {"--listen", "127.0.0.1:0", "--no-robot", "--wait", "1", "-o",
+                                    path("calib") + ".yaml"});
   EXPECT_EQ(finish(*none, "none"), 1);
-  EXPECT_NE(slurp(path("none")).find("no marker packet on 127.0.0.1:22380 within 1 s (--wait)"),
+  EXPECT_NE(slurp(path("none")).find("no marker packet on " + endpoint_ + " within 1 s (--wait)"),
             std::string::npos)
       << slurp(path("none"));
 

@@ -40,9 +40,9 @@ class TeleopFixture : public DdsFixture {
               0)
         << slurp(logPath("synth"));
   }
-  /// Starts teleop and waits until it listens (its IK tables are built).
-  std::unique_ptr<ChildProcess> startTeleop(const std::string& port,
-                                            const std::vector<std::string>& extra,
+  /// Starts teleop on a free port and waits until it listens (its IK tables
+  /// are built); the port it bound is in endpoint_.
+  std::unique_ptr<ChildProcess> startTeleop(const std::vector<std::string>& extra,
                                             const std::string& labels = {}) {
     std::vector<std::string> argv = {cli_binary_, "teleop",
                                      "--calib",   calib_,
@@ -50,14 +50,14 @@ class TeleopFixture : public DdsFixture {
                                      "--tip",     "thumb=Thumb",
                                      "--tip",     "index=Index",
                                      "--tip",     "middle=Middle",
-                                     "--listen",  "127.0.0.1:" + port,
+                                     "--listen",  "127.0.0.1:0",
                                      "--domain",  std::to_string(domain_id_),
                                      "--robot",   config_.name,
                                      "--enable",  "--json"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto p = std::make_unique<ChildProcess>(argv, logPath("teleop"));
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (slurp(logPath("teleop")).find("listening on") == std::string::npos) {
+    while ((endpoint_ = listenedEndpoint(logPath("teleop"))).empty()) {
       if (std::chrono::steady_clock::now() > end || p->wait(std::chrono::milliseconds(50))) {
         ADD_FAILURE() << "teleop never listened: " << slurp(logPath("teleop"));
         return p;
@@ -84,19 +84,20 @@ class TeleopFixture : public DdsFixture {
   }
 
   std::string take_, tips_, calib_, truth_;
+  std::string endpoint_;  // teleop's ADDR:PORT, from its "listening on" line
 };
 
 TEST_F(TeleopFixture, AReplayedTakeWithFaultsDrivesTheMockAndRecordsAPreparableTape) {
   ASSERT_NO_FATAL_FAILURE(startController(171));
   ASSERT_NO_FATAL_FAILURE(synth(6.0));
   const std::string tape = logPath("tape") + ".csv";
-  auto teleop = startTeleop("22371", {"--record", tape, "--idle-exit", "1"});
+  auto teleop = startTeleop({"--record", tape, "--idle-exit", "1"});
   ASSERT_FALSE(HasFailure());
   // 181 frames: every 50th lost (3), every 37th late (4), the index tip
   // occluded for 11 frames, the middle tip jumping 80 mm once (frame 120).
-  ASSERT_EQ(runCli("replay", {"mocap-replay", take_, "--to", "127.0.0.1:22371", "--drop-every",
-                              "50", "--late-every", "37", "--occlude", "Index@60:70", "--jump",
-                              "Middle@120:80", "--json"}),
+  ASSERT_EQ(runCli("replay",
+                   {"mocap-replay", take_, "--to", endpoint_, "--drop-every", "50", "--late-every",
+                    "37", "--occlude", "Index@60:70", "--jump", "Middle@120:80", "--json"}),
             0)
       << slurp(logPath("replay"));
   nlohmann::json report;
@@ -172,9 +173,9 @@ TEST_F(TeleopFixture, AReplayedTakeDrivesTheSimulatedHand) {
       {"--mujoco-model", envOr("SKILLSYNTH_SOURCE_DIR", ".") + "/config/gifu_hand_mujoco.xml"}));
   ASSERT_NO_FATAL_FAILURE(synth(4.0));
   const std::string tape = logPath("tape") + ".csv";
-  auto teleop = startTeleop("22373", {"--idle-exit", "1", "--record", tape});
+  auto teleop = startTeleop({"--idle-exit", "1", "--record", tape});
   ASSERT_FALSE(HasFailure());
-  ASSERT_EQ(runCli("replay", {"mocap-replay", take_, "--to", "127.0.0.1:22373", "--json"}), 0)
+  ASSERT_EQ(runCli("replay", {"mocap-replay", take_, "--to", endpoint_, "--json"}), 0)
       << slurp(logPath("replay"));
   nlohmann::json report;
   ASSERT_NO_FATAL_FAILURE(finishTeleop(*teleop, report));
@@ -252,12 +253,10 @@ TEST_F(TeleopFixture, ACsvOfFingertipPositionsDrivesTheMock) {
   ASSERT_NO_FATAL_FAILURE(startController(174));
   ASSERT_NO_FATAL_FAILURE(synth(4.0));
   const std::string tape = logPath("tape") + ".csv";
-  auto teleop =
-      startTeleop("22374", {"--base", "none", "--idle-exit", "1", "--record", tape}, tips_);
+  auto teleop = startTeleop({"--base", "none", "--idle-exit", "1", "--record", tape}, tips_);
   ASSERT_FALSE(HasFailure());
-  ASSERT_EQ(runCli("replay",
-                   {"mocap-replay", tips_, "--to", "127.0.0.1:22374", "--occlude", "Index@60:65"}),
-            0)
+  ASSERT_EQ(
+      runCli("replay", {"mocap-replay", tips_, "--to", endpoint_, "--occlude", "Index@60:65"}), 0)
       << slurp(logPath("replay"));
   nlohmann::json report;
   ASSERT_NO_FATAL_FAILURE(finishTeleop(*teleop, report));
@@ -291,9 +290,9 @@ TEST_F(TeleopFixture, ACsvOfFingertipPositionsDrivesTheMock) {
 TEST_F(TeleopFixture, AnEstopStopsTeleopWithTheReason) {
   ASSERT_NO_FATAL_FAILURE(startController(172));
   ASSERT_NO_FATAL_FAILURE(synth(4.0));
-  auto teleop = startTeleop("22372", {});
+  auto teleop = startTeleop({});
   ASSERT_FALSE(HasFailure());
-  ChildProcess replay({cli_binary_, "mocap-replay", take_, "--to", "127.0.0.1:22372", "--loop"},
+  ChildProcess replay({cli_binary_, "mocap-replay", take_, "--to", endpoint_, "--loop"},
                       logPath("replay"));
   ASSERT_TRUE(waitState(
       [](const dds::State& s) {

@@ -56,6 +56,7 @@ struct SwapImproveCliOptions {
   std::string keyframes_out;
   bool validate_best_draw = false;
   bool no_kicks = false;
+  std::vector<std::string> weights;  // NAME=W
   bool json = false;
 };
 
@@ -80,6 +81,9 @@ int run(const SwapImproveCliOptions& o) {
     keyframes = physics::keyframeParams(host::readRecording(o.tape), o.tape);
     options.search.suite = physics::perturbationSuite(o.suite);
     options.holdout = physics::perturbationSuite(o.suite, 1);
+    for (const std::string& w : o.weights) {
+      physics::parseConditionWeight(w, options.search.suite, options.search.weights);
+    }
     options.search.x0 = physics::improveStart(keyframes, o.start_alpha, o.free_keyframes);
     options.search.x0[physics::ImproveLayout::kLoopBlend] = o.loop_blend_s;
     options.search.run_base.start = physics::parseStartProtocol(o.start_protocol);
@@ -211,6 +215,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"free_keyframes", o.free_keyframes},
                                 {"validate_best_draw", o.validate_best_draw},
                                 {"no_kicks", o.no_kicks},
+                                {"weights", options.search.weights},
                                 {"kicks", kicks},
                                 {"stages", stages},
                                 {"training_start", validationJson(r.start_training)},
@@ -339,6 +344,10 @@ const CommandRegistration kRegistration{
                    "prepare every candidate without kicks (swap-bench --ablate-kicks' "
                    "speedup_A_no_kicks): the tape's own kicks stay in its keyframes, smoothed "
                    "with them, and are not searched; the tapes written say 'kicks off'");
+      sub.add_option("--weight", o->weights,
+                     "NAME=W (repeatable): a run of that training condition (nominal or a "
+                     "perturbation of --suite) weighs W in a candidate's mean (default 1); the "
+                     "validations, the stages' and the held-out judgement count every run alike");
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

@@ -291,11 +291,13 @@ TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
   const CommandResult r = run("swap-improve " + tape + " -o " + path("improved.csv") +
                               " --budget 2 --population 2 --suite 1 --per-eval 1 --seconds 1 "
                               "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 1 "
-                              "--alpha 2 --validate-best-draw --json");
+                              "--alpha 2 --validate-best-draw --weight balls_shifted_x=3 "
+                              "--weight nominal=0.5 --json");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;  // 1: a drop on the held-out suite
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("evaluations").get<long>(), 2);
   EXPECT_TRUE(j.at("validate_best_draw").get<bool>());
+  EXPECT_EQ(j.at("weights"), nlohmann::json({{"balls_shifted_x", 3.0}, {"nominal", 0.5}}));
   // The one generation is the last, so its mean and its best draw are validated.
   EXPECT_NE(r.err.find("; best draw (f "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(") validated "), std::string::npos) << r.err;
@@ -316,7 +318,23 @@ TEST_F(PhysicsCli, SwapImproveSearchesThePreparedTapeAndJudgesAHeldOutSuite) {
   EXPECT_NE(bad.err.find("none.csv"), std::string::npos) << bad.err;
   EXPECT_EQ(
       run("swap-improve " + tape + " -o " + path("x.csv") + " --alpha 5 --max-alpha 3").status, 2);
-  EXPECT_EQ(run("swap-improve --help").status, 0);
+  // A weight for a condition the training suite of one does not have, and a
+  // weight that is not positive: refused before any run, the option named.
+  const CommandResult unknown =
+      run("swap-improve " + tape + " -o " + path("x.csv") + " --suite 1 --weight ball_styrofoam=3");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("--weight 'ball_styrofoam=3': 'ball_styrofoam' is not the nominal"),
+            std::string::npos)
+      << unknown.err;
+  const CommandResult zero =
+      run("swap-improve " + tape + " -o " + path("x.csv") + " --weight nominal=0");
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--weight 'nominal=0': the weight '0' must be a positive number"),
+            std::string::npos)
+      << zero.err;
+  const CommandResult help = run("swap-improve --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--weight"), std::string::npos);
 }
 
 TEST_F(PhysicsCli, SwapImproveRaisesTheSpeedUpInStagesWithTheKeyframesFree) {

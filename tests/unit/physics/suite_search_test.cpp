@@ -390,6 +390,56 @@ TEST(SwapImprove, ABudgetOfZeroPlaysTheHeldOutSuiteOnce) {
   EXPECT_EQ(again.swaps, r.holdout.swaps);
 }
 
+// swap-improve --weight: the weights reach each candidate's mean. The same
+// seed draws the same first generation, on every condition of a suite of
+// four, whose mean f is then linear in the runs' mean scores: L the large
+// metal balls', R the sum of the other four's. Unweighted (R + L) / 5, with
+// the large balls weighted 3 (R + 3L) / 7, so weighted 2 it must be
+// (R + 2L) / 6, as weightedRunMean says.
+TEST(SwapImprove, AWeightedSearchMeansEachCandidatesRunsByTheirWeights) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed.csv";
+  const Eigen::VectorXd keyframes =
+      physics::keyframeParams(skillsynth::host::readRecording(path), path);
+  const auto generationMeanF = [&](const std::map<std::string, double>& weights) {
+    physics::SwapImproveOptions o;
+    o.search.x0 = physics::improveStart(keyframes, 5.0);  // 1.5 s loops
+    o.search.budget = 2;
+    o.search.population = 2;
+    o.search.per_evaluation = 5;
+    o.search.sigma0 = 0.2;
+    o.search.run_s = 2.5;
+    o.search.validate_s = 1.0;
+    o.search.suite = physics::perturbationSuite(4);
+    o.search.seed = 5;
+    o.search.weights = weights;
+    o.holdout = physics::perturbationSuite(1, 1);
+    o.holdout_seeds = 1;
+    o.holdout_s = 1.0;
+    double mean_f = 0.0;
+    std::vector<std::string> conditions;
+    (void)physics::improveSkill(model, keyframes, o, [&](const physics::SuiteSearchProgress& p) {
+      if (p.generation == 1) {
+        mean_f = p.generation_mean_f;
+        conditions = p.conditions;
+      }
+    });
+    EXPECT_EQ(conditions,
+              (std::vector<std::string>{"nominal", "balls_shifted_x", "balls_staggered_y",
+                                        "ball_coated_metal", "ball_large_metal"}));
+    return mean_f;
+  };
+  const double plain = generationMeanF({});
+  const double large3 = generationMeanF({{"ball_large_metal", 3.0}});
+  const double large2 = generationMeanF({{"ball_large_metal", 2.0}});
+  const double large = (7.0 * large3 - 5.0 * plain) / 2.0;
+  const double others = 5.0 * plain - large;
+  EXPECT_NEAR(large2, (others + 2.0 * large) / 6.0, 1e-9);
+  // The large balls score apart from the others' mean, so the weight matters.
+  EXPECT_GT(std::abs(large - others / 4.0), 0.1) << large << " vs " << others / 4.0;
+}
+
 TEST(SwapPlot, DataAndScriptOfTheSpeedupFigure) {
   const fs::path dir = fs::temp_directory_path() / ("swap_plot_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);

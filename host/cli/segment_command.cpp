@@ -4,19 +4,19 @@
 // segmentations give them. With --score, each file is compared with its
 // `<run>_manually_segmented.json` (precision and recall within a tolerance).
 
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "command_registry.hpp"
-#include "progress_bar.hpp"
+#include "segment_options.hpp"
+#include "segment_report.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
-#include "skillsynth/host/learn/change_point_score.hpp"
 #include "skillsynth/host/learn/demonstration_segmentation.hpp"
 #include "skillsynth/host/learn/manual_segmentation.hpp"
 #include "skillsynth/host/learn/segmentation_plot.hpp"
@@ -28,174 +28,75 @@ namespace fs = std::filesystem;
 using skillsynth::host::InputError;
 namespace learn = skillsynth::host::learn;
 
-/// +-3 samples at 20 Hz (issue 14's measure).
-constexpr int kDefaultToleranceSamples = 3;
-
-struct SegmentCliOptions {
-  std::vector<std::string> files;
-  std::string marker = "Hand top";
-  std::string method = "vmci";
-  std::string output;
-  std::string plot;
-  int step = learn::kDefaultDownsampleStep;
-  int max_gap = 0;
-  unsigned seed = 0;
-  double fraction = learn::kDefaultMinimaFractionOfPeak;
-  double min_duration_s = learn::kDefaultMinimaMinDurationS;
-  bool score = false;
-  int tolerance = kDefaultToleranceSamples;
-  bool json = false;
-  bool quiet = false;
-};
-
-nlohmann::json scoreJson(const learn::ChangePointScore& s) {
-  return {{"detected", s.detected},
-          {"manual", s.reference},
-          {"matched", s.matched},
-          {"precision", s.precision()},
-          {"recall", s.recall()}};
+/// The manual borders beside `file` as samples of `demo`, when --score or
+/// --plot wants them; --score without the manual file is bad input, --plot
+/// draws without them.
+std::vector<int> manualBorders(const std::string& file, const learn::Demonstration& demo,
+                               const SegmentCliOptions& o) {
+  if (!o.score && o.plot.empty()) {
+    return {};
+  }
+  const std::string mpath = learn::manualSegmentationPathFor(file);
+  if (fs::exists(mpath)) {
+    return learn::framesToSamples(demo,
+                                  learn::manualChangeFrames(learn::readManualSegmentation(mpath)));
+  }
+  if (o.score) {
+    throw InputError(host::locate(file, 0, "--score needs " + mpath));
+  }
+  return {};
 }
 
-/// Interior borders only (without the first and last sample, which every
-/// method and the manual files share).
-std::vector<int> interior(const std::vector<int>& v) {
-  return v.size() > 2 ? std::vector<int>(v.begin() + 1, v.end() - 1) : std::vector<int>{};
+/// One file segmented: its JSON returned (with its score under --score,
+/// added to `totals`), written by -o, drawn by --plot, and its lines printed
+/// unless --json.
+nlohmann::json segmentFile(const std::string& file, const SegmentCliOptions& o,
+                           const learn::SegmentationOptions& so,
+                           const learn::DemonstrationOptions& dopt, SegmentTotals& totals) {
+  const host::MocapRecording rec = host::readMocapTsv(file);
+  const learn::Demonstration demo = learn::makeDemonstration(rec, dopt);
+  const std::vector<int> manual = manualBorders(file, demo, o);
+  if (!o.quiet && so.method == learn::SegmentationMethod::kVmci) {
+    std::cerr << "segment: " << file << " (" << demo.size() << " samples)\n";
+  }
+  const learn::Segmentation seg = learn::segmentDemonstration(demo, so);
+  totals.seconds += seg.seconds;
+  nlohmann::json j = segmentationJson(file, o, so.method, demo, seg);
+  std::optional<SegmentScore> score;
+  if (o.score) {
+    score = scoreSegmentation(seg.change_samples, manual, o.tolerance);
+    totals.score += *score;
+    j["manual_change_point_samples"] = manual;
+    j["score"] = segmentScoreJson(*score, o.tolerance);
+  }
+  if (!o.output.empty()) {
+    base::writeFileAtomically(o.output, j.dump(2) + "\n");
+  }
+  if (!o.plot.empty()) {
+    learn::plotSegmentation(demo, seg, manual,
+                            fs::path(file).filename().string() + ": " +
+                                learn::segmentationMethodName(so.method) + " segmentation",
+                            o.plot);
+  }
+  if (!o.json) {
+    printSegmentation(std::cout, file, so.method, seg, score ? &*score : nullptr, o.tolerance);
+  }
+  return j;
 }
 
 int run(const SegmentCliOptions& o) {
-  if ((!o.output.empty() || !o.plot.empty()) && o.files.size() != 1) {
-    throw InputError("-o and --plot take one FILE.tsv (got " + std::to_string(o.files.size()) +
-                     ")");
-  }
-  learn::SegmentationOptions so;
-  so.method = learn::parseSegmentationMethod(o.method);
-  so.vmci.seed = o.seed;
-  so.minima.fraction_of_peak = o.fraction;
-  so.minima.min_duration_s = o.min_duration_s;
-  learn::DemonstrationOptions dopt;
-  dopt.marker = o.marker;
-  dopt.step = o.step;
-  dopt.max_gap_samples = o.max_gap;
-
+  checkSegmentOutputs(o);
+  const learn::SegmentationOptions so = segmentationOptions(o);
+  const learn::DemonstrationOptions dopt = demonstrationOptions(o);
   nlohmann::json runs = nlohmann::json::array();
-  learn::ChangePointScore all_total;
-  learn::ChangePointScore inner_total;
-  double seconds = 0.0;
+  SegmentTotals totals;
   for (const auto& file : o.files) {
-    const host::MocapRecording rec = host::readMocapTsv(file);
-    const learn::Demonstration demo = learn::makeDemonstration(rec, dopt);
-    std::vector<int> manual;
-    if (o.score || !o.plot.empty()) {
-      const std::string mpath = learn::manualSegmentationPathFor(file);
-      if (fs::exists(mpath)) {
-        manual = learn::framesToSamples(
-            demo, learn::manualChangeFrames(learn::readManualSegmentation(mpath)));
-      } else if (o.score) {
-        throw InputError(host::locate(file, 0, "--score needs " + mpath));
-      }
-    }
-    if (!o.quiet && so.method == learn::SegmentationMethod::kVmci) {
-      std::cerr << "segment: " << file << " (" << demo.size() << " samples)\n";
-      so.vmci.progress = [](int done, int total) {
-        if (done % 10 == 0 || done == total) {
-          progressBar(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
-        }
-      };
-    }
-    const learn::Segmentation seg = learn::segmentDemonstration(demo, so);
-    seconds += seg.seconds;
-    nlohmann::json j;
-    j["source"] = file;
-    j["marker"] = o.marker;
-    j["method"] = learn::segmentationMethodName(so.method);
-    j["step"] = o.step;
-    j["rate_hz"] = 1.0 / demo.periodS();
-    j["samples"] = demo.size();
-    j["change_point_samples"] = seg.change_samples;
-    j["change_point_frames"] = seg.change_frames;
-    nlohmann::json segments = nlohmann::json::array();
-    for (std::size_t k = 0; k + 1 < seg.change_frames.size(); ++k) {
-      segments.push_back(
-          {{"start index", seg.change_frames[k]}, {"end index", seg.change_frames[k + 1]}});
-    }
-    j["segments"] = segments;
-    j["seconds"] = seg.seconds;
-    if (so.method == learn::SegmentationMethod::kVmci) {
-      j["vmci"] = {{"seed", o.seed},
-                   {"most_particles", seg.vmci.most_particles},
-                   {"filter_runs", seg.vmci.filter_runs}};
-    } else {
-      j["minima"] = {{"fraction_of_peak", o.fraction}, {"min_duration_s", o.min_duration_s}};
-    }
-    if (o.score) {
-      const auto all = learn::scoreChangePoints(seg.change_samples, manual, o.tolerance);
-      const auto inner =
-          learn::scoreChangePoints(interior(seg.change_samples), interior(manual), o.tolerance);
-      all_total += all;
-      inner_total += inner;
-      j["manual_change_point_samples"] = manual;
-      j["score"] = {{"tolerance_samples", o.tolerance},
-                    {"all", scoreJson(all)},
-                    {"interior", scoreJson(inner)}};
-    }
-    if (!o.output.empty()) {
-      base::writeFileAtomically(o.output, j.dump(2) + "\n");
-    }
-    if (!o.plot.empty()) {
-      learn::plotSegmentation(demo, seg, manual,
-                              fs::path(file).filename().string() + ": " +
-                                  learn::segmentationMethodName(so.method) + " segmentation",
-                              o.plot);
-    }
-    if (!o.json) {
-      std::cout << file << ": " << learn::segmentationMethodName(so.method) << ", "
-                << seg.change_frames.size() - 1 << " segments, borders at frames";
-      for (const int f : seg.change_frames) {
-        std::cout << ' ' << f;
-      }
-      char line[160];
-      std::snprintf(line, sizeof line, " (%.3f s)\n", seg.seconds);
-      std::cout << line;
-      if (o.score) {
-        std::snprintf(line, sizeof line,
-                      "  vs manual within %d samples: precision %.2f recall %.2f (interior %.2f "
-                      "%.2f)\n",
-                      o.tolerance, j["score"]["all"]["precision"].get<double>(),
-                      j["score"]["all"]["recall"].get<double>(),
-                      j["score"]["interior"]["precision"].get<double>(),
-                      j["score"]["interior"]["recall"].get<double>());
-        std::cout << line;
-      }
-    }
-    runs.push_back(std::move(j));
+    runs.push_back(segmentFile(file, o, so, dopt, totals));
   }
   if (o.json) {
-    if (runs.size() == 1) {
-      std::cout << runs.front().dump() << "\n";
-    } else {
-      nlohmann::json out;
-      out["runs"] = runs;
-      out["seconds"] = seconds;
-      if (o.score) {
-        out["score"] = {{"tolerance_samples", o.tolerance},
-                        {"all", scoreJson(all_total)},
-                        {"interior", scoreJson(inner_total)}};
-      }
-      std::cout << out.dump() << "\n";
-    }
+    std::cout << segmentRunsJson(runs, totals, o.score, o.tolerance).dump() << "\n";
   } else if (o.files.size() > 1) {
-    char line[200];
-    std::snprintf(line, sizeof line, "%zu files, %.3f s", o.files.size(), seconds);
-    std::cout << line;
-    if (o.score) {
-      std::snprintf(line, sizeof line,
-                    "; all borders: precision %.3f recall %.3f; interior: precision %.3f recall "
-                    "%.3f",
-                    all_total.precision(), all_total.recall(), inner_total.precision(),
-                    inner_total.recall());
-      std::cout << line;
-    }
-    std::cout << "\n";
+    printSegmentTotals(std::cout, o.files.size(), totals, o.score);
   }
   return kExitOk;
 }

@@ -9,7 +9,8 @@ skillsynth_add_gtest(test_host_learn_cli LABEL unit
   LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(test_host_learn_cli skillsynth)
 
-# learn's tally, report and option reading, as `skillsynth learn` runs them.
+# learn's tally, report and option reading, as `skillsynth learn` runs them;
+# segment's options, scores and report, as `skillsynth segment` runs them.
 skillsynth_add_gtest(test_host_learn_report LABEL unit
-  SOURCES learn_report_test.cpp
+  SOURCES learn_report_test.cpp segment_report_test.cpp
   LIBS skillsynth_cli_parts)

@@ -347,6 +347,38 @@ TEST_F(CliTest, SegmentGivesTheReferenceBordersInFrameNumbers) {
   EXPECT_EQ(jm["change_point_frames"].back(), 1425);
 }
 
+TEST_F(CliTest, SegmentOfSeveralFilesPrintsEachAndTheSummedScore) {
+  const fs::path data = copyShippedRun();
+  copyShippedRun("b");
+  const std::string a = (data / "subject1_run1.tsv").string();
+  const std::string b = (data / "b.tsv").string();
+  const auto r = run("segment " + a + " " + b + " --method minima --score");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The same recording twice: each line as one file's, and totals of twice
+  // 8 of 10 borders matching 8 of 13 manual ones (interior 6/8 and 6/11).
+  const std::string borders =
+      ": minima, 9 segments, borders at frames 690 816 954 1029 1095 1185 1293 1323 1350 1425 (";
+  const std::string vs =
+      "  vs manual within 3 samples: precision 0.80 recall 0.62 (interior 0.75 0.55)\n";
+  EXPECT_EQ(r.out.rfind(a + borders, 0), 0U) << r.out;
+  EXPECT_NE(r.out.find(" s)\n" + vs + b + borders), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" s)\n" + vs + "2 files, "), std::string::npos) << r.out;
+  const std::string summary =
+      " s; all borders: precision 0.800 recall 0.615; interior: precision 0.750 recall 0.545\n";
+  EXPECT_EQ(r.out.substr(r.out.size() - summary.size()), summary) << r.out;
+
+  const auto j = run("segment " + a + " " + b + " --method minima --score --json --tolerance 0");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto out = nlohmann::json::parse(j.out);
+  ASSERT_EQ(out["runs"].size(), 2U);
+  EXPECT_EQ(out["runs"][1]["source"], b);
+  EXPECT_EQ(out["score"]["tolerance_samples"], 0);
+  EXPECT_EQ(out["score"]["all"]["detected"], 20);
+  EXPECT_EQ(out["score"]["all"]["manual"], 26);
+  EXPECT_EQ(out["score"]["all"]["matched"],
+            out["runs"][0]["score"]["all"]["matched"].get<int>() * 2);
+}
+
 TEST_F(CliTest, SegmentRefusesBadInputWithExit2) {
   const std::string root = skillsynth::test::sourceDir();
   const std::string tsv = root + "/tests/data/pick_and_place_mocap/subject1_run1.tsv";
@@ -368,6 +400,14 @@ TEST_F(CliTest, SegmentRefusesBadInputWithExit2) {
   EXPECT_FALSE(fs::exists(path("out.json")));
   const auto score = run("segment " + bad + " --score");  // no manual file beside it
   EXPECT_EQ(score.status, 2);
+  const std::string lone = path("lone.tsv");
+  fs::copy_file(tsv, lone);
+  const auto unscored = run("segment " + lone + " --score -q");
+  EXPECT_EQ(unscored.status, 2);
+  EXPECT_TRUE(unscored.out.empty());
+  EXPECT_NE(unscored.err.find(lone + ": --score needs " + path("lone_manually_segmented.json")),
+            std::string::npos)
+      << unscored.err;
   EXPECT_EQ(run("segment " + tsv + " " + tsv + " -o " + path("two.json")).status, 2);
 }
 

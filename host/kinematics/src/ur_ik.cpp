@@ -1,8 +1,9 @@
-#include "skillsynth/host/kinematics/ur_ik.hpp"
-
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+
+#include "skillsynth/host/kinematics/ur_ik.hpp"
 
 namespace skillsynth::host::kinematics {
 namespace {
@@ -52,6 +53,232 @@ bool near(double value, double expected) {
   return std::abs(value - expected) < 1e-9;
 }
 
+// The steps of the closed form, in the order solveAll takes them. Its cost is
+// dominated by libm calls, so every sine and cosine that follows from a known
+// vector is taken from it instead of from its angle, branch pairs share one
+// atan2 (the second differs by a sign or by pi), and the link transforms are
+// never formed: only the few entries the elbow needs are written out.
+
+/// The target in the DH frames (base and tool already taken off): the
+/// flange's axes in frame 0, and the wrist centre (origin of frame 5), which
+/// lies d6 behind the flange along z6.
+struct Flange {
+  Eigen::Vector3d x6;
+  Eigen::Vector3d y6;
+  Eigen::Vector3d z6;
+  double p05x = 0.0;
+  double p05y = 0.0;
+  double p05z = 0.0;
+};
+
+inline Flange flangeOf(const Pose& t06, double d6) {
+  const Eigen::Matrix3d r06 = t06.linear();
+  const Eigen::Vector3d p06 = t06.translation();
+  Flange f;
+  f.x6 = r06.col(0);
+  f.y6 = r06.col(1);
+  f.z6 = r06.col(2);
+  f.p05x = p06.x() - d6 * f.z6.x();
+  f.p05y = p06.y() - d6 * f.z6.y();
+  f.p05z = p06.z() - d6 * f.z6.z();
+  return f;
+}
+
+/// Where joint 1 must put the wrist centre's plane. In frame 1 the wrist
+/// centre's z coordinate is d4 whatever q2..q4 are, and z1 = (s1, -c1, 0):
+/// p05x s1 - p05y c1 = d4, so q1 = psi + phi or psi + pi - phi with
+/// sin(phi) = d4 / r, psi the azimuth of the wrist centre.
+struct ShoulderPlane {
+  double c_psi = 0.0;
+  double s_psi = 0.0;
+  double s_phi = 0.0;
+  double c_phi = 0.0;
+};
+
+/// nullopt when the wrist centre is inside the shoulder cylinder: unreachable.
+inline std::optional<ShoulderPlane> shoulderPlaneOf(const Flange& f, double d4) {
+  const double r2 = f.p05x * f.p05x + f.p05y * f.p05y;
+  if (r2 < d4 * d4 || r2 < 1e-24) {
+    return std::nullopt;
+  }
+  const double inv_r = 1.0 / std::sqrt(r2);
+  ShoulderPlane p;
+  p.c_psi = f.p05x * inv_r;
+  p.s_psi = f.p05y * inv_r;
+  p.s_phi = d4 * inv_r;
+  p.c_phi = std::sqrt(std::max(0.0, 1.0 - p.s_phi * p.s_phi));
+  return p;
+}
+
+/// Joint 1 on one branch, with its sine and cosine.
+struct Shoulder {
+  double s1 = 0.0;
+  double c1 = 0.0;
+  double q1 = 0.0;
+};
+
+/// `branch1` +1 takes phi, -1 takes pi - phi: same sine, opposite cosine.
+inline Shoulder shoulderOf(const ShoulderPlane& p, double branch1) {
+  const double c_phi_b = branch1 * p.c_phi;
+  Shoulder s;
+  s.s1 = p.s_psi * c_phi_b + p.c_psi * p.s_phi;
+  s.c1 = p.c_psi * c_phi_b - p.s_psi * p.s_phi;
+  s.q1 = std::atan2(s.s1, s.c1);
+  if (s.q1 <= -kPi) {
+    s.q1 = kPi;
+  }
+  return s;
+}
+
+/// Joints 5 and 6 and q2 + q3 + q4 on the wrist branch with sin q5 >= 0.
+struct Wrist {
+  double c5 = 0.0;
+  double s5_abs = 0.0;
+  double q5a = 0.0;
+  bool singular = false;  ///< sin q5 = 0: q6 is free and takes the caller's angle
+  double c6 = 0.0;
+  double s6 = 0.0;
+  double q6 = 0.0;
+  double q234 = 0.0;
+};
+
+inline Wrist wristOf(const Flange& f, const Shoulder& sh, double q6_when_singular_rad) {
+  const Eigen::Vector3d& x6 = f.x6;
+  const Eigen::Vector3d& y6 = f.y6;
+  const Eigen::Vector3d& z6 = f.z6;
+  const double s1 = sh.s1;
+  const double c1 = sh.c1;
+  Wrist w;
+  // z1 in frame 6 is (s5 c6, -s5 s6, c5): cos q5 = z6 . z1 (q2..q4 turn
+  // about z1), and |sin q5| and q6 come from its x, y components.
+  const double zx = x6.x() * s1 - x6.y() * c1;
+  const double zy = y6.x() * s1 - y6.y() * c1;
+  w.c5 = std::clamp(z6.x() * s1 - z6.y() * c1, -1.0, 1.0);
+  w.s5_abs = std::sqrt(zx * zx + zy * zy);
+  w.q5a = std::atan2(w.s5_abs, w.c5);
+  w.singular = !(w.s5_abs > 1e-10);
+  if (w.singular) {
+    // Rare: only here does q6 come from an angle rather than a vector.
+    w.c6 = std::cos(q6_when_singular_rad);
+    w.s6 = std::sin(q6_when_singular_rad);
+    w.q6 = wrap(q6_when_singular_rad);
+  } else {
+    w.c6 = zx / w.s5_abs;
+    w.s6 = -zy / w.s5_abs;
+    w.q6 = std::atan2(w.s6, w.c6);
+  }
+  // R14 = Rz(q2 + q3 + q4) Rx(pi/2): its first column u (the x axis of
+  // frame 4, c5 (c6 x6 - s6 y6) - s5 z6 in frame 0) gives q2 + q3 + q4. The
+  // other wrist branch (s5, c6, s6 all negated) negates u: q234 + pi.
+  // Shoulder frame 1 seen from frame 0 is Rz(q1) Tz(d1) Rx(pi/2): a vector v
+  // of frame 0 has frame-1 coordinates (c1 vx + s1 vy, vz, s1 vx - c1 vy).
+  const double ux = w.c5 * (w.c6 * x6.x() - w.s6 * y6.x()) - w.s5_abs * z6.x();
+  const double uy = w.c5 * (w.c6 * x6.y() - w.s6 * y6.y()) - w.s5_abs * z6.y();
+  const double uz = w.c5 * (w.c6 * x6.z() - w.s6 * y6.z()) - w.s5_abs * z6.z();
+  w.q234 = std::atan2(uz, c1 * ux + s1 * uy);
+  return w;
+}
+
+/// The wrist on one branch: `sign5` +1 as wristOf found it, -1 with sin q5 negated.
+struct WristBranch {
+  double q5 = 0.0;
+  double c6 = 0.0;
+  double s6 = 0.0;
+  double q6 = 0.0;
+  double q234 = 0.0;
+};
+
+inline WristBranch wristBranchOf(const Flange& f, const Shoulder& sh, const Wrist& w,
+                                 double sign5) {
+  WristBranch b{0.0, w.c6, w.s6, w.q6, w.q234};
+  if (!w.singular && sign5 < 0.0) {
+    // s5 -> -s5 flips (c6, s6): q6 + pi.
+    b.c6 = -b.c6;
+    b.s6 = -b.s6;
+    b.q6 = b.q6 > 0.0 ? b.q6 - kPi : b.q6 + kPi;
+    b.q234 += kPi;
+  } else if (w.singular && sign5 < 0.0) {
+    // s5 -> -s5 with (c6, s6) kept: u changes, so its angle is recomputed.
+    const Eigen::Vector3d& x6 = f.x6;
+    const Eigen::Vector3d& y6 = f.y6;
+    const Eigen::Vector3d& z6 = f.z6;
+    const double vx = w.c5 * (b.c6 * x6.x() - b.s6 * y6.x()) + w.s5_abs * z6.x();
+    const double vy = w.c5 * (b.c6 * x6.y() - b.s6 * y6.y()) + w.s5_abs * z6.y();
+    const double vz = w.c5 * (b.c6 * x6.z() - b.s6 * y6.z()) + w.s5_abs * z6.z();
+    b.q234 = std::atan2(vz, sh.c1 * vx + sh.s1 * vy);
+  }
+  b.q5 = sign5 * w.q5a;
+  if (b.q5 <= -kPi) {
+    b.q5 = kPi;
+  }
+  return b;
+}
+
+/// The links the elbow's planar 2R problem needs, with the two terms of its
+/// law of cosines computed once per solve.
+struct ElbowLinks {
+  double d1 = 0.0;
+  double d5 = 0.0;
+  double a2 = 0.0;
+  double a3 = 0.0;
+  double a_sq = 0.0;       ///< a2^2 + a3^2
+  double inv_2a2a3 = 0.0;  ///< 1 / (2 a2 a3)
+};
+
+/// Joints 2 and 3 with the elbow up (the other branch negates q3 and the
+/// elbow angle).
+struct Elbow {
+  double q3a = 0.0;
+  double reach_angle = 0.0;
+  double elbow_angle = 0.0;
+};
+
+/// nullopt when the elbow cannot reach frame 4's origin.
+inline std::optional<Elbow> elbowOf(const Flange& f, const Shoulder& sh, const WristBranch& b,
+                                    const ElbowLinks& l) {
+  const Eigen::Vector3d& x6 = f.x6;
+  const Eigen::Vector3d& y6 = f.y6;
+  // T14 = T16 (A5 A6)^-1. Its origin is the wrist centre moved by d5
+  // along s6 x6 + c6 y6 (frame 0); only its frame-1 x, y are needed.
+  const double ox = f.p05x + l.d5 * (b.s6 * x6.x() + b.c6 * y6.x());
+  const double oy = f.p05y + l.d5 * (b.s6 * x6.y() + b.c6 * y6.y());
+  const double oz = f.p05z + l.d5 * (b.s6 * x6.z() + b.c6 * y6.z());
+  // Frame 4 in frame 1: a planar 2R arm (a2, a3) in the x-y plane of frame 1.
+  const double x = sh.c1 * ox + sh.s1 * oy;
+  const double y = oz - l.d1;
+  const double c3 = (x * x + y * y - l.a_sq) * l.inv_2a2a3;
+  if (std::abs(c3) > 1.0 + 1e-9) {
+    return std::nullopt;
+  }
+  const double c3c = std::clamp(c3, -1.0, 1.0);
+  const double s3_abs = std::sqrt(std::max(0.0, 1.0 - c3c * c3c));
+  Elbow e;
+  e.q3a = std::atan2(s3_abs, c3c);
+  e.reach_angle = std::atan2(y, x);
+  // Elbow up and down differ only in the sign of s3, so of this angle.
+  e.elbow_angle = std::atan2(l.a3 * s3_abs, l.a2 + l.a3 * c3c);
+  return e;
+}
+
+/// Appends the elbow-up and elbow-down solutions (one when the elbow is straight).
+inline void appendElbowBranches(UrSolutions& out, const Shoulder& sh, const WristBranch& b,
+                                const Elbow& e) {
+  for (const double sign3 : {1.0, -1.0}) {
+    const double q3 = sign3 * e.q3a;
+    const double q2 = e.reach_angle - sign3 * e.elbow_angle;
+    UrJoints& q = out.q[static_cast<std::size_t>(out.count++)];
+    q[0] = sh.q1;
+    q[1] = wrap(q2);
+    q[2] = q3;
+    q[3] = wrap(b.q234 - q2 - q3);
+    q[4] = b.q5;
+    q[5] = b.q6;
+    if (e.q3a < 1e-12) {
+      break;  // elbow straight: the two branches coincide
+    }
+  }
+}
+
 }  // namespace
 
 UrKinematics::UrKinematics(const DhChain& chain) : chain_(&chain) {
@@ -87,137 +314,26 @@ UrKinematics::UrKinematics(const DhChain& chain) : chain_(&chain) {
 }
 
 UrSolutions UrKinematics::solveAll(const Pose& target, double q6_when_singular_rad) const {
-  // Cost is dominated by libm calls, so every sine and cosine that follows
-  // from a known vector is taken from it instead of from its angle, branch
-  // pairs share one atan2 (the second differs by a sign or by pi), and the
-  // link transforms are never formed: only the few entries the elbow needs
-  // are written out below. About 22 atan2 and 7 sqrt for 8 solutions.
+  // About 22 atan2 and 7 sqrt for 8 solutions (see the steps above).
   UrSolutions out;
-  Eigen::Matrix3d r06;
-  Eigen::Vector3d p06;
-  if (plain_) {
-    r06 = target.linear();
-    p06 = target.translation();
-  } else {
-    const Pose t06 = base_inverse_ * target * tool_inverse_;
-    r06 = t06.linear();
-    p06 = t06.translation();
+  const Flange f =
+      plain_ ? flangeOf(target, d6_) : flangeOf(base_inverse_ * target * tool_inverse_, d6_);
+  const std::optional<ShoulderPlane> plane = shoulderPlaneOf(f, d4_);
+  if (!plane) {
+    return out;
   }
-  const Eigen::Vector3d x6 = r06.col(0);
-  const Eigen::Vector3d y6 = r06.col(1);
-  const Eigen::Vector3d z6 = r06.col(2);
-  // Wrist centre (origin of frame 5) lies d6 behind the flange along z6. In
-  // frame 1 its z coordinate is d4 whatever q2..q4 are, and z1 = (s1, -c1, 0):
-  // p05x s1 - p05y c1 = d4, so q1 = psi + phi or psi + pi - phi with
-  // sin(phi) = d4 / r, psi the azimuth of the wrist centre.
-  const double p05x = p06.x() - d6_ * z6.x();
-  const double p05y = p06.y() - d6_ * z6.y();
-  const double p05z = p06.z() - d6_ * z6.z();
-  const double r2 = p05x * p05x + p05y * p05y;
-  if (r2 < d4_ * d4_ || r2 < 1e-24) {
-    return out;  // wrist centre inside the shoulder cylinder: unreachable
-  }
-  const double inv_r = 1.0 / std::sqrt(r2);
-  const double c_psi = p05x * inv_r;
-  const double s_psi = p05y * inv_r;
-  const double s_phi = d4_ * inv_r;
-  const double c_phi = std::sqrt(std::max(0.0, 1.0 - s_phi * s_phi));
-  const double a_sq = a2_ * a2_ + a3_ * a3_;
-  const double inv_2a2a3 = 1.0 / (2.0 * a2_ * a3_);
+  const ElbowLinks links{d1_, d5_, a2_, a3_, a2_ * a2_ + a3_ * a3_, 1.0 / (2.0 * a2_ * a3_)};
   for (const double branch1 : {1.0, -1.0}) {
-    // phi or pi - phi: same sine, opposite cosine.
-    const double c_phi_b = branch1 * c_phi;
-    const double s1 = s_psi * c_phi_b + c_psi * s_phi;
-    const double c1 = c_psi * c_phi_b - s_psi * s_phi;
-    double q1 = std::atan2(s1, c1);
-    if (q1 <= -kPi) {
-      q1 = kPi;
-    }
-    // z1 in frame 6 is (s5 c6, -s5 s6, c5): cos q5 = z6 . z1 (q2..q4 turn
-    // about z1), and |sin q5| and q6 come from its x, y components.
-    const double zx = x6.x() * s1 - x6.y() * c1;
-    const double zy = y6.x() * s1 - y6.y() * c1;
-    const double c5 = std::clamp(z6.x() * s1 - z6.y() * c1, -1.0, 1.0);
-    const double s5_abs = std::sqrt(zx * zx + zy * zy);
-    const double q5a = std::atan2(s5_abs, c5);
-    const bool singular = !(s5_abs > 1e-10);
-    double c6p = 0.0;
-    double s6p = 0.0;
-    double q6p = 0.0;
-    if (singular) {
-      // Rare: only here does q6 come from an angle rather than a vector.
-      c6p = std::cos(q6_when_singular_rad);
-      s6p = std::sin(q6_when_singular_rad);
-      q6p = wrap(q6_when_singular_rad);
-    } else {
-      c6p = zx / s5_abs;
-      s6p = -zy / s5_abs;
-      q6p = std::atan2(s6p, c6p);
-    }
-    // R14 = Rz(q2 + q3 + q4) Rx(pi/2): its first column u (the x axis of
-    // frame 4, c5 (c6 x6 - s6 y6) - s5 z6 in frame 0) gives q2 + q3 + q4. The
-    // other wrist branch (s5, c6, s6 all negated) negates u: q234 + pi.
-    const double ux = c5 * (c6p * x6.x() - s6p * y6.x()) - s5_abs * z6.x();
-    const double uy = c5 * (c6p * x6.y() - s6p * y6.y()) - s5_abs * z6.y();
-    const double uz = c5 * (c6p * x6.z() - s6p * y6.z()) - s5_abs * z6.z();
-    const double q234p = std::atan2(uz, c1 * ux + s1 * uy);
-    // Shoulder frame 1 seen from frame 0 is Rz(q1) Tz(d1) Rx(pi/2): a vector v
-    // of frame 0 has frame-1 coordinates (c1 vx + s1 vy, vz, s1 vx - c1 vy).
+    const Shoulder sh = shoulderOf(*plane, branch1);
+    const Wrist w = wristOf(f, sh, q6_when_singular_rad);
     for (const double sign5 : {1.0, -1.0}) {
-      double c6 = c6p;
-      double s6 = s6p;
-      double q6 = q6p;
-      double q234 = q234p;
-      if (!singular && sign5 < 0.0) {
-        // s5 -> -s5 flips (c6, s6): q6 + pi.
-        c6 = -c6;
-        s6 = -s6;
-        q6 = q6 > 0.0 ? q6 - kPi : q6 + kPi;
-        q234 += kPi;
-      } else if (singular && sign5 < 0.0) {
-        // s5 -> -s5 with (c6, s6) kept: u changes, so its angle is recomputed.
-        const double vx = c5 * (c6 * x6.x() - s6 * y6.x()) + s5_abs * z6.x();
-        const double vy = c5 * (c6 * x6.y() - s6 * y6.y()) + s5_abs * z6.y();
-        const double vz = c5 * (c6 * x6.z() - s6 * y6.z()) + s5_abs * z6.z();
-        q234 = std::atan2(vz, c1 * vx + s1 * vy);
-      }
-      // T14 = T16 (A5 A6)^-1. Its origin is the wrist centre moved by d5
-      // along s6 x6 + c6 y6 (frame 0); only its frame-1 x, y are needed.
-      const double ox = p05x + d5_ * (s6 * x6.x() + c6 * y6.x());
-      const double oy = p05y + d5_ * (s6 * x6.y() + c6 * y6.y());
-      const double oz = p05z + d5_ * (s6 * x6.z() + c6 * y6.z());
-      // Frame 4 in frame 1: a planar 2R arm (a2, a3) in the x-y plane of frame 1.
-      const double x = c1 * ox + s1 * oy;
-      const double y = oz - d1_;
-      const double c3 = (x * x + y * y - a_sq) * inv_2a2a3;
-      if (std::abs(c3) > 1.0 + 1e-9) {
+      const WristBranch b = wristBranchOf(f, sh, w, sign5);
+      const std::optional<Elbow> e = elbowOf(f, sh, b, links);
+      if (!e) {
         continue;  // elbow cannot reach
       }
-      const double c3c = std::clamp(c3, -1.0, 1.0);
-      const double s3_abs = std::sqrt(std::max(0.0, 1.0 - c3c * c3c));
-      const double q3a = std::atan2(s3_abs, c3c);
-      const double reach_angle = std::atan2(y, x);
-      // Elbow up and down differ only in the sign of s3, so of this angle.
-      const double elbow_angle = std::atan2(a3_ * s3_abs, a2_ + a3_ * c3c);
-      double q5 = sign5 * q5a;
-      if (q5 <= -kPi) {
-        q5 = kPi;
-      }
-      for (const double sign3 : {1.0, -1.0}) {
-        const double q3 = sign3 * q3a;
-        const double q2 = reach_angle - sign3 * elbow_angle;
-        UrJoints& q = out.q[static_cast<std::size_t>(out.count++)];
-        q[0] = q1;
-        q[1] = wrap(q2);
-        q[2] = q3;
-        q[3] = wrap(q234 - q2 - q3);
-        q[4] = q5;
-        q[5] = q6;
-        if (q3a < 1e-12) {
-          break;  // elbow straight: the two branches coincide
-        }
-      }
-      if (q5a < 1e-12) {
+      appendElbowBranches(out, sh, b, *e);
+      if (w.q5a < 1e-12) {
         break;
       }
     }

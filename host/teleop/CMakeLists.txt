@@ -6,6 +6,7 @@ add_library(skillsynth_host_teleop STATIC
   src/calibration_postures.cpp
   src/capture_pairs.cpp
   src/finger_tracker.cpp
+  src/fingertip_csv.cpp
   src/hand_fingertips.cpp
   src/marker_packet.cpp
   src/marker_take.cpp

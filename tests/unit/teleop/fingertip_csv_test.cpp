@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/input_error.hpp"
@@ -15,7 +16,7 @@ namespace skillsynth::host::teleop {
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::string path = (std::filesystem::temp_directory_path() / name).string();
   base::writeFileAtomically(path, text);
   return path;
 }
@@ -49,6 +50,48 @@ TEST(FingertipCsv, ReadsFramesTimesAndLostMarkers) {
   EXPECT_TRUE(std::isnan(p.markers[1].x_mm));  // lost: sent as NaN
   EXPECT_TRUE(std::isnan(take.packetOf(2).markers[1].x_mm));
   EXPECT_FLOAT_EQ(take.packetOf(2).markers[1].y_mm, 5.0F);
+}
+
+TEST(FingertipCsv, WithoutAFrameColumnFramesCountFromOneAndTheRateIsTheMedianInterval) {
+  // One late sample (0.02 -> 0.05) moves the mean interval, not the median.
+  const MarkerTake take = readMarkerTake(write("fingertip_csv_test_frameless.csv",
+                                               "t,Tip_x_mm,Tip_y_mm,Tip_z_mm\n"
+                                               "0.00,1,2,3\n"
+                                               "0.01,1,2,3\n"
+                                               "\n"
+                                               "# paused\n"
+                                               "0.02,1,2,3\n"
+                                               "0.05,7,8,9\n"));
+  EXPECT_EQ(take.names, (std::vector<std::string>{"Tip"}));
+  EXPECT_EQ(take.frames, (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  EXPECT_EQ(take.t_s, (std::vector<double>{0.0, 0.01, 0.02, 0.05}));
+  EXPECT_NEAR(take.frequency_hz, 100.0, 1e-9);
+  ASSERT_EQ(take.xyz_mm.rows(), 4);
+  ASSERT_EQ(take.xyz_mm.cols(), 3);
+  EXPECT_EQ(take.xyz_mm(3, 2), 9.0);
+}
+
+TEST(FingertipCsv, BadFramesSamplesAndNamesAreRefused) {
+  EXPECT_NE(errorOf("t,frame,Index_x_mm,Index_y_mm,Index_z_mm\n0,5,1,2,3\n0.1,5,1,2,3\n")
+                .find(":3: column 2 ('frame'): not an increasing frame number"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,frame,Index_x_mm,Index_y_mm,Index_z_mm\n0,5.5,1,2,3\n0.1,6,1,2,3\n")
+                .find(":2: column 2 ('frame'): not an increasing frame number"),
+            std::string::npos);
+  EXPECT_NE(errorOf("# one\nt,Index_x_mm,Index_y_mm,Index_z_mm\n0,1,2,3\n\n")
+                .find(":4: fewer than two samples"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,_x_mm,_y_mm,_z_mm\n").find(":1: column 2 ('_x_mm'): expected NAME_x_mm"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,frame\n").find(":1: header: 0 position columns"), std::string::npos);
+  EXPECT_NE(errorOf("# only a comment\n").find(":1: header: expected t"), std::string::npos);
+  try {
+    (void)readFingertipCsv("/nonexistent/fingertips.csv");
+    FAIL() << "a missing file was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fingertips.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FingertipCsv, BadInputNamesLineAndColumn) {

@@ -147,7 +147,9 @@ nlohmann::json conditionJson(const physics::ConditionScore& c, double tape_perio
          {"max_penetration_m", r.run.max_penetration_m},
          {"state", r.run.final_state},
          {"diverged", r.run.diverged},
-         {"fault", r.run.fault}});
+         {"fault", r.run.fault},
+         {"fault_actuator",
+          r.run.fault_actuator.empty() ? nullptr : nlohmann::json(r.run.fault_actuator)}});
   }
   return {{"condition", c.condition},
           {"swaps", c.swaps},

@@ -353,6 +353,9 @@ RunResult runOnce(const BenchModel& model, const ActuatorTape& tape,
   const rt::StatusSnapshot& status = controller.status();
   result.final_state = std::string(rt::toString(status.state));
   result.fault = std::string(rt::toString(status.fault));
+  if (status.fault != rt::FaultCode::kNone && status.fault_joint < robot.actuators.size()) {
+    result.fault_actuator = robot.actuators[status.fault_joint].name;
+  }
   const rt::TrackingError& tracking = executive.trackingError();
   double sum_sq = 0.0;
   std::uint32_t counted = 0;

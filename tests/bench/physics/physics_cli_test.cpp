@@ -84,6 +84,9 @@ TEST_F(PhysicsCli, SwapBenchShortFormJsonAndTrace) {
   EXPECT_EQ(c.at("runs"), 1);
   EXPECT_EQ(c.at("swaps"), j.at("swaps"));
   EXPECT_GT(j.at("simulated_s").get<double>(), 1.0);
+  // A run names the actuator of its fault, and none without one.
+  const auto& run0 = c.at("per_run").at(0);
+  EXPECT_EQ(run0.at("fault_actuator").is_null(), run0.at("fault") == "none") << run0;
   // The trace: t,a_x..b_z in the palm frame at 100 Hz from the tape's start.
   std::ifstream in(path("trace.csv"));
   std::string header;

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "skillsynth/host/physics/bench_run.hpp"
 #include "skillsynth/host/physics/improved_preparation.hpp"
@@ -183,6 +185,36 @@ TEST(SwapImproveNoKicks, TheShippedSubSecondTapeSwapsOncePerLoopWithoutKicks) {
   EXPECT_GE(c.swaps, 11);  // 12.9 loops in 12 s, the first counted at 1.26 s (measured: 12)
   EXPECT_LE(c.swaps, 13);
   EXPECT_NEAR(c.mean_period_s, 28.0 / 30.0, 0.03);  // measured 0.9345 s
+}
+
+// The shipped tape's large metal pair (training suite, seed 2, session 13's
+// first look): after one swap the supervisor faults on a velocity limit, no
+// drop; the run names the actuator the fault is about, and a clean run none.
+TEST(SwapImproveNoKicks, AVelocityLimitFaultNamesItsActuator) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path = kTapes + "swap_placed_sub1s.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto p = physics::improvedPreparation(rec, path);
+  ASSERT_TRUE(p.has_value());
+  const physics::ActuatorTape tape =
+      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  physics::RunOptions run;
+  run.seconds = 4.0;
+  run.start = physics::StartProtocol::kPlaced;
+  const std::vector<physics::Perturbation> suite = physics::perturbationSuite(14);
+  const auto large = std::find_if(suite.begin(), suite.end(), [](const physics::Perturbation& q) {
+    return q.name == "ball_large_metal";
+  });
+  ASSERT_NE(large, suite.end());
+  const physics::RunResult r =
+      physics::runBench(model, tape, physics::seededConditions(*large, 2), run);
+  EXPECT_EQ(r.fault, "velocity_limit");
+  EXPECT_EQ(r.fault_actuator, "middle_prox");
+  EXPECT_FALSE(physics::countSwaps(r.trace, 0.0).dropped);
+  const physics::RunResult nominal = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  EXPECT_EQ(nominal.fault, "none");
+  EXPECT_EQ(nominal.fault_actuator, "");
 }
 
 }  // namespace

@@ -108,6 +108,10 @@ struct RunResult {
   /// "none" unless it faulted; kNoPlacementFault (placed) when no try found
   /// room for the balls in the first posture: the run did not start.
   std::string fault;
+  /// The actuator the supervisor's fault names ("" without a fault): a
+  /// velocity-limit fault is a joint flung by a ball, and which one says
+  /// where.
+  std::string fault_actuator;
   bool diverged = false;  ///< MuJoCo flagged the state
   bool stopped_early = false;
   StartProtocol start = StartProtocol::kRest;

@@ -20,6 +20,7 @@
 #include "domain_options.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
+#include "skillsynth/host/dds/state_csv.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
 #include "skillsynth/host/streaming_file.hpp"
@@ -38,10 +39,6 @@ struct MonitorOptions {
   double refresh_hz = 5.0;
   bool json = false;
 };
-
-std::string jointLabel(const std::vector<std::string>& names, std::uint32_t j) {
-  return j < names.size() ? names[j] : "j" + std::to_string(j);
-}
 
 /// The table: one status line, then one line per joint. Returns its line count.
 int printTable(const std::optional<host::dds::Status>& status,
@@ -71,7 +68,7 @@ int printTable(const std::optional<host::dds::Status>& status,
         std::min<std::uint32_t>(state->joint_count, skillsynth_proto_MAX_JOINTS);
     for (std::uint32_t j = 0; j < n; ++j) {
       std::snprintf(line, sizeof line, "%-16s %9.2f %9.2f %9.3f %9.3f %9.3f\033[K\n",
-                    jointLabel(names, j).c_str(), state->position_rad[j] * kDegPerRad,
+                    host::dds::jointLabelOf(names, j).c_str(), state->position_rad[j] * kDegPerRad,
                     state->reference_rad[j] * kDegPerRad,
                     (state->reference_rad[j] - state->position_rad[j]) * kDegPerRad,
                     state->command_a[j], state->current_a[j]);
@@ -87,6 +84,94 @@ int printTable(const std::optional<host::dds::Status>& status,
   return lines;
 }
 
+/// What the monitor has seen of its robot: the latest status (which names
+/// the joints) and state, and the figures over every state.
+struct MonitorView {
+  std::optional<host::dds::Status> status;
+  std::optional<host::dds::State> state;
+  std::vector<std::string> names;
+  host::dds::StateStats stats;
+};
+
+/// --csv: the state stream goes to disk as it comes (bounded memory):
+/// <file>.part, flushed at 64 KiB and every half second, renamed to <file>
+/// at the end.
+class CsvRecording {
+ public:
+  explicit CsvRecording(const std::string& path) : file_(path) {}
+
+  void add(const host::dds::State& state, const std::vector<std::string>& names) {
+    file_.append(csv_.textFor(state, names));
+  }
+
+  void flushEveryHalfSecond(std::int64_t now_ns) {
+    if (now_ns >= next_flush_ns_) {
+      file_.flush();
+      next_flush_ns_ = now_ns + 500'000'000;
+    }
+  }
+
+  void finish() { file_.finish(); }
+  [[nodiscard]] std::size_t rows() const noexcept { return csv_.rows(); }
+
+ private:
+  host::StreamingFile file_;
+  host::dds::StateCsv csv_;
+  std::int64_t next_flush_ns_ = 0;
+};
+
+/// The statuses that arrived: the robot's latest (any robot's without
+/// --robot) becomes the view's, and names its joints.
+void takeStatuses(host::dds::Reader<host::dds::Status>& reader, const std::string& robot,
+                  std::vector<host::dds::Status>& statuses, MonitorView& view) {
+  statuses.clear();
+  reader.takeAll(statuses);
+  for (const auto& s : statuses) {
+    if (robot.empty() || host::dds::robotIdOf(s.robot_id) == robot) {
+      view.status = s;
+      view.names = host::dds::jointNamesOf(s);
+    }
+  }
+}
+
+/// The states that arrived from the robot: each counted, the latest shown,
+/// each recorded under --csv.
+void takeStates(host::dds::Reader<host::dds::State>& reader, const std::string& robot,
+                std::vector<host::dds::State>& states, MonitorView& view, CsvRecording* csv) {
+  states.clear();
+  reader.takeAll(states);
+  for (const auto& s : states) {
+    if (!robot.empty() && host::dds::robotIdOf(s.robot_id) != robot) {
+      continue;
+    }
+    view.stats.add(s);
+    view.state = s;
+    if (csv != nullptr) {
+      csv->add(s, view.names);
+    }
+  }
+}
+
+/// The end of a run: the CSV renamed into place, the --json summary, and
+/// exit 1 when nothing at all came from the domain.
+int finishMonitor(const MonitorOptions& o, const MonitorView& view,
+                  std::optional<CsvRecording>& csv) {
+  if (csv) {
+    csv->finish();
+    std::cerr << "skillsynth monitor: " << csv->rows() << " state samples -> " << o.csv << "\n";
+  }
+  if (o.json) {
+    nlohmann::json j = view.stats.toJson();
+    j["status"] = view.status ? host::dds::statusToJson(*view.status) : nlohmann::json(nullptr);
+    std::cout << j.dump() << "\n";
+  }
+  if (!view.status && view.stats.samples() == 0) {
+    std::cerr << "skillsynth monitor: nothing received on domain " << o.domain << "\n";
+    return kExitFailed;
+  }
+  return kExitOk;
+}
+
 int runMonitor(const MonitorOptions& o) {
   host::dds::installInterruptHandler();
   const host::dds::Domain domain(o.domain, o.security);
@@ -94,28 +179,16 @@ int runMonitor(const MonitorOptions& o) {
   host::dds::Reader<host::dds::State> state_reader(domain);
   const bool tty = isatty(STDERR_FILENO) != 0;
   const bool show_table = o.csv.empty() && !o.json;
-
-  std::optional<host::dds::Status> status;
-  std::optional<host::dds::State> state;
-  std::vector<std::string> names;
-  host::dds::StateStats stats;
-  // --csv goes to disk as it comes (bounded memory): <file>.part, flushed at
-  // 64 KiB and every half second, renamed to <file> at the end.
-  std::optional<host::StreamingFile> csv_file;
+  MonitorView view;
+  std::optional<CsvRecording> csv;
   if (!o.csv.empty()) {
-    csv_file.emplace(o.csv);
+    csv.emplace(o.csv);
   }
-  std::int64_t next_flush_ns = 0;
-  std::ostringstream csv;
-  bool csv_header = false;
-  std::int64_t first_stamp_ns = 0;
-  std::size_t csv_rows = 0;
-
   // The status names the joints (CSV header, table); it is transient-local,
   // so a running controller answers at once.
-  status = host::dds::waitForStatus(status_reader, o.robot, std::chrono::seconds(2));
-  if (status) {
-    names = host::dds::jointNamesOf(*status);
+  view.status = host::dds::waitForStatus(status_reader, o.robot, std::chrono::seconds(2));
+  if (view.status) {
+    view.names = host::dds::jointNamesOf(*view.status);
   }
   const std::int64_t start_ns = host::dds::monotonicNs();
   const auto refresh_ns = static_cast<std::int64_t>(1e9 / o.refresh_hz);
@@ -129,76 +202,17 @@ int runMonitor(const MonitorOptions& o) {
       break;
     }
     (void)state_reader.wait(std::chrono::milliseconds(20));
-    statuses.clear();
-    status_reader.takeAll(statuses);
-    for (const auto& s : statuses) {
-      if (o.robot.empty() || host::dds::robotIdOf(s.robot_id) == o.robot) {
-        status = s;
-        names = host::dds::jointNamesOf(s);
-      }
-    }
-    states.clear();
-    state_reader.takeAll(states);
-    for (const auto& s : states) {
-      if (!o.robot.empty() && host::dds::robotIdOf(s.robot_id) != o.robot) {
-        continue;
-      }
-      stats.add(s);
-      state = s;
-      if (!o.csv.empty()) {
-        const std::uint32_t n = std::min<std::uint32_t>(s.joint_count, skillsynth_proto_MAX_JOINTS);
-        if (!csv_header) {
-          csv << "# skillsynth monitor: JointState stream (SI units)\n";
-          csv << "t,cycle,state";
-          for (const char* field : {"pos_rad", "ref_rad", "cmd_a", "cur_a"}) {
-            for (std::uint32_t j = 0; j < n; ++j) {
-              csv << "," << jointLabel(names, j) << "_" << field;
-            }
-          }
-          csv << "\n";
-          csv_header = true;
-          csv_file->append(csv.str());
-          csv.str(std::string());
-          first_stamp_ns = s.stamp_ns;
-        }
-        csv.precision(9);
-        csv << static_cast<double>(s.stamp_ns - first_stamp_ns) * 1e-9 << "," << s.cycle << ","
-            << static_cast<int>(s.safety_state);
-        csv.precision(17);
-        for (const double* a : {s.position_rad, s.reference_rad, s.command_a, s.current_a}) {
-          for (std::uint32_t j = 0; j < n; ++j) {
-            csv << "," << a[j];
-          }
-        }
-        csv << "\n";
-        ++csv_rows;
-        csv_file->append(csv.str());
-        csv.str(std::string());
-      }
-    }
-    if (csv_file && now_ns >= next_flush_ns) {
-      csv_file->flush();
-      next_flush_ns = now_ns + 500'000'000;
+    takeStatuses(status_reader, o.robot, statuses, view);
+    takeStates(state_reader, o.robot, states, view, csv ? &*csv : nullptr);
+    if (csv) {
+      csv->flushEveryHalfSecond(now_ns);
     }
     if (show_table && now_ns >= next_refresh_ns) {
       next_refresh_ns = now_ns + refresh_ns;
-      table_lines = printTable(status, state, names, tty ? table_lines : 0);
+      table_lines = printTable(view.status, view.state, view.names, tty ? table_lines : 0);
     }
   }
-  if (!o.csv.empty()) {
-    csv_file->finish();
-    std::cerr << "skillsynth monitor: " << csv_rows << " state samples -> " << o.csv << "\n";
-  }
-  if (o.json) {
-    nlohmann::json j = stats.toJson();
-    j["status"] = status ? host::dds::statusToJson(*status) : nlohmann::json(nullptr);
-    std::cout << j.dump() << "\n";
-  }
-  if (!status && stats.samples() == 0) {
-    std::cerr << "skillsynth monitor: nothing received on domain " << o.domain << "\n";
-    return kExitFailed;
-  }
-  return kExitOk;
+  return finishMonitor(o, view, csv);
 }
 
 const CommandRegistration kRegistration{

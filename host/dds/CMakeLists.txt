@@ -5,6 +5,7 @@ add_library(skillsynth_host_dds STATIC
   src/domain.cpp
   src/endpoints.cpp
   src/interrupt.cpp
+  src/state_csv.cpp
   src/state_stats.cpp
   src/homing_watch.cpp
   src/status_text.cpp

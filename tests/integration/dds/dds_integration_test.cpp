@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string>
 
 #include "dds_fixture.hpp"
 #include "skillsynth/host/dds/state_stats.hpp"
@@ -100,7 +103,7 @@ TEST_F(DdsFixture, InvalidSetpointsAreRejectedAndCounted) {
   // Sends one sample and waits until the controller has accounted for it
   // (best-effort KEEP_LAST 1: the next one must not overwrite it unseen).
   std::uint64_t received = 0;
-  const auto sendAndWait = [&](const dds::Setpoint& sp) {
+  const auto send_and_wait = [&](const dds::Setpoint& sp) {
     setpoint_writer_->write(sp);
     const auto s = waitStatus(
         [&](const dds::Status& st) { return st.setpoints_received > received; }, kAckTimeout);
@@ -108,32 +111,32 @@ TEST_F(DdsFixture, InvalidSetpointsAreRejectedAndCounted) {
     received = s ? s->setpoints_received : received + 1;
     return s;
   };
-  ASSERT_TRUE(sendAndWait(makeSetpoint(10, mid)));  // valid
+  ASSERT_TRUE(send_and_wait(makeSetpoint(10, mid)));  // valid
 
   auto nan = makeSetpoint(11, mid);
   nan.position_rad[3] = std::numeric_limits<double>::quiet_NaN();
-  auto s = sendAndWait(nan);
+  auto s = send_and_wait(nan);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->rejected_non_finite, 1U);
   EXPECT_STREQ(s->last_rejection, "not_finite");
 
   auto wrong_count = makeSetpoint(12, std::vector<double>(mid.begin(), mid.end() - 1));
-  s = sendAndWait(wrong_count);
+  s = send_and_wait(wrong_count);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->rejected_joint_count, 1U);
 
   auto out_of_limit = makeSetpoint(13, mid);
   out_of_limit.position_rad[5] = config_.actuators[5].limits.position_max_rad + 0.1;
-  s = sendAndWait(out_of_limit);
+  s = send_and_wait(out_of_limit);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->rejected_limit, 1U);
 
-  s = sendAndWait(makeSetpoint(5, mid));  // older than the accepted 10
+  s = send_and_wait(makeSetpoint(5, mid));  // older than the accepted 10
   ASSERT_TRUE(s);
   EXPECT_EQ(s->rejected_sequence, 1U);
   EXPECT_STREQ(s->last_rejection, "stale_sequence");
 
-  s = sendAndWait(makeSetpoint(14, mid));  // valid again
+  s = send_and_wait(makeSetpoint(14, mid));  // valid again
   ASSERT_TRUE(s);
   EXPECT_EQ(s->setpoints_received, 6U);
   EXPECT_EQ(s->setpoints_rejected, 4U);
@@ -364,6 +367,57 @@ TEST_F(DdsFixture, WaitForStateTakesTheNamedRobotsStateOnly) {
   EXPECT_GE(dds::monotonicNs() - t0, 300'000'000) << "gave up before its timeout";
 }
 
+// `skillsynth monitor --csv --json` against a running controller: the state
+// stream on disk under its own name (no .part left), a row per sample the
+// summary counts, the columns named from the status.
+TEST_F(DdsFixture, MonitorRecordsTheStateStreamToCsvAndSummarisesIt) {
+  ASSERT_NO_FATAL_FAILURE(startController(119));
+  const std::string csv_path = logPath("monitor") + ".csv";
+  const std::string out_path = logPath("monitor");
+  ChildProcess monitor({cli_binary_, "monitor", "--csv", csv_path, "--duration", "1", "--json",
+                        "--domain", std::to_string(domain_id_)},
+                       out_path);
+  const auto rc = monitor.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(rc.has_value());
+  ASSERT_EQ(*rc, 0) << out_path;
+  EXPECT_FALSE(std::filesystem::exists(csv_path + ".part"));
+  std::ifstream out(out_path);
+  std::string line;
+  nlohmann::json j;
+  std::string recorded;
+  while (std::getline(out, line)) {
+    if (!line.empty() && line.front() == '{') {
+      j = nlohmann::json::parse(line);
+    } else if (line.rfind("skillsynth monitor: ", 0) == 0) {
+      recorded = line;
+    }
+  }
+  ASSERT_TRUE(j.is_object()) << "no JSON in " << out_path;
+  EXPECT_EQ(j["status"]["robot"], config_.name);
+  const auto samples = j["state_samples"].get<std::size_t>();
+  EXPECT_GT(samples, 10U) << "a second of a running controller's states";
+
+  std::ifstream csv(csv_path);
+  std::string comment;
+  std::string header;
+  ASSERT_TRUE(std::getline(csv, comment));
+  ASSERT_TRUE(std::getline(csv, header));
+  EXPECT_EQ(comment, "# skillsynth monitor: JointState stream (SI units)");
+  EXPECT_EQ(header.rfind("t,cycle,state," + config_.actuators[0].name + "_pos_rad,", 0), 0U)
+      << header;
+  std::size_t rows = 0;
+  double last_t = -1.0;
+  while (std::getline(csv, line)) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_GT(t, last_t) << "row " << rows;
+    last_t = t;
+    ++rows;
+  }
+  EXPECT_GE(rows, samples);  // the summary skips a repeated cycle, the recording does not
+  EXPECT_EQ(recorded,
+            "skillsynth monitor: " + std::to_string(rows) + " state samples -> " + csv_path);
+}
+
 // Domain 116 is kept free of controllers for this test.
 TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
@@ -376,6 +430,18 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   const auto rc = status.wait(std::chrono::seconds(20));
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 1);
+  // monitor too: its summary says it saw nothing, and so does its exit code.
+  ChildProcess monitor({hostCli(), "monitor", "--domain", "116", "--duration", "0.2", "--json"},
+                       logPath("monitor"));
+  const auto monitor_rc = monitor.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(monitor_rc.has_value());
+  EXPECT_EQ(*monitor_rc, 1);
+  std::ifstream in(logPath("monitor"));
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("\"status\":null"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"state_samples\":0"), std::string::npos) << log;
+  EXPECT_NE(log.find("skillsynth monitor: nothing received on domain 116\n"), std::string::npos)
+      << log;
 }
 
 }  // namespace

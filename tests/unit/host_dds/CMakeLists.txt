@@ -1,5 +1,5 @@
 skillsynth_add_gtest(test_host_dds LABEL unit THREADS
-  SOURCES stream_watch_test.cpp teleop_status_test.cpp homing_watch_test.cpp
+  SOURCES stream_watch_test.cpp teleop_status_test.cpp homing_watch_test.cpp state_csv_test.cpp
   LIBS skillsynth_host_dds)
 # play's tape and column plan, as `skillsynth play` runs them, without DDS.
 skillsynth_add_gtest(test_play_tape LABEL unit

@@ -11,11 +11,14 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "command_registry.hpp"
 #include "domain_options.hpp"
+#include "record_clock.hpp"
+#include "record_output.hpp"
 #include "skillsynth/host/dds/controller_client.hpp"
 #include "skillsynth/host/dds/interrupt.hpp"
 #include "skillsynth/host/dds/status_text.hpp"
@@ -37,38 +40,39 @@ struct RecordOptions {
   bool json = false;
 };
 
-int runRecord(const RecordOptions& o) {
-  host::dds::installInterruptHandler();
-  const host::dds::Domain domain(o.domain, o.security);
-  host::dds::Reader<host::dds::Status> status_reader(domain);
-  host::dds::Reader<host::dds::State> state_reader(domain);
-  const auto status = host::dds::waitForStatus(status_reader, o.robot,
+/// The controller recorded from: its status (robot, period) and its joints.
+struct RecordSource {
+  host::dds::Status status;
+  std::vector<std::string> names;
+};
+
+/// The controller's status within --wait; nullopt, after saying why, when
+/// none answered or it announced no joints.
+std::optional<RecordSource> waitForController(host::dds::Reader<host::dds::Status>& reader,
+                                              const RecordOptions& o) {
+  const auto status = host::dds::waitForStatus(reader, o.robot,
                                                std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                    std::chrono::duration<double>(o.wait_s)));
   if (!status) {
     std::cerr << "skillsynth record: no controller answered on domain " << o.domain << " within "
               << o.wait_s << " s\n";
-    return kExitFailed;
+    return std::nullopt;
   }
-  const std::vector<std::string> names = host::dds::jointNamesOf(*status);
-  if (names.empty()) {
+  RecordSource source{*status, host::dds::jointNamesOf(*status)};
+  if (source.names.empty()) {
     std::cerr << "skillsynth record: the controller announced no joints\n";
-    return kExitFailed;
+    return std::nullopt;
   }
+  return source;
+}
 
-  // The control period turns cycle counts into exact times (stamps carry
-  // the wake-up jitter of the RT thread).
-  const double period_s =
-      status->period_ns > 0 ? static_cast<double>(status->period_ns) * 1e-9 : 0.0;
-  // A setpoint holds until the next (a kick stays one step); the reference
-  // and the measured angle move between cycles.
-  host::GridResampler grid(o.rate_hz, o.signal == "setpoint"
-                                          ? host::GridResampler::Between::kHold
-                                          : host::GridResampler::Between::kInterpolate);
-  bool started = false;
-  std::uint64_t first_cycle = 0;
-  std::int64_t first_ns = 0;
-  std::uint64_t last_cycle = 0;
+/// --duration of the robot's state stream, --signal's field of each sample,
+/// onto `grid`; gives up --wait after the duration when the stream stops.
+void sampleStates(host::dds::Reader<host::dds::State>& reader, const RecordOptions& o,
+                  const RecordSource& source, host::GridResampler& grid) {
+  const host::dds::Status& status = source.status;
+  const std::size_t joints = source.names.size();
+  RecordClock clock(status.period_ns > 0 ? static_cast<double>(status.period_ns) * 1e-9 : 0.0);
   const auto duration_ns = static_cast<std::int64_t>(o.duration_s * 1e9);
   // Wall bound: the stream may never start (controller stopped).
   const std::int64_t give_up_ns =
@@ -79,60 +83,56 @@ int runRecord(const RecordOptions& o) {
                        : o.signal == "reference" ? &host::dds::State::reference_rad
                                                  : &host::dds::State::setpoint_rad;
   std::vector<host::dds::State> batch;
-  std::vector<double> row(names.size());
+  std::vector<double> row(joints);
   bool done = false;
   while (!done && !host::dds::interrupted() && host::dds::monotonicNs() < give_up_ns) {
-    (void)state_reader.wait(std::chrono::milliseconds(20));
+    (void)reader.wait(std::chrono::milliseconds(20));
     batch.clear();
-    state_reader.takeAll(batch);
+    reader.takeAll(batch);
     for (const auto& s : batch) {
       if ((!o.robot.empty() && host::dds::robotIdOf(s.robot_id) != o.robot) ||
-          s.joint_count != names.size() || (started && s.cycle <= last_cycle)) {
+          s.joint_count != joints) {
         continue;
       }
-      if (!started) {
-        started = true;
-        first_cycle = s.cycle;
-        first_ns = s.stamp_ns;
+      const std::optional<double> t = clock.timeOf(s.cycle, s.stamp_ns);
+      if (!t) {
+        continue;
       }
-      const double t = period_s > 0.0 ? static_cast<double>(s.cycle - first_cycle) * period_s
-                                      : static_cast<double>(s.stamp_ns - first_ns) * 1e-9;
-      if (t > o.duration_s + 1e-9) {
+      if (*t > o.duration_s + 1e-9) {
         done = true;
         break;
       }
-      last_cycle = s.cycle;
       const double* q = s.*signal;
-      row.assign(q, q + names.size());
-      grid.add(t, row);
+      row.assign(q, q + joints);
+      grid.add(*t, row);
     }
   }
+}
+
+int runRecord(const RecordOptions& o) {
+  host::dds::installInterruptHandler();
+  const host::dds::Domain domain(o.domain, o.security);
+  host::dds::Reader<host::dds::Status> status_reader(domain);
+  host::dds::Reader<host::dds::State> state_reader(domain);
+  const std::optional<RecordSource> source = waitForController(status_reader, o);
+  if (!source) {
+    return kExitFailed;
+  }
+  // A setpoint holds until the next (a kick stays one step); the reference
+  // and the measured angle move between cycles.
+  host::GridResampler grid(o.rate_hz, o.signal == "setpoint"
+                                          ? host::GridResampler::Between::kHold
+                                          : host::GridResampler::Between::kInterpolate);
+  sampleStates(state_reader, o, *source, grid);
   const std::vector<double>& t_s = grid.times();
-  const std::vector<std::vector<double>>& rows = grid.rows();
   if (t_s.empty()) {
     std::cerr << "skillsynth record: no joint state received\n";
     return kExitFailed;
   }
-  host::Recording rec;
-  rec.comments.push_back(
-      "recorded by skillsynth record from robot " + host::dds::robotIdOf(status->robot_id) +
-      (o.signal == "measured"    ? " (measured positions)"
-       : o.signal == "reference" ? " (reference in force, after the RT side's limiter)"
-                                 : " (setpoint: the desired angles the stream asked for)") +
-      (o.rate_hz > 0.0 ? ", resampled onto t = k / " + std::to_string(o.rate_hz) + " s"
-                       : std::string(", every state sample at its cycle time")));
-  for (const std::string& n : names) {
-    rec.columns.push_back(host::columnName(n, host::AngleUnit::kRad));
-  }
-  rec.t_s = t_s;
-  rec.values.resize(static_cast<Eigen::Index>(rows.size()),
-                    static_cast<Eigen::Index>(names.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      rec.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
-    }
-  }
-  host::writeRecording(o.file, rec);
+  host::writeRecording(
+      o.file, recordingOf(source->names, t_s, grid.rows(),
+                          recordComment(host::dds::robotIdOf(source->status.robot_id), o.signal,
+                                        o.rate_hz)));
   std::cerr << "skillsynth record: " << t_s.size() << " samples, " << t_s.back() << " s -> "
             << o.file << "\n";
   if (o.json) {
@@ -140,7 +140,7 @@ int runRecord(const RecordOptions& o) {
                                 {"samples", t_s.size()},
                                 {"duration_s", t_s.back()},
                                 {"signal", o.signal},
-                                {"joints", names}}
+                                {"joints", source->names}}
                      .dump()
               << "\n";
   }

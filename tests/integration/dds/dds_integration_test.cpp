@@ -442,6 +442,19 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   EXPECT_NE(log.find("\"state_samples\":0"), std::string::npos) << log;
   EXPECT_NE(log.find("skillsynth monitor: nothing received on domain 116\n"), std::string::npos)
       << log;
+  // record gives up after --wait, and writes nothing.
+  const std::string tape = logPath("record") + ".csv";
+  ChildProcess record(
+      {hostCli(), "record", tape, "--duration", "1", "--wait", "0.25", "--domain", "116"},
+      logPath("record"));
+  const auto record_rc = record.wait(std::chrono::seconds(20));
+  ASSERT_TRUE(record_rc.has_value());
+  EXPECT_EQ(*record_rc, 1);
+  std::ifstream record_log(logPath("record"));
+  EXPECT_EQ(
+      std::string((std::istreambuf_iterator<char>(record_log)), std::istreambuf_iterator<char>()),
+      "skillsynth record: no controller answered on domain 116 within 0.25 s\n");
+  EXPECT_FALSE(std::filesystem::exists(tape));
 }
 
 }  // namespace

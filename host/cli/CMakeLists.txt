@@ -3,11 +3,13 @@
 file(GLOB SKILLSYNTH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
 # The commands' parts that unit tests call directly (learn's options, inputs,
 # transfer and report; play's tape and column plan; segment's options and
-# report; record's clock and output), a library of their own so the tests link
-# the code the program runs; they take no CLI11 and no DDS.
+# report; record's clock and output; embody's options and report), a library of
+# their own so the tests link the code the program runs; they take no CLI11 and
+# no DDS.
 add_library(skillsynth_cli_parts STATIC learn_options.cpp learn_inputs.cpp learn_transfer.cpp
             learn_report.cpp play_tape.cpp play_column_plan.cpp segment_options.cpp
-            segment_report.cpp record_clock.cpp record_output.cpp)
+            segment_report.cpp record_clock.cpp record_output.cpp embody_options.cpp
+            embody_report.cpp)
 target_include_directories(skillsynth_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skillsynth_cli_parts PUBLIC skillsynth_host_learn skillsynth_host_common
                       skillsynth_hal nlohmann_json::nlohmann_json)

@@ -4,13 +4,14 @@
 // joint trajectory as a recording CSV. SEGMENT is a CSV `t,x,y,z[,rx,ry,rz]`
 // (m, rotation vector) or a motion-capture TSV with --frames FIRST:LAST.
 
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "command_registry.hpp"
+#include "embody_options.hpp"
+#include "embody_report.hpp"
 #include "skillsynth/base/atomic_file.hpp"
 #include "skillsynth/host/calib/numeric_csv.hpp"
 #include "skillsynth/host/input_error.hpp"
@@ -26,47 +27,29 @@ using skillsynth::host::InputError;
 namespace learn = skillsynth::host::learn;
 namespace kin = skillsynth::host::kinematics;
 
-struct EmbodyCliOptions {
-  std::string segment;
-  std::string robot;
-  std::string output;
-  std::string frames;
-  std::string orientation = "fixed";
-  std::string tool_rotvec;  ///< empty: the description's, else pointing down (pi, 0, 0)
-  std::string free = "offset";
-  std::string plot;
-  int window = 5;
-  int max_evaluations = 0;
-  unsigned seed = 1;
-  bool write_failed = false;
-  bool json = false;
-};
-
-/// The segment as a pose trajectory (m), from a CSV or a mocap TSV.
-learn::PoseTrajectory readSegment(const EmbodyCliOptions& o, bool& has_orientation) {
-  const bool tsv = o.segment.size() > 4 && o.segment.substr(o.segment.size() - 4) == ".tsv";
-  if (tsv) {
-    const auto rec = host::readMocapTsv(o.segment);
-    int first = rec.frames.front();
-    int last = rec.frames.back();
-    if (!o.frames.empty()) {
-      const auto colon = o.frames.find(':');
-      try {
-        if (colon == std::string::npos) {
-          throw std::invalid_argument(o.frames);
-        }
-        first = std::stoi(o.frames.substr(0, colon));
-        last = std::stoi(o.frames.substr(colon + 1));
-      } catch (const std::exception&) {
-        throw InputError("--frames: expected FIRST:LAST frame numbers, got '" + o.frames + "'");
-      }
-    }
-    has_orientation = true;
-    return learn::handPoseTrajectory(rec, first, last);
-  }
+/// A mocap TSV's hand poses over --frames FIRST:LAST (default: every frame).
+learn::PoseTrajectory readTsvSegment(const EmbodyCliOptions& o) {
+  const auto rec = host::readMocapTsv(o.segment);
+  int first = rec.frames.front();
+  int last = rec.frames.back();
   if (!o.frames.empty()) {
-    throw InputError("--frames applies to a motion-capture .tsv segment");
+    const auto colon = o.frames.find(':');
+    try {
+      if (colon == std::string::npos) {
+        throw std::invalid_argument(o.frames);
+      }
+      first = std::stoi(o.frames.substr(0, colon));
+      last = std::stoi(o.frames.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw InputError("--frames: expected FIRST:LAST frame numbers, got '" + o.frames + "'");
+    }
   }
+  return learn::handPoseTrajectory(rec, first, last);
+}
+
+/// A CSV `t,x,y,z[,rx,ry,rz]` (m, rotation vector); `has_orientation` says
+/// whether it gave rx, ry, rz.
+learn::PoseTrajectory readCsvSegment(const EmbodyCliOptions& o, bool& has_orientation) {
   const auto csv = host::calib::readNumericCsv(o.segment);
   const int t = csv.require("t");
   const int x = csv.require("x");
@@ -96,105 +79,54 @@ learn::PoseTrajectory readSegment(const EmbodyCliOptions& o, bool& has_orientati
   return tr;
 }
 
+/// The segment as a pose trajectory (m), from a CSV or a mocap TSV.
+learn::PoseTrajectory readSegment(const EmbodyCliOptions& o, bool& has_orientation) {
+  const bool tsv = o.segment.size() > 4 && o.segment.substr(o.segment.size() - 4) == ".tsv";
+  if (tsv) {
+    has_orientation = true;
+    return readTsvSegment(o);
+  }
+  if (!o.frames.empty()) {
+    throw InputError("--frames applies to a motion-capture .tsv segment");
+  }
+  return readCsvSegment(o, has_orientation);
+}
+
+/// --plot, drawn for a failed mapping too: the figure shows where it goes wrong.
+void plotMapping(const EmbodyCliOptions& o, const learn::EmbodimentTarget& target,
+                 const learn::EmbodimentResult& r) {
+  try {
+    learn::plotEmbodiment(r, target,
+                          "skillsynth embody " + o.segment + " on " + target.name() +
+                              (r.ok() ? ": all checks passed" : ": FAILED " + r.failures.front()),
+                          o.plot);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--plot: ") + e.what());
+  }
+}
+
 int run(const EmbodyCliOptions& o) {
   const learn::EmbodimentTarget target = learn::loadEmbodimentTarget(o.robot);
   bool has_orientation = false;
   learn::PoseTrajectory demo = readSegment(o, has_orientation);
   if (o.orientation == "fixed" || !has_orientation) {
-    // The tool keeps one orientation (default: pointing down, rotation vector
-    // (pi, 0, 0)).
-    const Eigen::Matrix3d tool =
-        o.tool_rotvec.empty()
-            ? kin::rotationFromVector(target.tool_rotvec_rad)
-            : Eigen::Matrix3d(
-                  kin::parseTarget("0,0,0," + o.tool_rotvec, "--tool-rotvec").pose.linear());
+    const Eigen::Matrix3d tool = fixedToolRotation(o, target);
     for (auto& p : demo.poses) {
       p.linear() = tool;
     }
   }
-  learn::EmbodimentOptions eo;
-  eo.free_offset = o.free.find("offset") != std::string::npos;
-  eo.free_rotation = o.free.find("rotation") != std::string::npos;
-  eo.free_scale = o.free.find("scale") != std::string::npos;
-  eo.smoothing_window = o.window;
-  eo.cma.seed = o.seed;
-  eo.cma.max_evaluations = o.max_evaluations;
-  const learn::EmbodimentResult r = learn::embodyTrajectory(demo, target, eo);
-
+  const learn::EmbodimentResult r = learn::embodyTrajectory(demo, target, embodimentOptions(o));
   const bool write = r.ok() || o.write_failed;
   if (write) {
-    host::Recording rec;
-    rec.comments.push_back("skillsynth embody " + o.segment + " --robot " + o.robot);
-    rec.comments.push_back(r.ok() ? "all checks passed" : "FAILED: " + r.failures.front());
-    for (const auto& name : target.joint_names) {
-      rec.columns.push_back(host::columnName(name, host::AngleUnit::kRad));
-    }
-    rec.t_s = r.mapped.t_s;
-    rec.values = r.q_rad;
-    host::writeRecording(o.output, rec);
+    host::writeRecording(o.output, embodiedRecording(o, target, r));
   }
   if (!o.plot.empty()) {
-    // Failed mappings are drawn too: the figure shows where they go wrong.
-    try {
-      learn::plotEmbodiment(r, target,
-                            "skillsynth embody " + o.segment + " on " + target.name() +
-                                (r.ok() ? ": all checks passed" : ": FAILED " + r.failures.front()),
-                            o.plot);
-    } catch (const std::runtime_error& e) {
-      throw InputError(std::string("--plot: ") + e.what());
-    }
+    plotMapping(o, target, r);
   }
   if (o.json) {
-    nlohmann::json j;
-    j["segment"] = o.segment;
-    j["robot"] = target.name();
-    j["output"] = write ? nlohmann::json(o.output) : nlohmann::json(nullptr);
-    j["ok"] = r.ok();
-    j["failures"] = r.failures;
-    j["unchecked"] = r.unchecked;
-    j["samples"] = r.samples;
-    j["reachable"] = r.reachable;
-    j["colliding"] = r.colliding;
-    j["offset_m"] = {r.parameters.offset_m.x(), r.parameters.offset_m.y(),
-                     r.parameters.offset_m.z()};
-    j["euler_rad"] = {r.parameters.euler_rad.x(), r.parameters.euler_rad.y(),
-                      r.parameters.euler_rad.z()};
-    j["scale"] = r.parameters.scale;
-    j["objective"] = r.terms.value;
-    j["reachable_fraction_objective"] = r.terms.reachable_fraction;
-    j["max_deviation_m"] = r.max_deviation_m;
-    j["max_velocity_rad_s"] = std::vector<double>(
-        r.max_velocity_rad_s.data(), r.max_velocity_rad_s.data() + r.max_velocity_rad_s.size());
-    j["evaluations"] = r.evaluations;
-    j["optimisation_s"] = r.optimisation_s;
-    j["total_s"] = r.total_s;
-    j["plot"] = o.plot.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.plot);
-    std::cout << j.dump() << "\n";
+    std::cout << embodyReportJson(o, target.name(), r, write).dump() << "\n";
   } else {
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "embody: %s -> %s, %d samples; b = (%.3f, %.3f, %.3f) m, s = %.3f\n",
-                  o.segment.c_str(), target.name().c_str(), r.samples, r.parameters.offset_m.x(),
-                  r.parameters.offset_m.y(), r.parameters.offset_m.z(), r.parameters.scale);
-    std::cout << line;
-    std::snprintf(line, sizeof line,
-                  "  reachable %d of %d, self-colliding %d, largest deviation "
-                  "after smoothing "
-                  "%.1f mm\n  CMA-ES %ld evaluations, %.3f s (total %.3f s)\n",
-                  r.reachable, r.samples, r.colliding, 1000.0 * r.max_deviation_m, r.evaluations,
-                  r.optimisation_s, r.total_s);
-    std::cout << line;
-    for (const auto& f : r.failures) {
-      std::cout << "  FAILED " << f << "\n";
-    }
-    for (const auto& u : r.unchecked) {
-      std::cout << "  not checked: " << u << "\n";
-    }
-    std::cout << (write ? "  wrote " + o.output : "  nothing written (--write-failed writes it)")
-              << "\n";
-    if (!o.plot.empty()) {
-      std::cout << "  plot " << o.plot << "\n";
-    }
+    printEmbodyReport(std::cout, o, target.name(), r, write);
   }
   return r.ok() ? kExitOk : kExitFailed;
 }

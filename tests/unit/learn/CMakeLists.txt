@@ -10,7 +10,7 @@ skillsynth_add_gtest(test_host_learn_cli LABEL unit
 add_dependencies(test_host_learn_cli skillsynth)
 
 # learn's tally, report and option reading, as `skillsynth learn` runs them;
-# segment's options, scores and report, as `skillsynth segment` runs them.
+# segment's and embody's options and reports, as those commands run them.
 skillsynth_add_gtest(test_host_learn_report LABEL unit
-  SOURCES learn_report_test.cpp segment_report_test.cpp
+  SOURCES learn_report_test.cpp segment_report_test.cpp embody_report_test.cpp
   LIBS skillsynth_cli_parts)

@@ -24,6 +24,7 @@
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/ball_placement.hpp"
 #include "skillsynth/host/physics/improved_preparation.hpp"
+#include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/physics/swap_plot.hpp"
 #include "skillsynth/host/physics/swap_streak.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
@@ -66,6 +67,10 @@ struct SwapBenchOptions {
   std::string plot;
   double timestep_s = 0.0;  // 0: the description's
   std::string start_protocol = physics::toString(physics::RunOptions{}.start);
+  /// The playback's soft start for every run (playback_lead_in.hpp); absent:
+  /// --improved's tape line's, else none.
+  std::optional<double> lead_in_s;
+  std::optional<double> lead_in_from;
   bool json = false;
 };
 
@@ -181,18 +186,29 @@ int run(const SwapBenchOptions& o) {
   std::vector<physics::TapeCondition> conditions;
   std::vector<physics::Perturbation> suite;
   std::optional<traj::PrepareOptions> improved;
+  physics::PlaybackLeadIn lead_in;
   try {
     model = physics::loadBenchModel(o.robot, o.timestep_s);
     tape = host::readRecording(o.tape);
     (void)physics::actuatorTape(tape, model.robot, o.tape);  // every column an actuator
     if (o.improved) {
-      improved = physics::improvedPreparation(tape, o.tape);
-      if (!improved) {
+      const std::optional<physics::ImprovedPlayback> playback =
+          physics::improvedPlayback(tape, o.tape);
+      if (!playback) {
         throw host::InputError(host::locate(
             o.tape, 0,
             "no '# swap-improve:' line, so no preparation for --improved (swap-improve "
             "writes it into the tapes it improves)"));
       }
+      improved = playback->prepare;
+      lead_in = playback->lead_in;  // the tape is played as it was judged
+    }
+    lead_in.seconds = o.lead_in_s.value_or(lead_in.seconds);
+    lead_in.from_rate = o.lead_in_from.value_or(lead_in.from_rate);
+    try {
+      physics::checkLeadIn(lead_in);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--lead-in-s / --lead-in-from: " + std::string(e.what()));
     }
     const double alpha = o.speedup > 0.0 ? o.speedup : improved ? improved->speedup : 0.0;
     if (o.ablate_kicks && alpha <= 0.0) {
@@ -254,6 +270,7 @@ int run(const SwapBenchOptions& o) {
   }
   physics::RunOptions run_options;
   run_options.seconds = o.seconds;
+  run_options.lead_in = lead_in;
   try {
     run_options.start = physics::parseStartProtocol(o.start_protocol);
   } catch (const std::invalid_argument& e) {
@@ -275,6 +292,12 @@ int run(const SwapBenchOptions& o) {
                     {"loop_blend_s", prepared_with.loop_blend_s},
                     {"improved", improved.has_value()}};
   out["start_protocol"] = physics::toString(run_options.start);
+  // null without one: the reported mean swap period includes a lead-in's
+  // slower first swaps, the conditions' tape_period_s is the loop's.
+  out["lead_in"] = lead_in.active() ? nlohmann::json{{"seconds", lead_in.seconds},
+                                                     {"from_rate", lead_in.from_rate},
+                                                     {"lag_s", physics::leadInLagS(lead_in)}}
+                                    : nlohmann::json(nullptr);
   nlohmann::json per_condition = nlohmann::json::array();
   int swaps = 0;
   int drops = 0;
@@ -454,6 +477,14 @@ const CommandRegistration kRegistration{
                      "settle)")
           ->capture_default_str()
           ->check(CLI::IsMember({"rest", "placed"}));
+      sub.add_option("--lead-in-s", o->lead_in_s,
+                     "a soft start for every run: the tape's playback rate ramps linearly from "
+                     "--lead-in-from to 1 over its first this many s (0: none; --improved: the "
+                     "tape line's lead-in unless given)")
+          ->check(CLI::Range(0.0, 600.0));
+      sub.add_option("--lead-in-from", o->lead_in_from,
+                     "the lead-in's playback rate at the start, in (0, 1] (default 1: none)")
+          ->check(CLI::Range(0.0, 1.0));
       sub.add_flag("--json", o->json, "print the results as one JSON object");
       return [o]() { return run(*o); };
     }};

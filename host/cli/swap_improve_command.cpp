@@ -17,6 +17,7 @@
 #include "skillsynth/hal/config_error.hpp"
 #include "skillsynth/host/input_error.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/recording.hpp"
 
@@ -57,6 +58,7 @@ struct SwapImproveCliOptions {
   bool validate_best_draw = false;
   bool no_kicks = false;
   std::vector<std::string> weights;  // NAME=W
+  physics::PlaybackLeadIn lead_in;
   bool json = false;
 };
 
@@ -70,6 +72,14 @@ nlohmann::json validationJson(const physics::SuiteValidation& v) {
           {"swaps_per_minute", v.swaps_per_minute},
           {"swap_period_s", v.swaps_per_minute > 0 ? 60.0 / v.swaps_per_minute : 0.0},
           {"mean_swap_period_s", v.mean_period_s}};
+}
+
+// null without one, so a report says whether the runs had a soft start.
+nlohmann::json leadInJson(const physics::PlaybackLeadIn& l) {
+  if (!l.active()) {
+    return nullptr;
+  }
+  return {{"seconds", l.seconds}, {"from_rate", l.from_rate}, {"lag_s", physics::leadInLagS(l)}};
 }
 
 int run(const SwapImproveCliOptions& o) {
@@ -87,6 +97,8 @@ int run(const SwapImproveCliOptions& o) {
     options.search.x0 = physics::improveStart(keyframes, o.start_alpha, o.free_keyframes);
     options.search.x0[physics::ImproveLayout::kLoopBlend] = o.loop_blend_s;
     options.search.run_base.start = physics::parseStartProtocol(o.start_protocol);
+    physics::checkLeadIn(o.lead_in);
+    options.search.run_base.lead_in = o.lead_in;
     options.search.x0[physics::ImproveLayout::kSigma2] = o.sigma2_s2;
     options.search.x0[physics::ImproveLayout::kKernels] = o.kernels_per_s;
     if (o.free_keyframes) {
@@ -174,9 +186,9 @@ int run(const SwapImproveCliOptions& o) {
                      b.loop_blend_s);
         // Saved after every stage, so a curriculum cut short keeps what it reached.
         if (s.kept && !o.keyframes_out.empty()) {
-          host::writeRecording(
-              o.keyframes_out,
-              physics::improvedKeyframeTape(keyframes, best, o.period_s, model.robot, !o.no_kicks));
+          host::writeRecording(o.keyframes_out,
+                               physics::improvedKeyframeTape(keyframes, best, o.period_s,
+                                                             model.robot, !o.no_kicks, o.lead_in));
         }
       });
   host::writeRecording(o.output, r.prepared);
@@ -216,6 +228,7 @@ int run(const SwapImproveCliOptions& o) {
                                 {"validate_best_draw", o.validate_best_draw},
                                 {"no_kicks", o.no_kicks},
                                 {"weights", options.search.weights},
+                                {"lead_in", leadInJson(o.lead_in)},
                                 {"kicks", kicks},
                                 {"stages", stages},
                                 {"training_start", validationJson(r.start_training)},
@@ -348,6 +361,16 @@ const CommandRegistration kRegistration{
                      "NAME=W (repeatable): a run of that training condition (nominal or a "
                      "perturbation of --suite) weighs W in a candidate's mean (default 1); the "
                      "validations, the stages' and the held-out judgement count every run alike");
+      sub.add_option("--lead-in-s", o->lead_in.seconds,
+                     "a soft start for every run (every candidate, validation and the held-out "
+                     "judgement): the tape's playback rate ramps linearly to 1 over its first "
+                     "this many s (0: none); written into the tapes' line")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 600.0));
+      sub.add_option("--lead-in-from", o->lead_in.from_rate,
+                     "the lead-in's playback rate at the start, in (0, 1]")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 1.0));
       sub.add_flag("--json", o->json, "print the result as one JSON object");
       return [o]() { return run(*o); };
     }};

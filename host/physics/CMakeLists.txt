@@ -7,6 +7,7 @@ add_library(skillsynth_host_physics STATIC
   src/hand_mjcf.cpp
   src/improved_preparation.cpp
   src/keyframe_tape.cpp
+  src/playback_lead_in.cpp
   src/physics_config.cpp
   src/speed_curriculum.cpp
   src/swap_detector.cpp

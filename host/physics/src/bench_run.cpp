@@ -13,6 +13,7 @@
 #include "skillsynth/host/kinematics/kinematics_config.hpp"
 #include "skillsynth/host/physics/hand_mjcf.hpp"
 #include "skillsynth/host/physics/hand_workspace.hpp"
+#include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/traj/uniform_rate.hpp"
 #include "skillsynth/rt/controller.hpp"
 #include "skillsynth/rt/cyclic_executive.hpp"
@@ -54,6 +55,47 @@ struct TapeFeeder {
   std::int64_t stop_after_drop_ns = 0;
   rt::CyclicExecutive* executive = nullptr;
   bool stop = false;
+  // Inactive (the default): the stream below, as before the lead-in existed.
+  PlaybackLeadIn lead_in;
+  std::int64_t lead_in_ns = 0;      // the ramp's length, tape time
+  std::int64_t lead_in_lag_ns = 0;  // how far the loop lags once it is over
+  std::int64_t last_index = -1;     // after the ramp: the last sample sent, unwrapped
+
+  // The lead-in's stream once the tape plays (t_tape_ns > 0). During the ramp
+  // at the tape's rate in simulated time, each setpoint the tape interpolated
+  // at the slowed phase (a staircase of repeated samples would reach the RT
+  // interpolator as steps); after it, each sample once as the phase reaches
+  // it, the loop as without a lead-in, only later.
+  void sendLeadIn(std::int64_t now_ns, std::int64_t t_tape_ns) noexcept {
+    const std::size_t n = tape->samples.size();
+    if (t_tape_ns < lead_in_ns) {
+      if (now_ns < next_send_ns) {
+        return;
+      }
+      while (next_send_ns <= now_ns) {
+        next_send_ns += interval_ns;
+      }
+      const TapeBlend b = tapeBlendAt(leadInPhaseS(lead_in, static_cast<double>(t_tape_ns) * 1e-9),
+                                      static_cast<double>(interval_ns) * 1e-9, n);
+      const hal::JointVector& q0 = tape->samples[b.first];
+      const hal::JointVector& q1 = tape->samples[b.second];
+      for (std::size_t j = 0; j < q0.size(); ++j) {
+        setpoint.position_rad[j] = (1.0 - b.weight) * q0[j] + b.weight * q1[j];
+      }
+    } else {
+      const std::int64_t index = (t_tape_ns - lead_in_lag_ns) / interval_ns;
+      if (index == last_index) {
+        return;
+      }
+      last_index = index;
+      setpoint.position_rad = tape->samples[static_cast<std::size_t>(index) % n];
+    }
+    setpoint.mode = rt::SetpointMode::kPosition;
+    setpoint.joint_count = joints;
+    setpoint.sequence = ++sequence;
+    setpoint.stamp_ns = now_ns;
+    channels->setpoints.write(setpoint);
+  }
 
   void poll(std::uint64_t cycle, std::int64_t now_ns) noexcept {
     if (start_ns < 0) {
@@ -77,7 +119,9 @@ struct TapeFeeder {
       (*start_speed_mps)[0] = scene->ballSpeedMps(0);
       (*start_speed_mps)[1] = scene->ballSpeedMps(1);
     }
-    if (now_ns >= next_send_ns) {
+    if (lead_in.active() && t_tape_ns > 0) {
+      sendLeadIn(now_ns, t_tape_ns);
+    } else if (now_ns >= next_send_ns) {
       const std::size_t n = tape->samples.size();
       const std::size_t k =
           t_tape_ns <= 0 ? 0 : static_cast<std::size_t>(t_tape_ns / interval_ns) % n;
@@ -323,6 +367,10 @@ RunResult runOnce(const BenchModel& model, const ActuatorTape& tape,
              1.0 / (options.trace_rate_hz * static_cast<double>(robot.period_ns) * 1e-9))));
   feeder.trace = &result.trace;
   feeder.stop_after_drop_ns = static_cast<std::int64_t>(options.stop_after_drop_s * 1e9);
+  feeder.lead_in = options.lead_in;
+  feeder.lead_in_ns = static_cast<std::int64_t>(std::llround(options.lead_in.seconds * 1e9));
+  feeder.lead_in_lag_ns =
+      static_cast<std::int64_t>(std::llround(leadInLagS(options.lead_in) * 1e9));
   executive.setHooks(rt::LoopHooks{&feeder, &TapeFeeder::hook, nullptr, nullptr});
 
   hardware.start();
@@ -376,6 +424,7 @@ RunResult runBench(const BenchModel& model, const ActuatorTape& tape,
   if (tape.samples.empty() || !(tape.rate_hz > 0.0)) {
     throw std::invalid_argument("runBench: empty tape");
   }
+  checkLeadIn(options.lead_in);
   if (options.start != StartProtocol::kPlaced) {
     return runOnce(model, tape, conditions, options, 0.0);
   }

@@ -119,7 +119,8 @@ Eigen::VectorXd withTapeKicks(const Eigen::VectorXd& keyframes, const Eigen::Vec
 }
 
 Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::VectorXd& x_in,
-                               double period_s, const hal::RobotConfig& robot, bool kicks) {
+                               double period_s, const hal::RobotConfig& robot, bool kicks,
+                               const PlaybackLeadIn& lead_in) {
   // Without kicks the tape keeps its own: prepare then smooths their pulses
   // with the rest of the tape (not superimposed), so the start is the tape
   // swap-bench --ablate-kicks measured, and zeroing them would be another
@@ -133,7 +134,7 @@ Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes, const Eigen::Ve
   const ImproveParams p = decodeImprove(x);
   std::ostringstream note;
   note.precision(6);
-  note << improvedPreparationComment(improvedPrepareOptions(x, kicks))
+  note << improvedPreparationComment(improvedPrepareOptions(x, kicks), lead_in)
        << ", kicks (rad @ period share)";
   for (int j = 0; j < kKicks; ++j) {
     note << " " << p.kick_amplitude_rad[j] << "@" << p.kick_instant[j];
@@ -294,7 +295,7 @@ SwapImproveResult improveSkill(
   result.holdout_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   result.keyframe_tape = improvedKeyframeTape(keyframes, result.search.best_x, options.period_s,
-                                              model.robot, options.kicks);
+                                              model.robot, options.kicks, o.run_base.lead_in);
   result.prepared =
       traj::prepareRecording(result.keyframe_tape, "swap-improve result",
                              improvedPrepareOptions(result.search.best_x, options.kicks), false)

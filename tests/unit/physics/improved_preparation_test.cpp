@@ -113,7 +113,8 @@ TEST(ImprovedPreparation, KicksOffIsReadAndABadKicksFieldNamed) {
     ADD_FAILURE() << "no error";
   } catch (const host::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.csv: '# swap-improve:' line: kicks: after the loop "
-                                         "blend 'kicks off' or the kicks' list"),
+                                         "blend 'kicks off', 'lead-in L s from R' or the kicks' "
+                                         "list"),
               std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("not ', kicks no'"), std::string::npos) << e.what();

@@ -22,6 +22,7 @@
 #include "skillsynth/hal/robot_config.hpp"
 #include "skillsynth/host/physics/ball_placement.hpp"
 #include "skillsynth/host/physics/physics_config.hpp"
+#include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/recording.hpp"
 
 namespace skillsynth::host::physics {
@@ -86,6 +87,10 @@ struct RunOptions {
   double trace_rate_hz = 100.0;
   /// Stop early once a ball has left the workspace for this long (0: never).
   double stop_after_drop_s = 0.5;
+  /// A soft start: the tape's phase ramps up from a slower rate over its
+  /// first seconds (playback_lead_in.hpp). None by default: the tape is sent
+  /// as it always was, sample k = floor(t / interval) mod n.
+  PlaybackLeadIn lead_in;
 };
 
 struct BallSample {

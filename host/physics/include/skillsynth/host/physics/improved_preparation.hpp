@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/recording.hpp"
 #include "skillsynth/host/traj/prepare.hpp"
 
@@ -22,9 +23,17 @@ namespace skillsynth::host::physics {
 inline constexpr const char* kImprovedPreparationComment = "swap-improve: ";
 
 /// The comment (without '# ') for prepare options `p`: speed-up, sigma^2,
-/// kernels per second and loop blend, at full precision, and "kicks off"
-/// when p.kicks is false.
-[[nodiscard]] std::string improvedPreparationComment(const traj::PrepareOptions& p);
+/// kernels per second and loop blend, at full precision, "kicks off" when
+/// p.kicks is false, and "lead-in L s from R" when `lead_in` is active.
+[[nodiscard]] std::string improvedPreparationComment(const traj::PrepareOptions& p,
+                                                     const PlaybackLeadIn& lead_in = {});
+
+/// What a tape's swap-improve line says about how to play it: its
+/// preparation and the playback's lead-in (none unless the line says so).
+struct ImprovedPlayback {
+  traj::PrepareOptions prepare;
+  PlaybackLeadIn lead_in;
+};
 
 /// The prepare options of `tape`'s swap-improve line: looped, sped up and
 /// smoothed as written (kicks false after "kicks off"), every other option
@@ -32,5 +41,10 @@ inline constexpr const char* kImprovedPreparationComment = "swap-improve: ";
 /// `name` and the field if it is malformed.
 [[nodiscard]] std::optional<traj::PrepareOptions> improvedPreparation(const Recording& tape,
                                                                       const std::string& name);
+
+/// improvedPreparation and the line's lead-in (InputError naming the field
+/// `lead-in` if it is malformed or out of range).
+[[nodiscard]] std::optional<ImprovedPlayback> improvedPlayback(const Recording& tape,
+                                                               const std::string& name);
 
 }  // namespace skillsynth::host::physics

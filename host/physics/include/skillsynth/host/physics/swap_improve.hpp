@@ -85,10 +85,12 @@ void improveBoundsWithKeyframes(double max_alpha, const hal::RobotConfig& robot,
 /// --improved plays), and the prepare options of x (smoothing + kicks,
 /// looped, sped up). `kicks` false (swap-improve --no-kicks): prepared
 /// without kicks, and the keyframes' own kicks in the tape (withTapeKicks),
-/// not x's.
+/// not x's. `lead_in`: the playback's soft start the tape was searched and
+/// judged with, written into its line (none: the line as before).
 [[nodiscard]] Recording improvedKeyframeTape(const Eigen::VectorXd& keyframes,
                                              const Eigen::VectorXd& x, double period_s,
-                                             const hal::RobotConfig& robot, bool kicks = true);
+                                             const hal::RobotConfig& robot, bool kicks = true,
+                                             const PlaybackLeadIn& lead_in = {});
 [[nodiscard]] traj::PrepareOptions improvedPrepareOptions(const Eigen::VectorXd& x,
                                                           bool kicks = true);
 

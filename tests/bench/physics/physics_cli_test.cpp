@@ -473,6 +473,100 @@ TEST_F(PhysicsCli, SwapBenchPlaysAKicksOffTapeWithoutItsKicks) {
             j.at("conditions").at(0).at("tracking_rms_rad"));
 }
 
+// The soft start (session 13): --lead-in-s/--lead-in-from play every run with
+// it, the JSON says so, a tape whose line carries one plays it with
+// --improved (given options override it), and swap-improve writes it there.
+TEST_F(PhysicsCli, SwapBenchPlaysALeadInAndATapeCarriesIt) {
+  const std::string shipped =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_sub1s.csv";
+  const CommandResult plain =
+      run("swap-bench " + shipped + " --improved --nominal --seconds 6 --json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  EXPECT_TRUE(p.at("lead_in").is_null());
+  const CommandResult soft = run("swap-bench " + shipped +
+                                 " --improved --nominal --seconds 6 --lead-in-s 3 "
+                                 "--lead-in-from 0.5 --json");
+  ASSERT_EQ(soft.status, 0) << soft.err;
+  const auto j = nlohmann::json::parse(soft.out);
+  EXPECT_EQ(j.at("lead_in").at("seconds").get<double>(), 3.0);
+  EXPECT_EQ(j.at("lead_in").at("from_rate").get<double>(), 0.5);
+  EXPECT_EQ(j.at("lead_in").at("lag_s").get<double>(), 0.75);
+  // 0.75 s behind after the ramp: the swaps at 1.26, 2.19, ... 5.93 s come
+  // at 1.99, ... 5.74 s (measured), one fewer in 6 s.
+  const auto& pc = p.at("conditions").at(0);
+  const auto& jc = j.at("conditions").at(0);
+  EXPECT_EQ(pc.at("swaps").get<int>(), 6);
+  EXPECT_EQ(jc.at("swaps").get<int>(), 5);
+  EXPECT_NEAR(pc.at("per_run").at(0).at("first_swap_t_s").get<double>(), 1.26, 1e-9);
+  EXPECT_NEAR(jc.at("per_run").at(0).at("first_swap_t_s").get<double>(), 1.99, 1e-9);
+  EXPECT_NEAR(jc.at("per_run").at(0).at("last_swap_t_s").get<double>(),
+              pc.at("per_run").at(0).at("last_swap_t_s").get<double>() - 0.19, 1e-9);
+
+  // The same lead-in from the tape's line.
+  std::ifstream in(shipped);
+  std::stringstream read;
+  read << in.rdbuf();
+  std::string text = read.str();
+  const std::string off = "s, kicks off";
+  ASSERT_NE(text.find(off), std::string::npos);
+  text.replace(text.find(off), off.size(), off + ", lead-in 3 s from 0.5");
+  const std::string tape = write("soft.csv", text);
+  const CommandResult line = run("swap-bench " + tape + " --improved --nominal --seconds 6 --json");
+  ASSERT_EQ(line.status, 0) << line.err;
+  const auto l = nlohmann::json::parse(line.out);
+  EXPECT_EQ(l.at("lead_in"), j.at("lead_in"));
+  EXPECT_EQ(l.at("conditions").at(0).at("tracking_rms_rad"), jc.at("tracking_rms_rad"));
+  // --lead-in-from 1 plays it without.
+  const CommandResult none =
+      run("swap-bench " + tape + " --improved --nominal --seconds 6 --lead-in-from 1 --json");
+  ASSERT_EQ(none.status, 0) << none.err;
+  const auto n = nlohmann::json::parse(none.out);
+  EXPECT_TRUE(n.at("lead_in").is_null());
+  EXPECT_EQ(n.at("conditions").at(0).at("tracking_rms_rad"), pc.at("tracking_rms_rad"));
+
+  const CommandResult bad =
+      run("swap-bench " + shipped + " --improved --nominal --seconds 1 --lead-in-from 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--lead-in-s / --lead-in-from: lead-in from rate: "), std::string::npos)
+      << bad.err;
+  text.replace(text.find("lead-in 3 s"), 11, "lead-in 3");
+  const CommandResult malformed =
+      run("swap-bench " + write("malformed.csv", text) + " --improved --nominal --seconds 1");
+  EXPECT_EQ(malformed.status, 2);
+  EXPECT_NE(malformed.err.find("malformed.csv: '# swap-improve:' line: lead-in: "),
+            std::string::npos)
+      << malformed.err;
+}
+
+TEST_F(PhysicsCli, SwapImproveWritesItsLeadInIntoTheTapeLine) {
+  const std::string tape =
+      std::string(skillsynth::test::sourceDir()) + "/config/tapes/swap_placed_sub1s.csv";
+  const CommandResult r =
+      run("swap-improve " + tape + " -o " + path("soft.csv") + " --keyframes-out " +
+          path("soft_kf.csv") +
+          " --no-kicks --alpha 8.0867158942232589 --sigma2 0.16853870973393617 --kernels-per-s "
+          "8.1751641799123522 --loop-blend 0.097654752270895845 --budget 0 --suite 1 "
+          "--validate-seconds 1 --holdout-seeds 1 --holdout-seconds 2 --lead-in-s 2 --lead-in-from "
+          "0.5 --json");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("lead_in").at("seconds").get<double>(), 2.0);
+  EXPECT_EQ(j.at("lead_in").at("from_rate").get<double>(), 0.5);
+  const skillsynth::host::Recording k = skillsynth::host::readRecording(path("soft_kf.csv"));
+  bool carried = false;
+  for (const std::string& c : k.comments) {
+    carried =
+        carried || (c.rfind("swap-improve: alpha 8.08671589422325", 0) == 0 &&
+                    c.find(" s, kicks off, lead-in 2 s from 0.5, kicks (") != std::string::npos);
+  }
+  EXPECT_TRUE(carried) << skillsynth::host::formatRecording(k).substr(0, 2000);
+  const CommandResult bad = run("swap-improve " + tape + " -o " + path("x.csv") +
+                                " --budget 0 --suite 1 --lead-in-s 2 --lead-in-from 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("lead-in from rate"), std::string::npos) << bad.err;
+}
+
 // --held-out plays swap-improve's held-out suite, so a judgement's runs can be
 // read one by one: its balls_shifted_x moves the pair -2.4 mm where the
 // training suite's moves it +4 mm, and the placement needs other tries.

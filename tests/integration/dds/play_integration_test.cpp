@@ -1,7 +1,8 @@
 // `skillsynth play` against the real skillsynth-rt (issue 9): bad files are
 // refused before anything is sent (exit 2), a four-finger tape plays with
-// --hold-missing, and the stream stops with exit 1 and the reason when the
-// controller stops following it (ESTOP, FAULT, a rejected sample).
+// --hold-missing, the stream stops with exit 1 and the reason when the
+// controller stops following it (ESTOP, FAULT, a rejected sample), and the
+// bench chain (record, prepare, play) delivers every kick.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -262,143 +264,184 @@ TEST_F(PlayFixture, RejectedSamplesEndPlayWithExitOne) {
 // next one replaced in the controller's mailbox before a cycle took it (a
 // late host's burst) is counted superseded and never applied; a kick is a
 // step, so the next row carries it.
-TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
-  ASSERT_NO_FATAL_FAILURE(startController(145));
-  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
-  const std::string domain = std::to_string(domain_id_);
-  const std::string swap = logPath("swap") + ".csv";
-  {
-    ChildProcess demo({cli_binary_, "synth-demo", "-o", swap}, logPath("demo"));
-    ASSERT_EQ(demo.wait(std::chrono::seconds(30)).value_or(-1), 0);
-  }
-  const std::string tape = logPath("tape") + ".csv";
-  ChildProcess record(
-      {cli_binary_, "record", tape, "--duration", "8.9", "--rate", "30", "--domain", domain},
-      logPath("record"));
-  ASSERT_EQ(play("play_swap", {swap}), 0) << slurp(logPath("play_swap"));
-  ASSERT_EQ(record.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(logPath("record"));
-  const std::string fast = logPath("fast") + ".csv";
-  ChildProcess prep({cli_binary_, "prepare", tape, "-o", fast, "--speedup", "2.5", "--json"},
-                    logPath("prepare"));
-  ASSERT_EQ(prep.wait(std::chrono::seconds(60)).value_or(-1), 0) << slurp(logPath("prepare"));
-  const std::string prep_log = slurp(logPath("prepare"));
-  const auto pj = nlohmann::json::parse(prep_log.substr(prep_log.find('{')));
-  // The recording starts before play does: the step from the controller's
-  // rest posture to the tape's first sample is a kick too. The planted ones:
-  std::vector<nlohmann::json> planted;
-  for (const auto& k : pj["kicks"]) {
-    const std::string joint = k["joint"];
-    if (joint == "index_prox_rad" || joint == "ring_mid_rad" || joint == "thumb_j3_rad") {
-      planted.push_back(k);
-    }
-  }
-  ASSERT_EQ(planted.size(), 3U) << prep_log;
-
-  // The first play ended with its HOLD setpoint: the second one alone is
-  // not followed (exit 1); after an enable it owns the stream and plays.
-  // (A new writer's samples are also not the latched owner's: rejected.)
-  ASSERT_EQ(play("play_held", {fast}), 1) << slurp(logPath("play_held"));
-  // Judged in HOLD, so it opens the stream (an enable in ENABLED is
-  // acknowledged as already there and keeps the owner).
-  const dds::CommandResult reenable = command(skillsynth_proto_COMMAND_ENABLE);
-  ASSERT_TRUE(reenable.acknowledged);
-  ASSERT_TRUE(reenable.accepted) << reenable.reason;
-  EXPECT_EQ(reenable.judged_in_state, skillsynth_proto_SAFETY_STATE_HOLD);
-  const std::size_t before = states().size();
-  const auto status_before =
-      waitStatus([](const dds::Status&) { return true; }, std::chrono::seconds(5));
-  ASSERT_TRUE(status_before.has_value());
-  // On failure the controller's owner and per-writer table say whose stream won.
-  ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast")) << controllerText();
-  const std::string play_log = slurp(logPath("play_fast"));
-  const auto playj = nlohmann::json::parse(play_log.substr(play_log.rfind("\n{") + 1));
-  EXPECT_GT(playj["tracking_samples"].get<int>(), 100);
-  std::cerr << "bench chain: tracking RMS " << playj["tracking_rms_rad"].get<double>() * 180 / M_PI
-            << " deg, max " << playj["tracking_max_rad"].get<double>() * 180 / M_PI << " deg\n";
-  // Play numbers its samples first_sequence + row, the closing HOLD last.
-  const auto first_seq = playj["first_sequence"].get<std::uint64_t>();
-  const auto sent = playj["setpoints_sent"].get<std::uint64_t>();
-  const std::uint64_t hold_seq = first_seq + sent;
-  // The counters once the loop has taken (or superseded) the HOLD: the comms
-  // thread counts accepted and superseded, the loop applied, which its status
-  // snapshot reports a few cycles later.
-  const auto counted = [&](const dds::Status& s) {
-    return s.setpoints_applied - status_before->setpoints_applied + s.setpoints_superseded -
-           status_before->setpoints_superseded;
+class BenchChain : public PlayFixture {
+ protected:
+  /// The prepared tape and the kicks planted in it.
+  struct PreparedTape {
+    std::string fast;
+    std::vector<nlohmann::json> planted;
   };
-  const auto status_after = waitStatus(
-      [&](const dds::Status& s) {
-        return s.setpoints_accepted >= status_before->setpoints_accepted + sent + 1 &&
-               counted(s) >= sent + 1;
-      },
-      std::chrono::seconds(5));
-  ASSERT_TRUE(status_after.has_value())
-      << "not every sample of play_fast was accepted and then applied or superseded"
-      << controllerText();
-  EXPECT_TRUE(waitState([&](const dds::State& s) { return s.setpoint_sequence == hold_seq; },
-                        std::chrono::seconds(5)));
-  const std::uint64_t accepted =
-      status_after->setpoints_accepted - status_before->setpoints_accepted;
-  const std::uint64_t applied = status_after->setpoints_applied - status_before->setpoints_applied;
-  const std::uint64_t superseded =
-      status_after->setpoints_superseded - status_before->setpoints_superseded;
 
-  // The reference each row of the second play put in force (the last state
-  // of the row), and what the stream asked for then.
-  const auto st = states();
-  std::map<std::uint64_t, std::vector<double>> ref_by_sample;
-  std::map<std::uint64_t, std::vector<double>> asked_by_sample;
-  bool hold_seen = false;
-  std::uint64_t cycle_gaps = 0;
-  for (std::size_t k = before; k < st.size(); ++k) {
-    if (k > before && st[k].cycle > st[k - 1].cycle + 1) {
-      cycle_gaps += st[k].cycle - st[k - 1].cycle - 1;
+  /// What the controller made of the prepared tape's play: play's sample
+  /// numbers, and its counters over that play alone.
+  struct PlayedStream {
+    std::size_t states_before = 0;  ///< states() before the play
+    std::uint64_t first_seq = 0;
+    std::uint64_t sent = 0;
+    std::uint64_t hold_seq = 0;  ///< the closing HOLD's
+    std::uint64_t accepted = 0;
+    std::uint64_t applied = 0;
+    std::uint64_t superseded = 0;
+  };
+
+  /// The reference each row of the play put in force (the last state of the
+  /// row), and what the stream asked for then, by row.
+  struct RowsInForce {
+    std::map<std::uint64_t, std::vector<double>> ref_by_sample;
+    std::map<std::uint64_t, std::vector<double>> asked_by_sample;
+    bool hold_seen = false;
+    std::uint64_t cycle_gaps = 0;
+
+    /// The rows seen in force: the last before `m`, the first at or after it.
+    [[nodiscard]] std::optional<std::uint64_t> lastBefore(std::uint64_t m) const {
+      const auto it = ref_by_sample.lower_bound(m);
+      if (it == ref_by_sample.begin()) {
+        return std::nullopt;
+      }
+      return std::prev(it)->first;
     }
-    const std::uint64_t seq = st[k].setpoint_sequence;
-    hold_seen = hold_seen || seq == hold_seq;
-    if (seq >= first_seq && seq < hold_seq &&
-        st[k].safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
-      ref_by_sample[seq - first_seq].assign(st[k].reference_rad,
-                                            st[k].reference_rad + st[k].joint_count);
-      asked_by_sample[seq - first_seq].assign(st[k].setpoint_rad,
-                                              st[k].setpoint_rad + st[k].joint_count);
+    [[nodiscard]] std::optional<std::uint64_t> firstFrom(std::uint64_t m) const {
+      const auto it = ref_by_sample.lower_bound(m);
+      if (it == ref_by_sample.end()) {
+        return std::nullopt;
+      }
+      return it->first;
     }
-  }
-  std::cerr << "bench chain: " << sent << " rows + HOLD accepted " << accepted << ", applied "
-            << applied << ", superseded " << superseded << "; rows seen in force "
-            << ref_by_sample.size() << ", state cycles missing " << cycle_gaps << "\n";
-  // The loop applies the newest setpoint each cycle: one that a newer one
-  // replaced in the mailbox before a cycle took it (a burst of the host's,
-  // and always when the HOLD follows the last row within a period) is never
-  // applied, and counted. Nothing else goes missing.
-  EXPECT_EQ(accepted, sent + 1);
-  EXPECT_EQ(applied + superseded, accepted);
-  const std::uint64_t seen = ref_by_sample.size() + (hold_seen ? 1U : 0U);
-  EXPECT_LE(seen, applied);
-  // The state stream is best-effort: with no state sample lost, every
-  // applied row was seen in force.
-  if (cycle_gaps == 0) {
-    EXPECT_EQ(seen, applied);
+  };
+
+  /// The synthetic swap played while `record` takes its desired angles at
+  /// 30 Hz, then `prepare --speedup 2.5` of the recording.
+  void recordAndPrepare(PreparedTape& tape) {
+    const std::string domain = std::to_string(domain_id_);
+    const std::string swap = logPath("swap") + ".csv";
+    {
+      ChildProcess demo({cli_binary_, "synth-demo", "-o", swap}, logPath("demo"));
+      ASSERT_EQ(demo.wait(std::chrono::seconds(30)).value_or(-1), 0);
+    }
+    const std::string recorded = logPath("tape") + ".csv";
+    ChildProcess record(
+        {cli_binary_, "record", recorded, "--duration", "8.9", "--rate", "30", "--domain", domain},
+        logPath("record"));
+    ASSERT_EQ(play("play_swap", {swap}), 0) << slurp(logPath("play_swap"));
+    ASSERT_EQ(record.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(logPath("record"));
+    tape.fast = logPath("fast") + ".csv";
+    ChildProcess prep(
+        {cli_binary_, "prepare", recorded, "-o", tape.fast, "--speedup", "2.5", "--json"},
+        logPath("prepare"));
+    ASSERT_EQ(prep.wait(std::chrono::seconds(60)).value_or(-1), 0) << slurp(logPath("prepare"));
+    const std::string prep_log = slurp(logPath("prepare"));
+    const auto pj = nlohmann::json::parse(prep_log.substr(prep_log.find('{')));
+    // The recording starts before play does: the step from the controller's
+    // rest posture to the tape's first sample is a kick too. The planted ones:
+    for (const auto& k : pj["kicks"]) {
+      const std::string joint = k["joint"];
+      if (joint == "index_prox_rad" || joint == "ring_mid_rad" || joint == "thumb_j3_rad") {
+        tape.planted.push_back(k);
+      }
+    }
+    ASSERT_EQ(tape.planted.size(), 3U) << prep_log;
   }
 
-  const host::Recording out = host::readRecording(fast);
-  const Eigen::MatrixXd out_rad = host::valuesRad(out);
-  // The rows seen in force: the last before `m`, the first at or after it.
-  const auto last_before = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
-    const auto it = ref_by_sample.lower_bound(m);
-    if (it == ref_by_sample.begin()) {
-      return std::nullopt;
+  /// The first play ended with its HOLD setpoint: the second one alone is
+  /// not followed (exit 1); after an enable it owns the stream and plays.
+  /// (A new writer's samples are also not the latched owner's: rejected.)
+  void reopenTheStream(const std::string& fast) {
+    ASSERT_EQ(play("play_held", {fast}), 1) << slurp(logPath("play_held"));
+    // Judged in HOLD, so it opens the stream (an enable in ENABLED is
+    // acknowledged as already there and keeps the owner).
+    const dds::CommandResult reenable = command(skillsynth_proto_COMMAND_ENABLE);
+    ASSERT_TRUE(reenable.acknowledged);
+    ASSERT_TRUE(reenable.accepted) << reenable.reason;
+    EXPECT_EQ(reenable.judged_in_state, skillsynth_proto_SAFETY_STATE_HOLD);
+  }
+
+  /// Plays `fast` to its end, and waits until the controller has counted
+  /// every row and the HOLD as accepted, then applied or superseded.
+  void playOwned(const std::string& fast, PlayedStream& played) {
+    played.states_before = states().size();
+    const auto status_before =
+        waitStatus([](const dds::Status&) { return true; }, std::chrono::seconds(5));
+    ASSERT_TRUE(status_before.has_value());
+    // On failure the controller's owner and per-writer table say whose stream won.
+    ASSERT_EQ(play("play_fast", {fast}), 0) << slurp(logPath("play_fast")) << controllerText();
+    const std::string play_log = slurp(logPath("play_fast"));
+    const auto playj = nlohmann::json::parse(play_log.substr(play_log.rfind("\n{") + 1));
+    EXPECT_GT(playj["tracking_samples"].get<int>(), 100);
+    std::cerr << "bench chain: tracking RMS "
+              << playj["tracking_rms_rad"].get<double>() * 180 / M_PI << " deg, max "
+              << playj["tracking_max_rad"].get<double>() * 180 / M_PI << " deg\n";
+    // Play numbers its samples first_sequence + row, the closing HOLD last.
+    played.first_seq = playj["first_sequence"].get<std::uint64_t>();
+    played.sent = playj["setpoints_sent"].get<std::uint64_t>();
+    played.hold_seq = played.first_seq + played.sent;
+    const std::uint64_t sent = played.sent;
+    // The counters once the loop has taken (or superseded) the HOLD: the comms
+    // thread counts accepted and superseded, the loop applied, which its status
+    // snapshot reports a few cycles later.
+    const auto counted = [&](const dds::Status& s) {
+      return s.setpoints_applied - status_before->setpoints_applied + s.setpoints_superseded -
+             status_before->setpoints_superseded;
+    };
+    const auto status_after = waitStatus(
+        [&](const dds::Status& s) {
+          return s.setpoints_accepted >= status_before->setpoints_accepted + sent + 1 &&
+                 counted(s) >= sent + 1;
+        },
+        std::chrono::seconds(5));
+    ASSERT_TRUE(status_after.has_value())
+        << "not every sample of play_fast was accepted and then applied or superseded"
+        << controllerText();
+    EXPECT_TRUE(
+        waitState([&](const dds::State& s) { return s.setpoint_sequence == played.hold_seq; },
+                  std::chrono::seconds(5)));
+    played.accepted = status_after->setpoints_accepted - status_before->setpoints_accepted;
+    played.applied = status_after->setpoints_applied - status_before->setpoints_applied;
+    played.superseded = status_after->setpoints_superseded - status_before->setpoints_superseded;
+  }
+
+  /// The rows of `played` in force in the states the controller sent since.
+  RowsInForce rowsInForce(const PlayedStream& played) {
+    const auto st = states();
+    const std::size_t before = played.states_before;
+    RowsInForce rows;
+    for (std::size_t k = before; k < st.size(); ++k) {
+      if (k > before && st[k].cycle > st[k - 1].cycle + 1) {
+        rows.cycle_gaps += st[k].cycle - st[k - 1].cycle - 1;
+      }
+      const std::uint64_t seq = st[k].setpoint_sequence;
+      rows.hold_seen = rows.hold_seen || seq == played.hold_seq;
+      if (seq >= played.first_seq && seq < played.hold_seq &&
+          st[k].safety_state == skillsynth_proto_SAFETY_STATE_ENABLED) {
+        rows.ref_by_sample[seq - played.first_seq].assign(st[k].reference_rad,
+                                                          st[k].reference_rad + st[k].joint_count);
+        rows.asked_by_sample[seq - played.first_seq].assign(st[k].setpoint_rad,
+                                                            st[k].setpoint_rad + st[k].joint_count);
+      }
     }
-    return std::prev(it)->first;
-  };
-  const auto first_from = [&](std::uint64_t m) -> std::optional<std::uint64_t> {
-    const auto it = ref_by_sample.lower_bound(m);
-    if (it == ref_by_sample.end()) {
-      return std::nullopt;
+    return rows;
+  }
+
+  /// The loop applies the newest setpoint each cycle: one that a newer one
+  /// replaced in the mailbox before a cycle took it (a burst of the host's,
+  /// and always when the HOLD follows the last row within a period) is never
+  /// applied, and counted. Nothing else goes missing.
+  static void expectEveryRowAccounted(const PlayedStream& played, const RowsInForce& rows) {
+    EXPECT_EQ(played.accepted, played.sent + 1);
+    EXPECT_EQ(played.applied + played.superseded, played.accepted);
+    const std::uint64_t seen = rows.ref_by_sample.size() + (rows.hold_seen ? 1U : 0U);
+    EXPECT_LE(seen, played.applied);
+    // The state stream is best-effort: with no state sample lost, every
+    // applied row was seen in force.
+    if (rows.cycle_gaps == 0) {
+      EXPECT_EQ(seen, played.applied);
     }
-    return it->first;
-  };
-  for (const auto& k : planted) {
+  }
+
+  /// Kick `k` of the prepared file `out` (`out_rad` its values in rad) as the
+  /// controller was asked for it and executed it.
+  void expectKickDelivered(const nlohmann::json& k, const host::Recording& out,
+                           const Eigen::MatrixXd& out_rad, const PlayedStream& played,
+                           const RowsInForce& rows) {
     const std::string joint = host::jointName(k["joint"].get<std::string>());
     std::size_t a = 0;
     while (a < jointCount() && config_.actuators[a].name != joint) {
@@ -416,16 +459,16 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
     // A kick is a step that stays: when its row was superseded, the next
     // applied row carries it, so it is in force from the first applied row
     // at or after m, delayed by no more rows than were superseded.
-    const auto pre = last_before(m);
-    const auto at = first_from(m);
+    const auto pre = rows.lastBefore(m);
+    const auto at = rows.firstFrom(m);
     ASSERT_TRUE(pre && at) << "kick sample " << m << " of " << joint
                            << ": no row in force around it";
-    EXPECT_LE(*at - m, superseded) << joint;
-    EXPECT_LE(m - *pre, 1U + superseded) << joint;
+    EXPECT_LE(*at - m, played.superseded) << joint;
+    EXPECT_LE(m - *pre, 1U + played.superseded) << joint;
     // Nothing between the file and the RT side smooths a kick: the setpoint
     // the controller was asked for steps by exactly the written amount.
     const double written = out_rad(row(*at), c) - out_rad(row(*pre), c);
-    const double asked = asked_by_sample[*at][a] - asked_by_sample[*pre][a];
+    const double asked = rows.asked_by_sample.at(*at)[a] - rows.asked_by_sample.at(*pre)[a];
     EXPECT_NEAR(asked, written, 1e-9) << joint;
     // A kick is a step of several degrees in one sample: faster than the
     // joint's velocity limit, so the RT side's reference limiter (issue 8)
@@ -441,13 +484,13 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
             (amp / lim.velocity_max_rad_s + lim.velocity_max_rad_s / lim.acceleration_max_rad_s2) /
             sample_s)) +
         2U;
-    const auto done = first_from(*at + settle);
+    const auto done = rows.firstFrom(*at + settle);
     ASSERT_TRUE(done) << "kick sample " << m << " of " << joint << " not followed for " << settle
                       << " samples";
-    const double first_step = ref_by_sample[*at][a] - ref_by_sample[*pre][a];
+    const double first_step = rows.ref_by_sample.at(*at)[a] - rows.ref_by_sample.at(*pre)[a];
     EXPECT_GT(first_step * written, 0.0) << joint << ": the kick's first sample did not move";
     const double written_total = out_rad(row(*done), c) - out_rad(row(*pre), c);
-    const double arrived = ref_by_sample[*done][a] - ref_by_sample[*pre][a];
+    const double arrived = rows.ref_by_sample.at(*done)[a] - rows.ref_by_sample.at(*pre)[a];
     EXPECT_NEAR(arrived, written_total, 0.25 * M_PI / 180.0)
         << joint << ": kick not executed within " << settle << " samples";
     EXPECT_NEAR(amp, 8.0 * M_PI / 180.0, 1.5 * M_PI / 180.0) << joint;
@@ -456,6 +499,27 @@ TEST_F(PlayFixture, RecordPreparePlayDeliversEveryKick) {
               << " (in force from " << *at << "), written " << written_total * 180 / M_PI
               << " deg, reference moved " << arrived * 180 / M_PI << " deg by sample " << *done
               << " (first " << first_step * 180 / M_PI << " deg)\n";
+  }
+};
+
+TEST_F(BenchChain, RecordPreparePlayDeliversEveryKick) {
+  ASSERT_NO_FATAL_FAILURE(startController(145));
+  ASSERT_TRUE(command(skillsynth_proto_COMMAND_ENABLE).acknowledged);
+  PreparedTape tape;
+  ASSERT_NO_FATAL_FAILURE(recordAndPrepare(tape));
+  ASSERT_NO_FATAL_FAILURE(reopenTheStream(tape.fast));
+  PlayedStream played;
+  ASSERT_NO_FATAL_FAILURE(playOwned(tape.fast, played));
+  const RowsInForce rows = rowsInForce(played);
+  std::cerr << "bench chain: " << played.sent << " rows + HOLD accepted " << played.accepted
+            << ", applied " << played.applied << ", superseded " << played.superseded
+            << "; rows seen in force " << rows.ref_by_sample.size() << ", state cycles missing "
+            << rows.cycle_gaps << "\n";
+  expectEveryRowAccounted(played, rows);
+  const host::Recording out = host::readRecording(tape.fast);
+  const Eigen::MatrixXd out_rad = host::valuesRad(out);
+  for (const auto& k : tape.planted) {
+    ASSERT_NO_FATAL_FAILURE(expectKickDelivered(k, out, out_rad, played, rows));
   }
 }
 

@@ -14,6 +14,117 @@
 
 namespace skillsynth::host::learn {
 
+namespace {
+
+/// Per joint, the velocity limit of the HAL actuator of the same name
+/// (`limits.velocity_max_rad_s`); empty when the file has no HAL part (a
+/// YAML with only a kinematics section is a valid target without them) or
+/// it lacks one of the joints.
+Eigen::VectorXd velocityLimitsOf(const std::string& path,
+                                 const std::vector<std::string>& joint_names) {
+  std::optional<hal::RobotConfig> hal_config;
+  try {
+    hal_config = hal::loadRobotConfig(path);
+  } catch (const std::exception&) {
+    hal_config.reset();
+  }
+  if (!hal_config) {
+    return {};
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(joint_names.size()));
+  bool all = true;
+  for (std::size_t i = 0; i < joint_names.size(); ++i) {
+    bool found = false;
+    for (const auto& a : hal_config->actuators) {
+      if (a.name == joint_names[i]) {
+        v[static_cast<Eigen::Index>(i)] = a.limits.velocity_max_rad_s;
+        found = true;
+      }
+    }
+    all = all && found;
+  }
+  return all ? v : Eigen::VectorXd();
+}
+
+/// `kinematics: acceleration_max_rad_s2`, one per joint; empty when absent.
+Eigen::VectorXd accelerationLimitsOf(const std::string& path, const YAML::Node& kinematics,
+                                     int dof) {
+  const YAML::Node acc = kinematics["acceleration_max_rad_s2"];
+  if (!acc) {
+    return {};
+  }
+  if (!acc.IsSequence() || static_cast<int>(acc.size()) != dof) {
+    throw InputError(
+        locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected one value per joint"));
+  }
+  Eigen::VectorXd limits(dof);
+  for (int i = 0; i < dof; ++i) {
+    try {
+      limits[i] = acc[static_cast<std::size_t>(i)].as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected numbers"));
+    }
+  }
+  return limits;
+}
+
+/// The embodiment section's `field`: a list of `count` numbers.
+Eigen::VectorXd embodimentNumbers(const std::string& path, const YAML::Node& n, const char* field,
+                                  int count) {
+  const auto line = yamlLine(n);
+  if (!n.IsSequence() || static_cast<int>(n.size()) != count) {
+    throw InputError(locate(
+        path, line,
+        std::string("embodiment: ") + field + ": expected " + std::to_string(count) + " numbers"));
+  }
+  Eigen::VectorXd v(count);
+  for (int i = 0; i < count; ++i) {
+    try {
+      v[i] = n[static_cast<std::size_t>(i)].as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(
+          locate(path, line, std::string("embodiment: ") + field + ": expected numbers"));
+    }
+  }
+  return v;
+}
+
+/// `kinematics: embodiment:`: seed_rad (within each joint's range) and
+/// tool_rotvec_rad, any other field refused.
+void readEmbodimentSection(const std::string& path, const YAML::Node& emb,
+                           EmbodimentTarget& target) {
+  const auto& chain = target.kinematics.chain;
+  if (!emb.IsMap()) {
+    throw InputError(
+        locate(path, yamlLine(emb), "embodiment: expected a map (seed_rad, tool_rotvec_rad)"));
+  }
+  for (const auto& kv : emb) {
+    const auto key = kv.first.as<std::string>();
+    if (key != "seed_rad" && key != "tool_rotvec_rad") {
+      throw InputError(
+          locate(path, yamlLine(kv.first),
+                 "embodiment: unknown field '" + key + "' (seed_rad, tool_rotvec_rad)"));
+    }
+  }
+  if (const YAML::Node seed = emb["seed_rad"]) {
+    target.seed_rad = embodimentNumbers(path, seed, "seed_rad", chain.dof());
+    for (int i = 0; i < chain.dof(); ++i) {
+      if (target.seed_rad[i] < chain.lower()[i] || target.seed_rad[i] > chain.upper()[i]) {
+        throw InputError(
+            locate(path, yamlLine(seed),
+                   "embodiment: seed_rad: " + target.joint_names[static_cast<std::size_t>(i)] +
+                       " outside its range"));
+      }
+    }
+  }
+  if (const YAML::Node tool = emb["tool_rotvec_rad"]) {
+    target.tool_rotvec_rad = embodimentNumbers(path, tool, "tool_rotvec_rad", 3);
+    target.tool_rotvec_given = true;
+  }
+}
+
+}  // namespace
+
 EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
   EmbodimentTarget target;
   target.kinematics = kinematics::loadRobotKinematics(path);
@@ -28,93 +139,11 @@ EmbodimentTarget loadEmbodimentTarget(const std::string& path) {
   }
   target.reach_m += chain.tool().translation().norm();
   target.capsules = loadCapsuleModel(path, chain.dof());
-
-  // Velocity limits from the HAL part when the file has one (a YAML with only
-  // a kinematics section is a valid target without them).
-  std::optional<hal::RobotConfig> hal_config;
-  try {
-    hal_config = hal::loadRobotConfig(path);
-  } catch (const std::exception&) {
-    hal_config.reset();
-  }
-  if (hal_config) {
-    Eigen::VectorXd v(chain.dof());
-    bool all = true;
-    for (int i = 0; i < chain.dof(); ++i) {
-      bool found = false;
-      for (const auto& a : hal_config->actuators) {
-        if (a.name == target.joint_names[static_cast<std::size_t>(i)]) {
-          v[i] = a.limits.velocity_max_rad_s;
-          found = true;
-        }
-      }
-      all = all && found;
-    }
-    if (all) {
-      target.velocity_max_rad_s = v;
-    }
-  }
+  target.velocity_max_rad_s = velocityLimitsOf(path, target.joint_names);
   const YAML::Node root = YAML::LoadFile(path);
-  if (const YAML::Node acc = root["kinematics"]["acceleration_max_rad_s2"]) {
-    if (!acc.IsSequence() || static_cast<int>(acc.size()) != chain.dof()) {
-      throw InputError(
-          locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected one value per joint"));
-    }
-    target.acceleration_max_rad_s2.resize(chain.dof());
-    for (int i = 0; i < chain.dof(); ++i) {
-      try {
-        target.acceleration_max_rad_s2[i] = acc[static_cast<std::size_t>(i)].as<double>();
-      } catch (const YAML::Exception&) {
-        throw InputError(locate(path, yamlLine(acc), "acceleration_max_rad_s2: expected numbers"));
-      }
-    }
-  }
+  target.acceleration_max_rad_s2 = accelerationLimitsOf(path, root["kinematics"], chain.dof());
   if (const YAML::Node emb = root["kinematics"]["embodiment"]) {
-    const auto numbers = [&](const YAML::Node& n, const char* field, int count) {
-      const auto line = yamlLine(n);
-      if (!n.IsSequence() || static_cast<int>(n.size()) != count) {
-        throw InputError(locate(path, line,
-                                std::string("embodiment: ") + field + ": expected " +
-                                    std::to_string(count) + " numbers"));
-      }
-      Eigen::VectorXd v(count);
-      for (int i = 0; i < count; ++i) {
-        try {
-          v[i] = n[static_cast<std::size_t>(i)].as<double>();
-        } catch (const YAML::Exception&) {
-          throw InputError(
-              locate(path, line, std::string("embodiment: ") + field + ": expected numbers"));
-        }
-      }
-      return v;
-    };
-    if (!emb.IsMap()) {
-      throw InputError(
-          locate(path, yamlLine(emb), "embodiment: expected a map (seed_rad, tool_rotvec_rad)"));
-    }
-    for (const auto& kv : emb) {
-      const auto key = kv.first.as<std::string>();
-      if (key != "seed_rad" && key != "tool_rotvec_rad") {
-        throw InputError(
-            locate(path, yamlLine(kv.first),
-                   "embodiment: unknown field '" + key + "' (seed_rad, tool_rotvec_rad)"));
-      }
-    }
-    if (const YAML::Node seed = emb["seed_rad"]) {
-      target.seed_rad = numbers(seed, "seed_rad", chain.dof());
-      for (int i = 0; i < chain.dof(); ++i) {
-        if (target.seed_rad[i] < chain.lower()[i] || target.seed_rad[i] > chain.upper()[i]) {
-          throw InputError(
-              locate(path, yamlLine(seed),
-                     "embodiment: seed_rad: " + target.joint_names[static_cast<std::size_t>(i)] +
-                         " outside its range"));
-        }
-      }
-    }
-    if (const YAML::Node tool = emb["tool_rotvec_rad"]) {
-      target.tool_rotvec_rad = numbers(tool, "tool_rotvec_rad", 3);
-      target.tool_rotvec_given = true;
-    }
+    readEmbodimentSection(path, emb, target);
   }
   return target;
 }

@@ -251,12 +251,21 @@ TEST(Embodiment, AnyYamlChainIsATargetAndItsEmbodimentSectionIsRead) {
   EXPECT_TRUE(velocity_unchecked);
 }
 
-TEST(Embodiment, BadEmbodimentSectionNamesTheLine) {
+TEST(Embodiment, BadEmbodimentAndAccelerationEntriesNameTheLine) {
   const std::pair<const char*, const char*> cases[] = {
       {"  embodiment:\n    seed_rad: [0, 0, 0]\n", ":14: embodiment: seed_rad: expected 6 numbers"},
       {"  embodiment:\n    seed_rad: [0, 0, 4, 0, 0, 0]\n",
        ":14: embodiment: seed_rad: j3 outside"},
       {"  embodiment:\n    tool: [0, 0, 0]\n", ":14: embodiment: unknown field 'tool'"},
+      {"  embodiment: [0, 0, 0]\n", ":13: embodiment: expected a map (seed_rad, tool_rotvec_rad)"},
+      {"  embodiment:\n    tool_rotvec_rad: [3.14, 0]\n",
+       ":14: embodiment: tool_rotvec_rad: expected 3 numbers"},
+      {"  embodiment:\n    seed_rad: [0, 0, x, 0, 0, 0]\n",
+       ":14: embodiment: seed_rad: expected numbers"},
+      {"  acceleration_max_rad_s2: [10, 10]\n",
+       ":13: acceleration_max_rad_s2: expected one value per joint"},
+      {"  acceleration_max_rad_s2: [10, 10, 10, 10, ten, 10]\n",
+       ":13: acceleration_max_rad_s2: expected numbers"},
   };
   int k = 0;
   for (const auto& [text, expected] : cases) {
@@ -268,6 +277,16 @@ TEST(Embodiment, BadEmbodimentSectionNamesTheLine) {
       EXPECT_NE(std::string(e.what()).find(path + expected), std::string::npos) << e.what();
     }
     std::filesystem::remove(path);
+  }
+  try {
+    (void)loadEmbodimentTarget(sourceFile("config/gifu_hand.yaml"));
+    ADD_FAILURE() << "the hand was taken as a target";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find(
+            "gifu_hand.yaml: kinematics: a hand is not an embodiment target (arm chains only)"),
+        std::string::npos)
+        << e.what();
   }
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace skillsynth::host::traj {
 
@@ -72,29 +73,32 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-}  // namespace
-
-SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
-  Noise noise(seed);
-  const auto motion_samples = static_cast<Eigen::Index>(std::llround(kSynthSwapS * kSynthRateHz));
-  const auto idle_samples = static_cast<Eigen::Index>(std::llround(kSynthIdleS * kSynthRateHz));
-  const Eigen::Index n = motion_samples + idle_samples + 1;
-  const auto joints = static_cast<Eigen::Index>(kGifuActuators.size());
-
-  // Per-seed variation: motion amplitudes within +-10 %, tremor frequency and phase.
+/// What a seed varies: motion amplitudes within +-10 %, tremor frequency and
+/// phase, per joint.
+struct SeedVariation {
   std::array<std::array<double, 3>, 16> amp{};
   std::array<double, 16> tremor_hz{};
   std::array<double, 16> tremor_phase{};
+};
+
+/// The seed's first draws, before any sample's noise.
+SeedVariation variationOf(Noise& noise) {
+  SeedVariation v;
   for (std::size_t j = 0; j < kShapes.size(); ++j) {
     for (std::size_t h = 0; h < 3; ++h) {
-      amp[j][h] = kShapes[j].amp_deg[h] * (0.9 + 0.2 * noise.uniform());
+      v.amp[j][h] = kShapes[j].amp_deg[h] * (0.9 + 0.2 * noise.uniform());
     }
-    tremor_hz[j] = 8.0 + 3.0 * noise.uniform();
-    tremor_phase[j] = kTwoPi * noise.uniform();
+    v.tremor_hz[j] = 8.0 + 3.0 * noise.uniform();
+    v.tremor_phase[j] = kTwoPi * noise.uniform();
   }
+  return v;
+}
 
-  SyntheticSwap out;
-  Recording& rec = out.recording;
+/// The smooth swap, tremor and noise of every sample: `motion_samples` of
+/// the swap, then the idle rest up to `n`.
+void writeMotion(Recording& rec, Eigen::Index n, Eigen::Index motion_samples,
+                 const SeedVariation& var, Noise& noise) {
+  const auto joints = static_cast<Eigen::Index>(kGifuActuators.size());
   rec.t_s.resize(static_cast<std::size_t>(n));
   rec.values.resize(n, joints);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -111,17 +115,22 @@ SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
       const double lag = 0.6 * static_cast<double>(finger);
       double v = shape.base_deg;
       for (std::size_t h = 0; h < 3; ++h) {
-        v += envelope * amp[static_cast<std::size_t>(j)][h] *
+        v += envelope * var.amp[static_cast<std::size_t>(j)][h] *
              std::sin(static_cast<double>(h + 1) * (phase - lag));
       }
       if (moving) {
-        v += kTremorDeg * std::sin(kTwoPi * tremor_hz[static_cast<std::size_t>(j)] * t +
-                                   tremor_phase[static_cast<std::size_t>(j)]);
+        v += kTremorDeg * std::sin(kTwoPi * var.tremor_hz[static_cast<std::size_t>(j)] * t +
+                                   var.tremor_phase[static_cast<std::size_t>(j)]);
       }
       v += noise.bounded(kNoiseDeg);
       rec.values(i, j) = v;
     }
   }
+}
+
+/// The kicks added onto the motion, each recorded in `out.planted_kicks`.
+void plantKicks(SyntheticSwap& out, Eigen::Index motion_samples) {
+  Recording& rec = out.recording;
   for (const auto& [joint, t] : kKicks) {
     const auto i0 = static_cast<Eigen::Index>(std::llround(t * kSynthRateHz));
     const auto& shape = kShapes[static_cast<std::size_t>(joint)];
@@ -133,13 +142,15 @@ SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
     }
     out.planted_kicks.push_back({joint, i0});
   }
-  out.idle_start_sample = motion_samples;
+}
 
-  // Self-check of the construction: exactly the planted kicks exceed the
-  // study's threshold, the idle part is quiet, and every angle is in range.
+/// Self-check of the construction: exactly the planted kicks exceed the
+/// study's threshold, the idle part is quiet, and every angle is in range.
+/// Throws std::logic_error otherwise (a bug here, not bad input).
+void checkConstruction(const Recording& rec, Eigen::Index motion_samples) {
   std::size_t big = 0;
-  for (Eigen::Index i = 1; i < n; ++i) {
-    for (Eigen::Index j = 0; j < joints; ++j) {
+  for (Eigen::Index i = 1; i < rec.values.rows(); ++i) {
+    for (Eigen::Index j = 0; j < rec.values.cols(); ++j) {
       const double change = std::abs(rec.values(i, j) - rec.values(i - 1, j));
       big += change > 4.5 ? 1U : 0U;
       if (i > motion_samples && change >= 0.1) {
@@ -154,11 +165,11 @@ SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
   if (big != kKicks.size()) {
     throw std::logic_error("synthesizeBallSwap: " + std::to_string(big) + " kicks, expected 3");
   }
+}
 
-  for (const auto name : kGifuActuators) {
-    rec.columns.push_back(columnName(name, AngleUnit::kDeg));
-  }
-  rec.comments = {
+/// The recording's comments: that it is synthetic, and how it was made.
+std::vector<std::string> descriptionOf(std::uint64_t seed) {
+  return {
       "SYNTHETIC ball-swap-like recording, not a real operator: skillsynth synth-demo --seed " +
           std::to_string(seed),
       "16 Gifu Hand III actuators in deg at " + fixed(kSynthRateHz, 0) + " Hz: one swap of " +
@@ -177,6 +188,25 @@ SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
           std::string(kGifuActuators[static_cast<std::size_t>(kKicks[2].first)]) + " at " +
           fixed(kKicks[2].second, 1) + " s",
   };
+}
+
+}  // namespace
+
+SyntheticSwap synthesizeBallSwap(std::uint64_t seed) {
+  Noise noise(seed);
+  const auto motion_samples = static_cast<Eigen::Index>(std::llround(kSynthSwapS * kSynthRateHz));
+  const auto idle_samples = static_cast<Eigen::Index>(std::llround(kSynthIdleS * kSynthRateHz));
+  const Eigen::Index n = motion_samples + idle_samples + 1;
+  const SeedVariation variation = variationOf(noise);
+  SyntheticSwap out;
+  writeMotion(out.recording, n, motion_samples, variation, noise);
+  plantKicks(out, motion_samples);
+  out.idle_start_sample = motion_samples;
+  checkConstruction(out.recording, motion_samples);
+  for (const auto name : kGifuActuators) {
+    out.recording.columns.push_back(columnName(name, AngleUnit::kDeg));
+  }
+  out.recording.comments = descriptionOf(seed);
   return out;
 }
 

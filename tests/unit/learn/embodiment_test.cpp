@@ -145,7 +145,7 @@ TEST(Mocap, ReadsTheQualisysFileByMarkerName) {
   EXPECT_EQ(rec.markers.size(), 13U);
   EXPECT_DOUBLE_EQ(rec.frequency_hz, 60.0);
   EXPECT_EQ(rec.frames.front(), 690);
-  const int top = rec.marker("Hand top");
+  const Eigen::Index top = rec.marker("Hand top");
   EXPECT_EQ(top, 2);
   EXPECT_NEAR(rec.xyz_m(0, 3 * top), 0.373477, 1e-12);  // first row, mm -> m
   EXPECT_THROW((void)rec.marker("Nose"), InputError);

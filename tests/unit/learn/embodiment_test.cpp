@@ -199,9 +199,9 @@ INSTANTIATE_TEST_SUITE_P(Robots, EmbodyRealSegment,
 /// DH table solved as a general chain, as a new arm (DFKI COMPI, say) would be
 /// added.
 std::string writeChainYaml(const std::string& tag, const std::string& embodiment) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("chain_" + tag + "_" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
+  std::string path = (std::filesystem::temp_directory_path() /
+                      ("chain_" + tag + "_" + std::to_string(::getpid()) + ".yaml"))
+                         .string();
   std::ofstream(path)
       << "name: yaml_arm\nkinematics:\n  model: chain\n"
          "  base: {xyz_m: [0, 0, 0], rpy_rad: [0, 0, 0]}\n"

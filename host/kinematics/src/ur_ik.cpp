@@ -1,9 +1,9 @@
+#include "skillsynth/host/kinematics/ur_ik.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
-
-#include "skillsynth/host/kinematics/ur_ik.hpp"
 
 namespace skillsynth::host::kinematics {
 namespace {

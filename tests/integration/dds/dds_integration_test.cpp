@@ -420,18 +420,20 @@ TEST_F(DdsFixture, MonitorRecordsTheStateStreamToCsvAndSummarisesIt) {
 
 // Domain 116 is kept free of controllers for this test.
 TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
+  domain_id_ = 116;  // named once, for lint.dds_domains
+  const std::string domain = std::to_string(domain_id_);
   source_dir_ = envOr("SKILLSYNTH_SOURCE_DIR", ".");
   binary_dir_ = binaryDir();
   const std::string uri =
       "file://" + std::filesystem::absolute(source_dir_ + "/config/dds/loopback.xml").string();
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-  ChildProcess status({hostCli(), "status", "--domain", "116", "--timeout", "0.5"},
+  ChildProcess status({hostCli(), "status", "--domain", domain, "--timeout", "0.5"},
                       logPath("status"));
   const auto rc = status.wait(std::chrono::seconds(20));
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 1);
   // monitor too: its summary says it saw nothing, and so does its exit code.
-  ChildProcess monitor({hostCli(), "monitor", "--domain", "116", "--duration", "0.2", "--json"},
+  ChildProcess monitor({hostCli(), "monitor", "--domain", domain, "--duration", "0.2", "--json"},
                        logPath("monitor"));
   const auto monitor_rc = monitor.wait(std::chrono::seconds(20));
   ASSERT_TRUE(monitor_rc.has_value());
@@ -440,12 +442,13 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(log.find("\"status\":null"), std::string::npos) << log;
   EXPECT_NE(log.find("\"state_samples\":0"), std::string::npos) << log;
-  EXPECT_NE(log.find("skillsynth monitor: nothing received on domain 116\n"), std::string::npos)
+  EXPECT_NE(log.find("skillsynth monitor: nothing received on domain " + domain + "\n"),
+            std::string::npos)
       << log;
   // record gives up after --wait, and writes nothing.
   const std::string tape = logPath("record") + ".csv";
   ChildProcess record(
-      {hostCli(), "record", tape, "--duration", "1", "--wait", "0.25", "--domain", "116"},
+      {hostCli(), "record", tape, "--duration", "1", "--wait", "0.25", "--domain", domain},
       logPath("record"));
   const auto record_rc = record.wait(std::chrono::seconds(20));
   ASSERT_TRUE(record_rc.has_value());
@@ -453,7 +456,7 @@ TEST_F(DdsFixture, StatusExitsNonZeroWhenNoControllerAnswers) {
   std::ifstream record_log(logPath("record"));
   EXPECT_EQ(
       std::string((std::istreambuf_iterator<char>(record_log)), std::istreambuf_iterator<char>()),
-      "skillsynth record: no controller answered on domain 116 within 0.25 s\n");
+      "skillsynth record: no controller answered on domain " + domain + " within 0.25 s\n");
   EXPECT_FALSE(std::filesystem::exists(tape));
 }
 

@@ -42,6 +42,80 @@ bool isMissingField(const std::string& text) {
   return text.empty() || text == "null";
 }
 
+/// One line of the file's header part: FREQUENCY and MARKER_NAMES are kept
+/// in `rec`, other lines QTM writes are passed over. True at the `Frame Time
+/// X Y Z ...` column header, which ends the header part.
+bool readHeaderLine(const std::vector<std::string>& fields, MocapRecording& rec,
+                    const std::string& path, std::size_t number) {
+  if (fields.front() == "FREQUENCY" && fields.size() > 1) {
+    rec.frequency_hz = parseNumber(fields[1], path, number);
+  } else if (fields.front() == "MARKER_NAMES") {
+    rec.markers.assign(fields.begin() + 1, fields.end());
+  } else if (fields.front() == "Frame") {
+    if (rec.markers.empty()) {
+      throw InputError(locate(path, number, "column header before MARKER_NAMES"));
+    }
+    if (fields.size() != 2 + 3 * rec.markers.size()) {
+      throw InputError(locate(path, number, "expected Frame, Time and X Y Z per marker"));
+    }
+    return true;
+  }
+  return false;
+}
+
+/// One sample: Frame, Time, then X, Y, Z (mm) per marker, NaN for a marker
+/// lost (all three fields missing, or an older export's exact 0, 0, 0).
+std::vector<double> parseSample(const std::vector<std::string>& fields,
+                                const std::vector<std::string>& markers, const std::string& path,
+                                std::size_t number) {
+  if (fields.size() != 2 + 3 * markers.size()) {
+    throw InputError(locate(path, number,
+                            "expected " + std::to_string(2 + 3 * markers.size()) + " fields, got " +
+                                std::to_string(fields.size())));
+  }
+  std::vector<double> row(fields.size());
+  for (std::size_t i = 0; i < 2; ++i) {
+    row[i] = parseNumber(fields[i], path, number);
+  }
+  for (std::size_t m = 0; m < markers.size(); ++m) {
+    const std::size_t c = 2 + 3 * m;
+    const int absent = static_cast<int>(isMissingField(fields[c])) +
+                       static_cast<int>(isMissingField(fields[c + 1])) +
+                       static_cast<int>(isMissingField(fields[c + 2]));
+    if (absent != 0 && absent != 3) {
+      throw InputError(
+          locate(path, number, "marker '" + markers[m] + "' has only some of X, Y, Z"));
+    }
+    for (std::size_t k = c; k < c + 3; ++k) {
+      row[k] = absent == 3 ? kMissing : parseNumber(fields[k], path, number);
+    }
+    // Older QTM exports write an unseen marker as exactly 0, 0, 0.
+    if (row[c] == 0.0 && row[c + 1] == 0.0 && row[c + 2] == 0.0) {
+      row[c] = row[c + 1] = row[c + 2] = kMissing;
+    }
+  }
+  return row;
+}
+
+/// The samples into `rec`: frames, times, positions in m and which markers
+/// each sample lost.
+void storeSamples(const std::vector<std::vector<double>>& rows, MocapRecording& rec) {
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  rec.xyz_m.resize(n, static_cast<Eigen::Index>(3 * rec.markers.size()));
+  rec.missing.resize(n, static_cast<Eigen::Index>(rec.markers.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& row = rows[static_cast<std::size_t>(i)];
+    rec.frames.push_back(static_cast<int>(row[0]));
+    rec.t_s.push_back(row[1]);
+    for (Eigen::Index c = 0; c < rec.xyz_m.cols(); ++c) {
+      rec.xyz_m(i, c) = row[static_cast<std::size_t>(c) + 2] / 1000.0;  // mm -> m
+    }
+    for (Eigen::Index m = 0; m < rec.missing.cols(); ++m) {
+      rec.missing(i, m) = std::isnan(rec.xyz_m(i, 3 * m));
+    }
+  }
+}
+
 }  // namespace
 
 int MocapRecording::marker(const std::string& name) const {
@@ -85,47 +159,10 @@ MocapRecording readMocapTsv(const std::string& path) {
     }
     const auto fields = splitTabs(line);
     if (!header_seen) {
-      if (fields.front() == "FREQUENCY" && fields.size() > 1) {
-        rec.frequency_hz = parseNumber(fields[1], path, number);
-      } else if (fields.front() == "MARKER_NAMES") {
-        rec.markers.assign(fields.begin() + 1, fields.end());
-      } else if (fields.front() == "Frame") {
-        if (rec.markers.empty()) {
-          throw InputError(locate(path, number, "column header before MARKER_NAMES"));
-        }
-        if (fields.size() != 2 + 3 * rec.markers.size()) {
-          throw InputError(locate(path, number, "expected Frame, Time and X Y Z per marker"));
-        }
-        header_seen = true;
-      }
+      header_seen = readHeaderLine(fields, rec, path, number);
       continue;
     }
-    if (fields.size() != 2 + 3 * rec.markers.size()) {
-      throw InputError(locate(path, number,
-                              "expected " + std::to_string(2 + 3 * rec.markers.size()) +
-                                  " fields, got " + std::to_string(fields.size())));
-    }
-    std::vector<double> row(fields.size());
-    for (std::size_t i = 0; i < 2; ++i) {
-      row[i] = parseNumber(fields[i], path, number);
-    }
-    for (std::size_t m = 0; m < rec.markers.size(); ++m) {
-      const std::size_t c = 2 + 3 * m;
-      const int absent = static_cast<int>(isMissingField(fields[c])) +
-                         static_cast<int>(isMissingField(fields[c + 1])) +
-                         static_cast<int>(isMissingField(fields[c + 2]));
-      if (absent != 0 && absent != 3) {
-        throw InputError(
-            locate(path, number, "marker '" + rec.markers[m] + "' has only some of X, Y, Z"));
-      }
-      for (std::size_t k = c; k < c + 3; ++k) {
-        row[k] = absent == 3 ? kMissing : parseNumber(fields[k], path, number);
-      }
-      // Older QTM exports write an unseen marker as exactly 0, 0, 0.
-      if (row[c] == 0.0 && row[c + 1] == 0.0 && row[c + 2] == 0.0) {
-        row[c] = row[c + 1] = row[c + 2] = kMissing;
-      }
-    }
+    std::vector<double> row = parseSample(fields, rec.markers, path, number);
     if (!rows.empty() && row[0] <= rows.back()[0]) {
       throw InputError(locate(path, number,
                               "Frame " + fields[0] + " does not follow frame " +
@@ -140,20 +177,7 @@ MocapRecording readMocapTsv(const std::string& path) {
   if (rows.empty()) {
     throw InputError(locate(path, 0, "no samples"));
   }
-  const auto n = static_cast<Eigen::Index>(rows.size());
-  rec.xyz_m.resize(n, static_cast<Eigen::Index>(3 * rec.markers.size()));
-  rec.missing.resize(n, static_cast<Eigen::Index>(rec.markers.size()));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& row = rows[static_cast<std::size_t>(i)];
-    rec.frames.push_back(static_cast<int>(row[0]));
-    rec.t_s.push_back(row[1]);
-    for (Eigen::Index c = 0; c < rec.xyz_m.cols(); ++c) {
-      rec.xyz_m(i, c) = row[static_cast<std::size_t>(c) + 2] / 1000.0;  // mm -> m
-    }
-    for (Eigen::Index m = 0; m < rec.missing.cols(); ++m) {
-      rec.missing(i, m) = std::isnan(rec.xyz_m(i, 3 * m));
-    }
-  }
+  storeSamples(rows, rec);
   return rec;
 }
 

@@ -35,7 +35,7 @@ class TsvFile : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& text) const {
-    const std::string p = (dir_ / "run.tsv").string();
+    std::string p = (dir_ / "run.tsv").string();
     std::ofstream(p) << text;
     return p;
   }
@@ -138,6 +138,31 @@ TEST_F(TsvFile, BadFilesAreRefusedNamingTheLine) {
             std::string::npos);
   EXPECT_NE(expectInputError((dir_ / "absent.tsv").string()).find("cannot open"),
             std::string::npos);
+  EXPECT_NE(expectInputError(write(header() + "1\t0.0\t1\t2\t3\t1\t2\t3\t4\n"))
+                .find("run.tsv:6: expected 8 fields, got 9"),
+            std::string::npos);
+  EXPECT_NE(expectInputError(write("MARKER_NAMES\tA\tB\nFrame\tTime\tA X\tA Y\tA Z\n"))
+                .find("run.tsv:2: expected Frame, Time and X Y Z per marker"),
+            std::string::npos);
+  EXPECT_NE(expectInputError(write("FREQUENCY\t60\nMARKER_NAMES\tA\n1\t0.0\t1\t2\t3\n"))
+                .find("run.tsv: no 'Frame Time ...' header row"),
+            std::string::npos);
+  EXPECT_NE(expectInputError(write(header())).find("run.tsv: no samples"), std::string::npos);
+  EXPECT_NE(
+      expectInputError(write("FREQUENCY\tsixty\n")).find("run.tsv:1: 'sixty' is not a number"),
+      std::string::npos);
+}
+
+TEST_F(TsvFile, AnOlderExportsZeroPositionIsALostMarker) {
+  const auto rec = readMocapTsv(write(header() + "1\t0.000\t0\t0\t0\t1\t2\t3\n"
+                                                 "2\t0.017\t10\t0\t30\tnull\tnull\tnull\n"));
+  EXPECT_TRUE(rec.missing(0, 0));
+  EXPECT_TRUE(std::isnan(rec.xyz_m(0, 1)));
+  EXPECT_FALSE(rec.missing(1, 0));  // one coordinate 0 is a position
+  EXPECT_NEAR(rec.xyz_m(1, 2), 0.030, 1e-12);
+  EXPECT_TRUE(rec.missing(1, 1));
+  EXPECT_FALSE(rec.missing(0, 1));
+  EXPECT_EQ(rec.lines, (std::vector<std::size_t>{6, 7}));
 }
 
 TEST(Demonstration, EveryThirdFrameAndItsSpeed) {

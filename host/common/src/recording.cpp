@@ -144,6 +144,80 @@ void setValuesFromRad(Recording& rec, const Eigen::MatrixXd& values_rad) {
   }
 }
 
+namespace {
+
+/// A `#` line's text, without the `#` and one space after it.
+std::string_view commentOf(std::string_view text) {
+  std::string_view comment = text.substr(1);
+  if (!comment.empty() && comment.front() == ' ') {
+    comment.remove_prefix(1);
+  }
+  return comment;
+}
+
+/// The header's joint columns: `t` first, then at least one name ending in
+/// _deg or _rad, printable, each joint once (a column twice, or the same
+/// joint in two units, is ambiguous).
+std::vector<std::string> headerColumns(const std::vector<std::string_view>& fields,
+                                       const std::string& name, std::size_t line_no) {
+  if (fields.front() != "t") {
+    throw InputError(locate(name, line_no,
+                            "header: the first column must be 't' (time in seconds), not '" +
+                                std::string(fields.front()) + "'"));
+  }
+  if (fields.size() < 2) {
+    throw InputError(locate(name, line_no, "header: no joint column after 't'"));
+  }
+  std::vector<std::string> columns;
+  for (std::size_t k = 1; k < fields.size(); ++k) {
+    if (!hasAngleSuffix(fields[k])) {
+      throw InputError(locate(name, line_no,
+                              "header: column " + std::to_string(k + 1) + " '" +
+                                  std::string(fields[k]) +
+                                  "' must be a joint name ending in _deg or _rad"));
+    }
+    if (hasControlCharacter(fields[k])) {
+      throw InputError(locate(
+          name, line_no,
+          "header: column " + std::to_string(k + 1) + " has a control character in its name"));
+    }
+    columns.emplace_back(fields[k]);
+  }
+  std::set<std::string> joints;
+  for (const auto& c : columns) {
+    if (!joints.insert(jointName(c)).second) {
+      throw InputError(locate(name, line_no, "header: joint '" + jointName(c) + "' appears twice"));
+    }
+  }
+  return columns;
+}
+
+/// One sample row appended: its time (after the previous sample's) and line
+/// to `rec`, its values (row-major) to `flat`.
+void appendSample(const std::vector<std::string_view>& fields, const std::string& name,
+                  std::size_t line_no, Recording& rec, std::vector<double>& flat) {
+  if (fields.size() != rec.columns.size() + 1) {
+    throw InputError(locate(name, line_no,
+                            "expected " + std::to_string(rec.columns.size() + 1) +
+                                " columns (t and " + std::to_string(rec.columns.size()) +
+                                " joints), found " + std::to_string(fields.size())));
+  }
+  const double t = parseNumber(fields[0], name, line_no, "t");
+  if (!rec.t_s.empty() && !(t > rec.t_s.back())) {
+    std::ostringstream msg;
+    msg.precision(17);
+    msg << "time " << t << " s is not after the previous sample's " << rec.t_s.back() << " s";
+    throw InputError(locate(name, line_no, msg.str()));
+  }
+  rec.t_s.push_back(t);
+  rec.sample_lines.push_back(line_no);
+  for (std::size_t k = 1; k < fields.size(); ++k) {
+    flat.push_back(parseNumber(fields[k], name, line_no, rec.columns[k - 1]));
+  }
+}
+
+}  // namespace
+
 Recording parseRecording(std::istream& in, const std::string& name) {
   Recording rec;
   std::vector<double> flat;
@@ -157,66 +231,16 @@ Recording parseRecording(std::istream& in, const std::string& name) {
       continue;
     }
     if (text.front() == '#') {
-      std::string_view comment = text.substr(1);
-      if (!comment.empty() && comment.front() == ' ') {
-        comment.remove_prefix(1);
-      }
-      rec.comments.emplace_back(comment);
+      rec.comments.emplace_back(commentOf(text));
       continue;
     }
     const auto fields = splitFields(text);
     if (!have_header) {
-      if (fields.front() != "t") {
-        throw InputError(locate(name, line_no,
-                                "header: the first column must be 't' (time in seconds), not '" +
-                                    std::string(fields.front()) + "'"));
-      }
-      if (fields.size() < 2) {
-        throw InputError(locate(name, line_no, "header: no joint column after 't'"));
-      }
-      for (std::size_t k = 1; k < fields.size(); ++k) {
-        if (!hasAngleSuffix(fields[k])) {
-          throw InputError(locate(name, line_no,
-                                  "header: column " + std::to_string(k + 1) + " '" +
-                                      std::string(fields[k]) +
-                                      "' must be a joint name ending in _deg or _rad"));
-        }
-        if (hasControlCharacter(fields[k])) {
-          throw InputError(locate(
-              name, line_no,
-              "header: column " + std::to_string(k + 1) + " has a control character in its name"));
-        }
-        rec.columns.emplace_back(fields[k]);
-      }
-      // A column twice, or the same joint in two units, is ambiguous.
-      std::set<std::string> joints;
-      for (const auto& c : rec.columns) {
-        if (!joints.insert(jointName(c)).second) {
-          throw InputError(
-              locate(name, line_no, "header: joint '" + jointName(c) + "' appears twice"));
-        }
-      }
+      rec.columns = headerColumns(fields, name, line_no);
       have_header = true;
       continue;
     }
-    if (fields.size() != rec.columns.size() + 1) {
-      throw InputError(locate(name, line_no,
-                              "expected " + std::to_string(rec.columns.size() + 1) +
-                                  " columns (t and " + std::to_string(rec.columns.size()) +
-                                  " joints), found " + std::to_string(fields.size())));
-    }
-    const double t = parseNumber(fields[0], name, line_no, "t");
-    if (!rec.t_s.empty() && !(t > rec.t_s.back())) {
-      std::ostringstream msg;
-      msg.precision(17);
-      msg << "time " << t << " s is not after the previous sample's " << rec.t_s.back() << " s";
-      throw InputError(locate(name, line_no, msg.str()));
-    }
-    rec.t_s.push_back(t);
-    rec.sample_lines.push_back(line_no);
-    for (std::size_t k = 1; k < fields.size(); ++k) {
-      flat.push_back(parseNumber(fields[k], name, line_no, rec.columns[k - 1]));
-    }
+    appendSample(fields, name, line_no, rec, flat);
   }
   if (in.bad()) {
     throw InputError(locate(name, 0, "read error"));

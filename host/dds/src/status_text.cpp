@@ -86,8 +86,11 @@ std::vector<std::string> jointNamesOf(const Status& status) {
   return names;
 }
 
-std::string statusToText(const Status& s) {
-  std::ostringstream o;
+namespace {
+
+/// The state, the loop's and the stream's counters, timings and owner, and
+/// whether DDS Security guards the domain: the lines every status has.
+void appendCounters(std::ostringstream& o, const Status& s) {
   o << "robot " << robotIdOf(s.robot_id) << ": " << text(s.safety_state_text);
   if (s.fault_code != 0) {
     o << "  fault " << text(s.fault_text) << " (joint " << s.fault_joint << ")";
@@ -125,6 +128,11 @@ std::string statusToText(const Status& s) {
   o << "  dds security "
     << (s.secure ? "on (authenticated, access-controlled)" : "off (any host on the domain)")
     << "\n";
+}
+
+/// A line per recent command result, and per writer the controller counted
+/// anything of (an empty, silent table row is left out).
+void appendCommandsAndWriters(std::ostringstream& o, const Status& s) {
   for (const auto& r : s.command_results) {
     if (r.sequence_number == 0) {
       continue;
@@ -152,6 +160,11 @@ std::string statusToText(const Status& s) {
   if (s.untracked_writer_rejections != 0) {
     o << "  rejections of writers past the table " << s.untracked_writer_rejections << "\n";
   }
+}
+
+/// How many joints are referenced, which are not (they need `home` before
+/// enable), and each homing joint's phase and offset.
+void appendReferencing(std::ostringstream& o, const Status& s) {
   const std::vector<std::string> names = jointNamesOf(s);
   std::size_t referenced = 0;
   std::string unreferenced;
@@ -167,6 +180,7 @@ std::string statusToText(const Status& s) {
     o << " (not: " << unreferenced << "; `skillsynth home` before enable)";
   }
   o << "\n";
+  char buf[200];
   for (std::uint32_t i = 0; i < names.size(); ++i) {
     if (s.homing_phase[i] != 0) {
       std::snprintf(buf, sizeof buf, "  homing %-14s %-9s offset %+.5f rad\n", names[i].c_str(),
@@ -174,6 +188,15 @@ std::string statusToText(const Status& s) {
       o << buf;
     }
   }
+}
+
+}  // namespace
+
+std::string statusToText(const Status& s) {
+  std::ostringstream o;
+  appendCounters(o, s);
+  appendCommandsAndWriters(o, s);
+  appendReferencing(o, s);
   return o.str();
 }
 

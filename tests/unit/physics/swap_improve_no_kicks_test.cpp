@@ -187,6 +187,40 @@ TEST(SwapImproveNoKicks, TheShippedSubSecondTapeSwapsOncePerLoopWithoutKicks) {
   EXPECT_NEAR(c.mean_period_s, 28.0 / 30.0, 0.03);  // measured 0.9345 s
 }
 
+// The weighted searches' tape (config/tapes/swap_placed_sub1s_w.csv,
+// session 13, target C's 26/30 held out): prepared as its line says, without
+// kicks, one swap per 0.967 s loop on the nominal condition from the placed
+// start, no drop.
+TEST(SwapImproveNoKicks, TheWeightedSearchesTapeSwapsOncePerLoopWithoutKicks) {
+  const physics::BenchModel model = physics::loadBenchModel(kRobot);
+  const std::string path = kTapes + "swap_placed_sub1s_w.csv";
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto p = physics::improvedPreparation(rec, path);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_FALSE(p->kicks);
+  EXPECT_NEAR(p->speedup, 7.9806, 1e-4);
+  EXPECT_NEAR(p->sigma2_s2, 0.15054, 1e-5);
+  EXPECT_NEAR(p->kernels_per_s, 8.1743, 1e-4);
+  EXPECT_NEAR(p->loop_blend_s, 0.0758, 1e-4);
+  const physics::ActuatorTape tape =
+      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  // 7.5 s / 7.981 = 0.940 s; the loop played is 29 samples of 30 Hz (as
+  // the judgement's mean period, 0.967 s).
+  EXPECT_NEAR(tape.periodS(), 29.0 / 30.0, 1e-9);
+  physics::RunOptions run;
+  run.seconds = 12.0;
+  run.start = physics::StartProtocol::kPlaced;
+  const physics::RunResult r = physics::runBench(
+      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
+  EXPECT_TRUE(r.placement.resting);
+  EXPECT_FALSE(c.dropped);
+  EXPECT_EQ(r.fault, "none");
+  EXPECT_GE(c.swaps, 11);  // 12.4 loops in 12 s, the first counted at 1.20 s (measured: 12)
+  EXPECT_LE(c.swaps, 13);
+  EXPECT_NEAR(c.mean_period_s, 29.0 / 30.0, 0.03);  // measured 0.9673 s
+}
+
 // The shipped tape's large metal pair (training suite, seed 2, session 13's
 // first look): after one swap the supervisor faults on a velocity limit, no
 // drop; the run names the actuator the fault is about, and a clean run none.

@@ -17,6 +17,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "dds_fixture.hpp"
 #include "process_log.hpp"
@@ -41,18 +42,26 @@ class CaptureFixture : public DdsFixture {
     ASSERT_TRUE(std::filesystem::exists(cli_binary_)) << cli_binary_ << " not built";
   }
   /// The mock with the description's 0.2 s setpoint watchdog widened to
-  /// 1 s: these tests are about the session, and on this shared machine at
-  /// load 8 one stall of a non-RT thread longer than 0.2 s put the
-  /// controller in HOLD (the session then fails, as it should).
+  /// 1 s, and its overrun and stall faults to what a loaded machine's
+  /// sanitizer build does: these tests are about the session, and on this
+  /// shared machine at load 8 one stall of a non-RT thread longer than 0.2 s
+  /// put the controller in HOLD, and under TSan beside other builds five
+  /// overruns in a row made it FAULT (the session then fails, as it should).
+  /// The controller's own deadlines are tested in tests/bench/rt_loop.
   void startLenientController(std::uint32_t domain) {
     const std::string source = envOr("SKILLSYNTH_SOURCE_DIR", ".") + "/config/gifu_hand.yaml";
     const std::string copy = binaryDir() + "/tests/integration/dds/calibrate_capture_robot_" +
                              std::to_string(domain) + ".yaml";
     std::string text = slurp(source);
-    const std::string key = "  setpoint_timeout_s: 0.2";
-    const auto at = text.find(key);
-    ASSERT_NE(at, std::string::npos) << source << " has no '" << key << "'";
-    text.replace(at, key.size(), "  setpoint_timeout_s: 1.0");
+    const std::pair<std::string, std::string> widened[] = {
+        {"  setpoint_timeout_s: 0.2", "  setpoint_timeout_s: 1.0"},
+        {"  overrun_fault_limit: 5", "  overrun_fault_limit: 1000"},
+        {"  stall_fault_s: 0.1", "  stall_fault_s: 1.0"}};
+    for (const auto& [key, value] : widened) {
+      const auto at = text.find(key);
+      ASSERT_NE(at, std::string::npos) << source << " has no '" << key << "'";
+      text.replace(at, key.size(), value);
+    }
     std::ofstream(copy) << text;
     startController(domain, {}, copy);
   }

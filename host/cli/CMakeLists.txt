@@ -14,6 +14,15 @@ target_include_directories(skillsynth_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(skillsynth_cli_parts PUBLIC skillsynth_host_learn skillsynth_host_common
                       skillsynth_hal nlohmann_json::nlohmann_json)
 skillsynth_target(skillsynth_cli_parts)
+# The physics commands' parts the unit tests call (swap-bench's plan and
+# report), apart from skillsynth_cli_parts because they need the physics bench.
+if(TARGET skillsynth_host_physics)
+  add_library(skillsynth_cli_physics_parts STATIC swap_bench_plan.cpp swap_bench_report.cpp)
+  target_include_directories(skillsynth_cli_physics_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(skillsynth_cli_physics_parts PUBLIC skillsynth_host_physics
+                        skillsynth_host_traj skillsynth_host_common nlohmann_json::nlohmann_json)
+  skillsynth_target(skillsynth_cli_physics_parts)
+endif()
 add_executable(skillsynth main.cpp command_registry.cpp marker_options.cpp domain_options.cpp calibrate_capture.cpp calibrate_robot_stream.cpp play_session.cpp ${SKILLSYNTH_COMMAND_SOURCES})
 target_include_directories(skillsynth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skillsynth PRIVATE skillsynth_cli_parts CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -25,5 +34,8 @@ foreach(lib skillsynth_host_common skillsynth_host_calib skillsynth_host_kinemat
     target_link_libraries(skillsynth PRIVATE ${lib})
   endif()
 endforeach()
+if(TARGET skillsynth_cli_physics_parts)
+  target_link_libraries(skillsynth PRIVATE skillsynth_cli_physics_parts)
+endif()
 skillsynth_target(skillsynth)
 install(TARGETS skillsynth RUNTIME DESTINATION bin COMPONENT host)

@@ -14,167 +14,71 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/hal/config_error.hpp"
-#include "skillsynth/host/input_error.hpp"
+#include "input_refusal.hpp"
 #include "skillsynth/host/physics/keyframe_tape.hpp"
 #include "skillsynth/host/physics/playback_lead_in.hpp"
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "swap_improve_plan.hpp"
+#include "swap_improve_report.hpp"
 
 namespace skillsynth::cli {
 namespace {
 
 namespace physics = host::physics;
 
-struct SwapImproveCliOptions {
-  std::string tape;
-  std::string output;
-  std::string robot = "config/gifu_hand.yaml";
-  std::uint64_t seed = 1;
-  long budget = 160;
-  double start_alpha = 1.0;
-  double max_alpha = 12.0;
-  double period_s = 7.5;
-  int suite = 14;
-  int per_eval = 3;
-  int validate_every = 3;
-  double seconds = 15.0;
-  double validate_seconds = 30.0;
-  int validate_seeds = 1;
-  int holdout_seeds = 2;
-  double holdout_seconds = 60.0;
-  double sigma0 = 0.15;
-  int population = 0;
-  std::string start_protocol = physics::toString(physics::RunOptions{}.start);
-  double loop_blend_s = 0.3;
-  double sigma2_s2 = 0.1;
-  double kernels_per_s = 8.0;
-  bool free_keyframes = false;
-  std::vector<double> stages;
-  long stage_budget = 0;
-  int stage_slack = 1;
-  int stage_retries = 1;
-  std::string keyframes_out;
-  bool validate_best_draw = false;
-  bool no_kicks = false;
-  std::vector<std::string> weights;  // NAME=W
-  physics::PlaybackLeadIn lead_in;
-  bool json = false;
-};
-
-nlohmann::json validationJson(const physics::SuiteValidation& v) {
-  return {{"runs", v.runs},
-          {"clean_runs", v.clean_runs},
-          {"reference_swaps", v.reference_swaps},
-          {"required_swaps", physics::requiredSwaps(v.reference_swaps)},
-          {"swaps", v.swaps},
-          {"min_swaps", v.min_swaps},
-          {"swaps_per_minute", v.swaps_per_minute},
-          {"swap_period_s", v.swaps_per_minute > 0 ? 60.0 / v.swaps_per_minute : 0.0},
-          {"mean_swap_period_s", v.mean_period_s}};
+// The search's progress on standard error, a line a generation.
+void printProgress(const physics::SuiteSearchProgress& p) {
+  const physics::ImproveParams m = physics::decodeImprove(p.mean);
+  if (p.generation == 0) {
+    std::fprintf(stderr, "swap-improve: start alpha %.2f", m.alpha);
+  } else {
+    std::fprintf(stderr,
+                 "swap-improve: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
+                 "mean alpha %.2f",
+                 p.generation, p.evaluations, p.budget, p.generation_best_f, p.generation_mean_f,
+                 m.alpha);
+  }
+  if (p.validated) {
+    std::fprintf(stderr, "; validated %d/%d clean, %.1f swaps/min", p.validation.clean_runs,
+                 p.validation.runs, p.validation.swaps_per_minute);
+  }
+  if (p.draw_validated) {
+    std::fprintf(stderr, "; best draw (f %.2f, alpha %.2f) validated %d/%d clean, %.1f swaps/min",
+                 p.draw_f, physics::decodeImprove(p.draw).alpha, p.draw_validation.clean_runs,
+                 p.draw_validation.runs, p.draw_validation.swaps_per_minute);
+  }
+  std::fprintf(stderr, "; best %d/%d clean, %.1f swaps/min; %.0f s wall, %.0f s simulated\n",
+               p.best.clean_runs, p.best.runs, p.best.swaps_per_minute, p.wall_s, p.simulated_s);
 }
 
-// null without one, so a report says whether the runs had a soft start.
-nlohmann::json leadInJson(const physics::PlaybackLeadIn& l) {
-  if (!l.active()) {
-    return nullptr;
-  }
-  return {{"seconds", l.seconds}, {"from_rate", l.from_rate}, {"lag_s", physics::leadInLagS(l)}};
+// The last line: the tape written and its judgement beside the start's.
+void printSummary(const SwapImproveCliOptions& o, const physics::SwapImproveResult& r) {
+  std::fprintf(stderr,
+               "swap-improve: wrote %s: alpha %.2f (tape period %.2f s); held-out suite %d/%d runs "
+               "clean, %.1f swaps/min (%.2f s per swap; the start: %d/%d clean, %.1f swaps/min); "
+               "%ld evaluations, %.0f s search + %.0f s held-out\n",
+               o.output.c_str(), r.best.alpha, o.period_s / r.best.alpha, r.holdout.clean_runs,
+               r.holdout.runs, r.holdout.swaps_per_minute,
+               r.holdout.swaps_per_minute > 0 ? 60.0 / r.holdout.swaps_per_minute : 0.0,
+               r.start.clean_runs, r.start.runs, r.start.swaps_per_minute, r.search.evaluations,
+               r.search.wall_s, r.holdout_wall_s);
 }
 
 int run(const SwapImproveCliOptions& o) {
   physics::BenchModel model;
   Eigen::VectorXd keyframes;
   physics::SwapImproveOptions options;
-  try {
+  const int read = readOrRefuse("swap-improve", [&] {
     model = physics::loadBenchModel(o.robot);
     keyframes = physics::keyframeParams(host::readRecording(o.tape), o.tape);
-    options.search.suite = physics::perturbationSuite(o.suite);
-    options.holdout = physics::perturbationSuite(o.suite, 1);
-    for (const std::string& w : o.weights) {
-      physics::parseConditionWeight(w, options.search.suite, options.search.weights);
-    }
-    options.search.x0 = physics::improveStart(keyframes, o.start_alpha, o.free_keyframes);
-    options.search.x0[physics::ImproveLayout::kLoopBlend] = o.loop_blend_s;
-    options.search.run_base.start = physics::parseStartProtocol(o.start_protocol);
-    physics::checkLeadIn(o.lead_in);
-    options.search.run_base.lead_in = o.lead_in;
-    options.search.x0[physics::ImproveLayout::kSigma2] = o.sigma2_s2;
-    options.search.x0[physics::ImproveLayout::kKernels] = o.kernels_per_s;
-    if (o.free_keyframes) {
-      physics::improveBoundsWithKeyframes(o.max_alpha, model.robot, options.search.lower,
-                                          options.search.upper);
-    } else {
-      physics::improveBounds(o.max_alpha, options.search.lower, options.search.upper);
-    }
-  } catch (const hal::ConfigError& e) {
-    std::cerr << "swap-improve: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const host::InputError& e) {
-    std::cerr << "swap-improve: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "swap-improve: " << e.what() << "\n";
-    return kExitBadInput;
+    options = planSwapImprove(o, keyframes, model.robot);
+  });
+  if (read != kExitOk) {
+    return read;
   }
-  if (o.start_alpha > o.max_alpha) {
-    std::cerr << "swap-improve: --alpha " << o.start_alpha << " is above --max-alpha "
-              << o.max_alpha << "\n";
-    return kExitBadInput;
-  }
-  for (const double a : o.stages) {
-    if (a <= o.start_alpha || a > o.max_alpha) {
-      std::cerr << "swap-improve: --stages: " << a << " is not above --alpha " << o.start_alpha
-                << " and at most --max-alpha " << o.max_alpha << "\n";
-      return kExitBadInput;
-    }
-  }
-  options.stages = o.stages;
-  options.stage_budget = o.stage_budget;
-  options.stage_slack = o.stage_slack;
-  options.stage_retries = o.stage_retries;
-  options.kicks = !o.no_kicks;
-  options.period_s = o.period_s;
-  options.max_alpha = o.max_alpha;
-  options.holdout_seeds = o.holdout_seeds;
-  options.holdout_s = o.holdout_seconds;
-  options.search.seed = o.seed;
-  options.search.budget = o.budget;
-  options.search.sigma0 = o.sigma0;
-  options.search.population = o.population;
-  options.search.per_evaluation = o.per_eval;
-  options.search.validate_every = o.validate_every;
-  options.search.run_s = o.seconds;
-  options.search.validate_s = o.validate_seconds;
-  options.search.validate_seeds = o.validate_seeds;
-  options.search.validate_best_draw = o.validate_best_draw;
   const physics::SwapImproveResult r = physics::improveSkill(
-      model, keyframes, options,
-      [](const physics::SuiteSearchProgress& p) {
-        const physics::ImproveParams m = physics::decodeImprove(p.mean);
-        if (p.generation == 0) {
-          std::fprintf(stderr, "swap-improve: start alpha %.2f", m.alpha);
-        } else {
-          std::fprintf(stderr,
-                       "swap-improve: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
-                       "mean alpha %.2f",
-                       p.generation, p.evaluations, p.budget, p.generation_best_f,
-                       p.generation_mean_f, m.alpha);
-        }
-        if (p.validated) {
-          std::fprintf(stderr, "; validated %d/%d clean, %.1f swaps/min", p.validation.clean_runs,
-                       p.validation.runs, p.validation.swaps_per_minute);
-        }
-        if (p.draw_validated) {
-          std::fprintf(stderr,
-                       "; best draw (f %.2f, alpha %.2f) validated %d/%d clean, %.1f swaps/min",
-                       p.draw_f, physics::decodeImprove(p.draw).alpha, p.draw_validation.clean_runs,
-                       p.draw_validation.runs, p.draw_validation.swaps_per_minute);
-        }
-        std::fprintf(stderr, "; best %d/%d clean, %.1f swaps/min; %.0f s wall, %.0f s simulated\n",
-                     p.best.clean_runs, p.best.runs, p.best.swaps_per_minute, p.wall_s,
-                     p.simulated_s);
-      },
+      model, keyframes, options, printProgress,
       [&](const physics::CurriculumStage& s, const Eigen::VectorXd& best) {
         const physics::ImproveParams b = physics::decodeImprove(best);
         std::fprintf(stderr,
@@ -195,68 +99,11 @@ int run(const SwapImproveCliOptions& o) {
   if (!o.keyframes_out.empty()) {
     host::writeRecording(o.keyframes_out, r.keyframe_tape);
   }
-  const bool clean = r.holdout.runs > 0 && r.holdout.clean_runs == r.holdout.runs;
-  nlohmann::json kicks = nlohmann::json::array();
-  for (int j = 0; j < physics::kKicks; ++j) {
-    kicks.push_back(
-        {{"amplitude_rad", r.best.kick_amplitude_rad[j]}, {"instant", r.best.kick_instant[j]}});
-  }
-  nlohmann::json stages = nlohmann::json::array();
-  for (const physics::CurriculumStage& s : r.stages) {
-    stages.push_back({{"alpha", s.alpha},
-                      {"reached_alpha", s.reached_alpha},
-                      {"tape_period_s", o.period_s / s.alpha},
-                      {"clean_runs", s.clean_runs},
-                      {"runs", s.runs},
-                      {"swaps_per_minute", s.swaps_per_minute},
-                      {"kept", s.kept}});
-  }
   if (o.json) {
-    std::cout << nlohmann::json{{"tape", o.tape},
-                                {"output", o.output},
-                                {"seed", o.seed},
-                                {"budget", o.budget},
-                                {"evaluations", r.search.evaluations},
-                                {"generations", r.search.generations},
-                                {"alpha", r.best.alpha},
-                                {"tape_period_s", o.period_s / r.best.alpha},
-                                {"sigma2_s2", r.best.sigma2_s2},
-                                {"kernels_per_s", r.best.kernels_per_s},
-                                {"loop_blend_s", r.best.loop_blend_s},
-                                {"start_protocol", o.start_protocol},
-                                {"free_keyframes", o.free_keyframes},
-                                {"validate_best_draw", o.validate_best_draw},
-                                {"no_kicks", o.no_kicks},
-                                {"weights", options.search.weights},
-                                {"lead_in", leadInJson(o.lead_in)},
-                                {"kicks", kicks},
-                                {"stages", stages},
-                                {"training_start", validationJson(r.start_training)},
-                                {"training", validationJson(r.search.best)},
-                                {"training_s", o.validate_seconds},
-                                {"training_seeds", o.validate_seeds},
-                                {"holdout_start", validationJson(r.start)},
-                                {"holdout", validationJson(r.holdout)},
-                                {"holdout_s", o.holdout_seconds},
-                                {"holdout_seeds", o.holdout_seeds},
-                                {"holdout_clean", clean},
-                                {"search_wall_s", r.search.wall_s},
-                                {"search_simulated_s", r.search.simulated_s},
-                                {"holdout_wall_s", r.holdout_wall_s},
-                                {"holdout_simulated_s", r.holdout_simulated_s}}
-                     .dump(2)
-              << "\n";
+    std::cout << improveReportJson(o, options.search.weights, r).dump(2) << "\n";
   }
-  std::fprintf(stderr,
-               "swap-improve: wrote %s: alpha %.2f (tape period %.2f s); held-out suite %d/%d runs "
-               "clean, %.1f swaps/min (%.2f s per swap; the start: %d/%d clean, %.1f swaps/min); "
-               "%ld evaluations, %.0f s search + %.0f s held-out\n",
-               o.output.c_str(), r.best.alpha, o.period_s / r.best.alpha, r.holdout.clean_runs,
-               r.holdout.runs, r.holdout.swaps_per_minute,
-               r.holdout.swaps_per_minute > 0 ? 60.0 / r.holdout.swaps_per_minute : 0.0,
-               r.start.clean_runs, r.start.runs, r.start.swaps_per_minute, r.search.evaluations,
-               r.search.wall_s, r.holdout_wall_s);
-  return clean ? kExitOk : kExitFailed;
+  printSummary(o, r);
+  return holdoutClean(r) ? kExitOk : kExitFailed;
 }
 
 const CommandRegistration kRegistration{

@@ -14,12 +14,12 @@ target_include_directories(skillsynth_cli_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(skillsynth_cli_parts PUBLIC skillsynth_host_learn skillsynth_host_common
                       skillsynth_hal nlohmann_json::nlohmann_json)
 skillsynth_target(skillsynth_cli_parts)
-# The physics commands' parts the unit tests call (swap-bench's and
-# swap-improve's plans and reports), apart from
+# The physics commands' parts the unit tests call (swap-bench's,
+# swap-improve's and swap-search's plans and reports), apart from
 # skillsynth_cli_parts because they need the physics bench.
 if(TARGET skillsynth_host_physics)
   add_library(skillsynth_cli_physics_parts STATIC swap_bench_plan.cpp swap_bench_report.cpp
-              swap_improve_plan.cpp swap_improve_report.cpp)
+              swap_improve_plan.cpp swap_improve_report.cpp swap_search_plan.cpp swap_search_report.cpp)
   target_include_directories(skillsynth_cli_physics_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(skillsynth_cli_physics_parts PUBLIC skillsynth_host_physics
                         skillsynth_host_traj skillsynth_host_common nlohmann_json::nlohmann_json)

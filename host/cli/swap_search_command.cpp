@@ -12,162 +12,81 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "skillsynth/hal/config_error.hpp"
-#include "skillsynth/host/input_error.hpp"
-#include "skillsynth/host/physics/keyframe_tape.hpp"
+#include "input_refusal.hpp"
 #include "skillsynth/host/physics/swap_search.hpp"
-#include "skillsynth/host/physics/wave_gait.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "swap_search_plan.hpp"
+#include "swap_search_report.hpp"
 
 namespace skillsynth::cli {
 namespace {
 
 namespace physics = host::physics;
 
-struct SwapSearchCliOptions {
-  std::string output;
-  std::string robot = "config/gifu_hand.yaml";
-  std::uint64_t seed = 1;
-  long budget = 600;
-  double period_s = 7.5;
-  double periods = 2.0;
-  int suite = 14;  // the pool of perturbations; 0: nominal only
-  int per_eval = 4;
-  int validate_every = 4;
-  double validate_periods = 4.0;
-  int validate_seeds = 1;
-  int population = 0;
-  std::string from;
-  std::string family = "keyframes";
-  std::string start = "tray";
-  double sigma0 = 0.15;
-  double speedup = 0.0;
-  std::vector<std::string> weights;  // NAME=W
-  bool checkpoint = false;
-  bool validate_best_draw = false;
-  bool json = false;
-};
+// The search's progress on standard error, a line a generation.
+void printProgress(const physics::SwapSearchProgress& p) {
+  if (p.generation == 0) {
+    std::fprintf(stderr, "swap-search: start");
+  } else {
+    std::string conditions;
+    for (const std::string& c : p.conditions) {
+      conditions += (conditions.empty() ? "" : ",") + c;
+    }
+    std::fprintf(stderr,
+                 "swap-search: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
+                 "sigma %.3g on %s",
+                 p.generation, p.evaluations, p.budget, p.generation_best_f, p.generation_mean_f,
+                 p.sigma, conditions.c_str());
+  }
+  if (p.validated) {
+    std::fprintf(stderr, "; validated: %d/%d clean, %d swaps", p.validation.clean_runs,
+                 p.validation.runs, p.validation.swaps);
+  }
+  if (p.draw_validated) {
+    std::fprintf(stderr, "; best draw (f %.2f) validated: %d/%d clean, %d swaps", p.draw_f,
+                 p.draw_validation.clean_runs, p.draw_validation.runs, p.draw_validation.swaps);
+  }
+  std::fprintf(stderr,
+               "; best %d/%d clean, %d swaps (fewest %d); %.0f s wall, %.0f s "
+               "simulated\n",
+               p.best.clean_runs, p.best.runs, p.best.swaps, p.best.min_swaps, p.wall_s,
+               p.simulated_s);
+}
 
-int run(const SwapSearchCliOptions& o) {
-  physics::BenchModel model;
-  physics::SwapSearchOptions options;
-  try {
-    model = physics::loadBenchModel(o.robot);
-    options.wave_family = o.family == "wave";
-    if (!o.from.empty()) {
-      if (options.wave_family) {
-        throw std::invalid_argument(
-            "--from starts the keyframe search; --family wave starts at "
-            "the family's own start");
-      }
-      options.x0 = physics::keyframeParams(host::readRecording(o.from), o.from);
-    } else if (o.start == "wave" && !options.wave_family) {
-      options.x0 = physics::waveKeyframes(physics::waveStart());
-    }
-    options.suite = o.suite > 0 ? physics::perturbationSuite(o.suite) : physics::nominalSuite();
-    for (const std::string& w : o.weights) {
-      physics::parseConditionWeight(w, options.suite, options.weights);
-    }
-  } catch (const hal::ConfigError& e) {
-    std::cerr << "swap-search: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const host::InputError& e) {
-    std::cerr << "swap-search: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "swap-search: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  options.seed = o.seed;
-  options.budget = o.budget;
-  options.period_s = o.period_s;
-  options.periods = o.periods;
-  options.sigma0 = o.sigma0;
-  options.per_evaluation = o.suite > 0 ? o.per_eval : 1;
-  options.validate_every = o.validate_every;
-  options.validate_periods = o.validate_periods;
-  options.validate_seeds = o.validate_seeds;
-  options.from = o.from;
-  options.population = o.population;
-  options.speedup = o.speedup;
-  options.validate_best_draw = o.validate_best_draw;
-  if (o.checkpoint) {
-    options.checkpoint = [&o](const host::Recording& tape, const physics::SwapSearchProgress& p) {
-      host::Recording marked = tape;
-      marked.comments.push_back("checkpoint: the best validated point after generation " +
-                                std::to_string(p.generation) + " (" +
-                                std::to_string(p.evaluations) +
-                                " evaluations): " + std::to_string(p.validation.clean_runs) + "/" +
-                                std::to_string(p.validation.runs) + " clean, " +
-                                std::to_string(p.validation.swaps) + " swaps");
-      host::writeRecording(o.output, marked);
-    };
-  }
-  const double played_period_s = o.speedup > 0.0 ? o.period_s / o.speedup : o.period_s;
-  const physics::SwapSearchResult r =
-      physics::searchSwapTape(model, options, [](const physics::SwapSearchProgress& p) {
-        if (p.generation == 0) {
-          std::fprintf(stderr, "swap-search: start");
-        } else {
-          std::string conditions;
-          for (const std::string& c : p.conditions) {
-            conditions += (conditions.empty() ? "" : ",") + c;
-          }
-          std::fprintf(stderr,
-                       "swap-search: generation %d, %ld/%ld evaluations, f best %.2f mean %.2f, "
-                       "sigma %.3g on %s",
-                       p.generation, p.evaluations, p.budget, p.generation_best_f,
-                       p.generation_mean_f, p.sigma, conditions.c_str());
-        }
-        if (p.validated) {
-          std::fprintf(stderr, "; validated: %d/%d clean, %d swaps", p.validation.clean_runs,
-                       p.validation.runs, p.validation.swaps);
-        }
-        if (p.draw_validated) {
-          std::fprintf(stderr, "; best draw (f %.2f) validated: %d/%d clean, %d swaps", p.draw_f,
-                       p.draw_validation.clean_runs, p.draw_validation.runs,
-                       p.draw_validation.swaps);
-        }
-        std::fprintf(stderr,
-                     "; best %d/%d clean, %d swaps (fewest %d); %.0f s wall, %.0f s "
-                     "simulated\n",
-                     p.best.clean_runs, p.best.runs, p.best.swaps, p.best.min_swaps, p.wall_s,
-                     p.simulated_s);
-      });
-  host::writeRecording(o.output, r.tape);
-  const bool found = r.best.clean_runs > 0 && r.best.min_swaps > 0;
-  if (o.json) {
-    std::cout << nlohmann::json{{"output", o.output},
-                                {"seed", o.seed},
-                                {"budget", o.budget},
-                                {"evaluations", r.evaluations},
-                                {"generations", r.generations},
-                                {"suite", o.suite},
-                                {"per_evaluation", options.per_evaluation},
-                                {"speedup", o.speedup},
-                                {"evaluated_s", played_period_s * o.periods},
-                                {"validated_s", played_period_s * o.validate_periods},
-                                {"validated_seeds", o.validate_seeds},
-                                {"validation_runs", r.best.runs},
-                                {"clean_runs", r.best.clean_runs},
-                                {"swaps", r.best.swaps},
-                                {"min_swaps", r.best.min_swaps},
-                                {"found", found},
-                                {"family", o.family},
-                                {"weights", options.weights},
-                                {"validate_best_draw", o.validate_best_draw},
-                                {"wall_s", r.wall_s},
-                                {"simulated_s", r.simulated_s}}
-                     .dump(2)
-              << "\n";
-  }
+// The last line: the tape written and its validation.
+void printSummary(const SwapSearchCliOptions& o, const physics::SwapSearchResult& r) {
   std::fprintf(stderr,
                "swap-search: wrote %s: %d/%d runs clean over %.1f s (nominal + suite %d), %d "
                "swaps in them (fewest %d), %ld evaluations, %.0f s (%.0f s simulated)\n",
                o.output.c_str(), r.best.clean_runs, r.best.runs,
-               played_period_s * o.validate_periods, o.suite, r.best.swaps, r.best.min_swaps,
+               playedPeriodS(o) * o.validate_periods, o.suite, r.best.swaps, r.best.min_swaps,
                r.evaluations, r.wall_s, r.simulated_s);
-  return found ? kExitOk : kExitFailed;
+}
+
+int run(const SwapSearchCliOptions& o) {
+  physics::BenchModel model;
+  physics::SwapSearchOptions options;
+  const int read = readOrRefuse("swap-search", [&] {
+    model = physics::loadBenchModel(o.robot);
+    options = planSwapSearch(o);
+  });
+  if (read != kExitOk) {
+    return read;
+  }
+  if (o.checkpoint) {
+    options.checkpoint = [&o](const host::Recording& tape, const physics::SwapSearchProgress& p) {
+      host::Recording marked = tape;
+      marked.comments.push_back(checkpointComment(p));
+      host::writeRecording(o.output, marked);
+    };
+  }
+  const physics::SwapSearchResult r = physics::searchSwapTape(model, options, printProgress);
+  host::writeRecording(o.output, r.tape);
+  if (o.json) {
+    std::cout << searchReportJson(o, options, r).dump(2) << "\n";
+  }
+  printSummary(o, r);
+  return searchFound(r) ? kExitOk : kExitFailed;
 }
 
 const CommandRegistration kRegistration{

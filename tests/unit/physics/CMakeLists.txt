@@ -7,8 +7,8 @@ skillsynth_add_gtest(test_host_physics LABEL unit
 # The tape the step check and the demo play (config/tapes/).
 target_compile_definitions(test_host_physics PRIVATE SKILLSYNTH_SWAP_TAPE="swap_robust.csv")
 
-# swap-bench's and swap-improve's plans and reports, as the commands run
-# them.
+# swap-bench's, swap-improve's and swap-search's plans and reports, as the
+# commands run them.
 skillsynth_add_gtest(test_physics_cli_parts LABEL unit
-  SOURCES swap_bench_report_test.cpp swap_improve_report_test.cpp
+  SOURCES swap_bench_report_test.cpp swap_improve_report_test.cpp swap_search_report_test.cpp
   LIBS skillsynth_cli_physics_parts)

@@ -16,11 +16,13 @@
 #include "skillsynth/host/physics/swap_improve.hpp"
 #include "skillsynth/host/physics/swap_suite.hpp"
 #include "skillsynth/host/recording.hpp"
+#include "skillsynth/host/traj/prepare.hpp"
 #include "test_dirs.hpp"
 
 namespace {
 
 namespace physics = skillsynth::host::physics;
+namespace traj = skillsynth::host::traj;
 
 const std::string kSource = skillsynth::test::sourceDir();
 const std::string kRobot = kSource + "/config/gifu_hand.yaml";
@@ -58,6 +60,35 @@ void expectSameSamples(const physics::ActuatorTape& a, const physics::ActuatorTa
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     ASSERT_EQ(a.samples[i], b.samples[i]) << "sample " << i;
   }
+}
+
+// A shipped improved tape, prepared for the bench as its swap-improve line
+// says (what swap-bench --improved plays).
+struct ShippedTape {
+  traj::PrepareOptions prepare;
+  physics::ActuatorTape tape;
+};
+
+ShippedTape shippedTape(const physics::BenchModel& model, const std::string& file) {
+  const std::string path = kTapes + file;
+  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
+  const auto p = physics::improvedPreparation(rec, path);
+  if (!p) {
+    ADD_FAILURE() << path << " has no swap-improve line";
+    return {};
+  }
+  return {*p,
+          physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot)};
+}
+
+// The nominal condition's seed-1 run from the placed start.
+physics::RunResult nominalPlacedRun(const physics::BenchModel& model,
+                                    const physics::ActuatorTape& tape, double seconds) {
+  physics::RunOptions run;
+  run.seconds = seconds;
+  run.start = physics::StartProtocol::kPlaced;
+  return physics::runBench(model, tape,
+                           physics::seededConditions(physics::nominalSuite().front(), 1), run);
 }
 
 TEST(SwapImproveNoKicks, PlaysSwapBenchsKickAblationAndIgnoresTheDrawnKicks) {
@@ -160,24 +191,17 @@ TEST(SwapImproveNoKicks, ASearchKeepsTheTapesKicks) {
 // from, no drop.
 TEST(SwapImproveNoKicks, TheShippedSubSecondTapeSwapsOncePerLoopWithoutKicks) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string path = kTapes + "swap_placed_sub1s.csv";
-  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
-  const auto p = physics::improvedPreparation(rec, path);
-  ASSERT_TRUE(p.has_value());
-  EXPECT_FALSE(p->kicks);
-  EXPECT_NEAR(p->speedup, 8.0867, 1e-4);
-  EXPECT_NEAR(p->sigma2_s2, 0.1685, 1e-4);
-  EXPECT_NEAR(p->kernels_per_s, 8.175, 1e-3);
-  EXPECT_NEAR(p->loop_blend_s, 0.0977, 1e-4);
-  const physics::ActuatorTape tape =
-      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  const ShippedTape t = shippedTape(model, "swap_placed_sub1s.csv");
+  ASSERT_FALSE(HasFailure());
+  const traj::PrepareOptions& p = t.prepare;
+  EXPECT_FALSE(p.kicks);
+  EXPECT_NEAR(p.speedup, 8.0867, 1e-4);
+  EXPECT_NEAR(p.sigma2_s2, 0.1685, 1e-4);
+  EXPECT_NEAR(p.kernels_per_s, 8.175, 1e-3);
+  EXPECT_NEAR(p.loop_blend_s, 0.0977, 1e-4);
   // 7.5 s / 8.087 = 0.927 s, played in whole 30 Hz samples: 28 of them.
-  EXPECT_NEAR(tape.periodS(), 28.0 / 30.0, 1e-9);
-  physics::RunOptions run;
-  run.seconds = 12.0;
-  run.start = physics::StartProtocol::kPlaced;
-  const physics::RunResult r = physics::runBench(
-      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  EXPECT_NEAR(t.tape.periodS(), 28.0 / 30.0, 1e-9);
+  const physics::RunResult r = nominalPlacedRun(model, t.tape, 12.0);
   const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
   EXPECT_TRUE(r.placement.resting);
   EXPECT_FALSE(c.dropped);
@@ -193,25 +217,18 @@ TEST(SwapImproveNoKicks, TheShippedSubSecondTapeSwapsOncePerLoopWithoutKicks) {
 // start, no drop.
 TEST(SwapImproveNoKicks, TheWeightedSearchesTapeSwapsOncePerLoopWithoutKicks) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string path = kTapes + "swap_placed_sub1s_w.csv";
-  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
-  const auto p = physics::improvedPreparation(rec, path);
-  ASSERT_TRUE(p.has_value());
-  EXPECT_FALSE(p->kicks);
-  EXPECT_NEAR(p->speedup, 7.9806, 1e-4);
-  EXPECT_NEAR(p->sigma2_s2, 0.15054, 1e-5);
-  EXPECT_NEAR(p->kernels_per_s, 8.1743, 1e-4);
-  EXPECT_NEAR(p->loop_blend_s, 0.0758, 1e-4);
-  const physics::ActuatorTape tape =
-      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  const ShippedTape t = shippedTape(model, "swap_placed_sub1s_w.csv");
+  ASSERT_FALSE(HasFailure());
+  const traj::PrepareOptions& p = t.prepare;
+  EXPECT_FALSE(p.kicks);
+  EXPECT_NEAR(p.speedup, 7.9806, 1e-4);
+  EXPECT_NEAR(p.sigma2_s2, 0.15054, 1e-5);
+  EXPECT_NEAR(p.kernels_per_s, 8.1743, 1e-4);
+  EXPECT_NEAR(p.loop_blend_s, 0.0758, 1e-4);
   // 7.5 s / 7.981 = 0.940 s; the loop played is 29 samples of 30 Hz (as
   // the judgement's mean period, 0.967 s).
-  EXPECT_NEAR(tape.periodS(), 29.0 / 30.0, 1e-9);
-  physics::RunOptions run;
-  run.seconds = 12.0;
-  run.start = physics::StartProtocol::kPlaced;
-  const physics::RunResult r = physics::runBench(
-      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  EXPECT_NEAR(t.tape.periodS(), 29.0 / 30.0, 1e-9);
+  const physics::RunResult r = nominalPlacedRun(model, t.tape, 12.0);
   const physics::SwapCount c = physics::countSwaps(r.trace, 0.0);
   EXPECT_TRUE(r.placement.resting);
   EXPECT_FALSE(c.dropped);
@@ -226,12 +243,9 @@ TEST(SwapImproveNoKicks, TheWeightedSearchesTapeSwapsOncePerLoopWithoutKicks) {
 // drop; the run names the actuator the fault is about, and a clean run none.
 TEST(SwapImproveNoKicks, AVelocityLimitFaultNamesItsActuator) {
   const physics::BenchModel model = physics::loadBenchModel(kRobot);
-  const std::string path = kTapes + "swap_placed_sub1s.csv";
-  const skillsynth::host::Recording rec = skillsynth::host::readRecording(path);
-  const auto p = physics::improvedPreparation(rec, path);
-  ASSERT_TRUE(p.has_value());
-  const physics::ActuatorTape tape =
-      physics::prepareForBench(rec, path, physics::TapeCondition{"improved", *p}, model.robot);
+  const ShippedTape t = shippedTape(model, "swap_placed_sub1s.csv");
+  ASSERT_FALSE(HasFailure());
+  const physics::ActuatorTape& tape = t.tape;
   physics::RunOptions run;
   run.seconds = 4.0;
   run.start = physics::StartProtocol::kPlaced;
@@ -245,8 +259,7 @@ TEST(SwapImproveNoKicks, AVelocityLimitFaultNamesItsActuator) {
   EXPECT_EQ(r.fault, "velocity_limit");
   EXPECT_EQ(r.fault_actuator, "middle_prox");
   EXPECT_FALSE(physics::countSwaps(r.trace, 0.0).dropped);
-  const physics::RunResult nominal = physics::runBench(
-      model, tape, physics::seededConditions(physics::nominalSuite().front(), 1), run);
+  const physics::RunResult nominal = nominalPlacedRun(model, tape, run.seconds);
   EXPECT_EQ(nominal.fault, "none");
   EXPECT_EQ(nominal.fault_actuator, "");
 }
